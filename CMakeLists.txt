@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+project(bridgepound VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BRIDGEPOUND_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BRIDGEPOUND_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.71 REQUIRED)
+
+add_library(bridgepound_warnings INTERFACE)
+target_compile_options(bridgepound_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_library(bridgepound
+  src/core/error.cpp
+  src/units/units.cpp
+  src/motion/ground_motion.cpp
+  src/motion/readers.cpp
+  src/motion/builtin.cpp
+  src/model/bridge_spec.cpp
+  src/model/model.cpp
+  src/integrate/simulate.cpp
+  src/io/bridge_file.cpp
+  src/io/outputs.cpp
+  src/run/run.cpp
+)
+target_include_directories(bridgepound PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(bridgepound
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE bridgepound_warnings tomlplusplus::tomlplusplus fmt::fmt Boost::headers)
+# The synthetic record must be identical to the last bit with every compiler: no fused
+# multiply-add contraction in the code that draws it.
+set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
+add_executable(bridgepound_cli app/main.cpp)
+set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
+target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
+
+if(BRIDGEPOUND_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BRIDGEPOUND_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,106 @@
+#pragma once
+/// One analysis: a model stepped through a prepared ground motion.
+///
+/// Between events every model is linear with a constant offset force, one system per
+/// contact state (docs/theory.md). Wilson's theta method in its total form (Bathe,
+/// Finite Element Procedures, 9.2.3) advances a step; a gap closing or opening, a soil
+/// spring changing branch, an impact or the end of persistent contact inside the step is
+/// located by root finding on the step length (Boost.Math TOMS 748), the step is split
+/// there, the state switched (or Newton's impact law applied) and the integration restarted
+/// with accelerations from equilibrium.
+
+#include <string>
+#include <vector>
+
+#include "bridgepound/model/model.hpp"
+#include "bridgepound/motion/ground_motion.hpp"
+
+namespace bridgepound::integrate {
+
+struct SolverSettings {
+  model::IntegratorKind integrator = model::IntegratorKind::kWilsonTheta;
+  double theta = 1.4;
+  double dt_s = 0.01;
+  int output_stride = 1;        ///< history every n-th step (and the last)
+  bool record_history = true;
+  bool locate_events = true;    ///< false: switch at step ends only (for the proof that location matters)
+};
+
+enum class EventKind {
+  kClose,         ///< a gap spring engages
+  kOpen,          ///< a gap spring disengages
+  kImpact,        ///< Newton's law applied (model 2)
+  kContactBegin,  ///< deck and abutment move as one body from here (e = 0 or chatter)
+  kContactEnd,    ///< the contact force reached zero: they part
+};
+const char* event_kind_name(EventKind kind);
+
+/// One row of events.csv. Velocities are of the deck and of that side's abutment mass.
+struct Event {
+  double t_s = 0.0;
+  model::Side side = model::Side::kRight;
+  EventKind kind = EventKind::kClose;
+  double closing_speed_m_s = 0.0;
+  double deck_v_before_m_s = 0.0;
+  double abut_v_before_m_s = 0.0;
+  double deck_v_after_m_s = 0.0;
+  double abut_v_after_m_s = 0.0;
+  double dissipated_J = 0.0;
+  double deck_loss_J = 0.0;
+};
+
+/// Cumulative energies from t = 0 (physics.md, Energy).
+struct Energy {
+  double initial_J = 0.0;            ///< kinetic + strain energy of the initial state
+  double input_J = 0.0;
+  double kinetic_J = 0.0;
+  double strain_J = 0.0;
+  double damping_J = 0.0;            ///< pier and soil dashpots
+  double impact_dissipated_J = 0.0;  ///< model 2
+  double deck_impact_loss_J = 0.0;   ///< model 2, L2
+  double equivalent_damper_J = 0.0;  ///< model 3, L3
+  /// E_0 + E_in - (E_k + E_s + E_c + E_imp + E_eq)
+  double residual_J() const;
+};
+
+/// History, one row per output step. x and v hold dof() values per row.
+struct History {
+  int dof = 0;
+  std::vector<double> t_s;
+  std::vector<double> x_m;
+  std::vector<double> v_m_s;
+  std::vector<double> deck_energy_J;
+  std::vector<Energy> energy;
+};
+
+struct RunResult {
+  History history;
+  std::vector<Event> events;
+  Energy energy;                    ///< final values
+  double max_abs_input_J = 0.0;     ///< max over t of |E_in(t)|
+  double balance_error_rel = 0.0;   ///< |residual| / max|E_in| (max over t)
+  double deck_max_x_m = 0.0;
+  double deck_min_x_m = 0.0;
+  double deck_peak_abs_x_m = 0.0;
+  double deck_peak_time_s = 0.0;
+  double final_deck_energy_J = 0.0;
+  int closures_left = 0;
+  int closures_right = 0;
+  int impacts_left = 0;
+  int impacts_right = 0;
+  long steps = 0;
+  long substeps = 0;                ///< steps split at events add one each
+  double duration_s = 0.0;
+  double shortest_period_s = 0.0;   ///< over every contact state
+};
+
+/// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).
+/// Throws NumericalError (with the time) for a non-finite state or an event that cannot
+/// be located, InputError for an initial state that violates a contact constraint.
+RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
+                   const SolverSettings& settings);
+
+/// Shortest natural period over every contact state of the model, s.
+double shortest_period(const model::Model& model);
+
+}  // namespace bridgepound::integrate

@@ -1,0 +1,33 @@
+#pragma once
+/// Bridge files (TOML, interface.md): reading, --set overrides and every validation rule.
+
+#include <string>
+#include <vector>
+
+#include "bridgepound/model/bridge_spec.hpp"
+
+namespace bridgepound::io {
+
+/// One override of a bridge-file key: "KEY=VALUE", and where it came from for messages
+/// (default "--set KEY=VALUE"; the command line's --duration etc. name themselves).
+struct Override {
+  std::string assignment;
+  std::string origin;
+};
+/// Overrides from --set options.
+std::vector<Override> set_overrides(const std::vector<std::string>& assignments);
+
+/// Reads `path`, applies each override "KEY=VALUE" in order (VALUE is TOML; a value that
+/// is not valid TOML is taken as a string), and validates. Throws InputError naming the
+/// file (or "--set KEY=VALUE"), the line, the key, the value and what was expected, for
+/// unknown keys, wrong types, missing required values and impossible values.
+model::BridgeSpec load_bridge_file(const std::string& path,
+                                   const std::vector<Override>& overrides = {});
+
+/// The same on text in memory; `name` stands for the file in messages and `base_dir`
+/// is where a relative motion path is taken from.
+model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
+                               const std::vector<Override>& overrides = {},
+                               const std::string& base_dir = ".");
+
+}  // namespace bridgepound::io

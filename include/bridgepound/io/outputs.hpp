@@ -1,0 +1,51 @@
+#pragma once
+/// Result files (interface.md, "Outputs of run") and the folder that holds them.
+/// A folder of results appears whole or not at all: files are written into a temporary
+/// sibling folder that is renamed into place by commit().
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "bridgepound/run/run.hpp"
+
+namespace bridgepound::io {
+
+/// A results folder being written. The destructor removes it unless commit() succeeded.
+class OutputDir {
+ public:
+  /// `target` must not exist (or, with `replace`, must be a folder of results that holds
+  /// none of `inputs`). Throws InputError otherwise.
+  OutputDir(std::filesystem::path target, bool replace,
+            const std::vector<std::filesystem::path>& inputs = {});
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+  /// Where to write files now (the temporary folder).
+  const std::filesystem::path& staging() const { return staging_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// Moves the finished folder into place.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path staging_;
+  bool replace_;
+  bool committed_ = false;
+};
+
+/// A new folder name for results of `input` in the current directory: "STEM-SUFFIX",
+/// then "STEM-SUFFIX-2", ... whichever does not exist yet.
+std::filesystem::path default_output_dir(const std::string& input, const std::string& suffix);
+
+/// summary.json as a JSON value.
+nlohmann::json summary_json(const run::Analysis& a);
+
+/// Writes summary.json, history.csv (if recorded) and events.csv into `dir`.
+void write_run_outputs(const run::Analysis& a, const std::filesystem::path& dir);
+
+/// Writes text to a file (whole), throwing std::runtime_error on failure.
+void write_text(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace bridgepound::io

@@ -1,0 +1,68 @@
+#pragma once
+/// The bridge as the user described it (a bridge file after units are converted and every
+/// rule of the interface is checked): plain values, SI units, nothing derived yet.
+
+#include <optional>
+#include <string>
+
+#include "bridgepound/motion/ground_motion.hpp"
+
+namespace bridgepound::model {
+
+/// Which integrator steps the equations of motion.
+enum class IntegratorKind { kWilsonTheta };
+
+/// How the model-3 damper acts while its gap is closed.
+enum class DamperVariant {
+  kPlain,            ///< linear dashpot in parallel with the abutment spring (the source study's)
+  kCompressionOnly,  ///< total abutment force (spring + dashpot) clamped at >= 0
+};
+
+/// One abutment: the gap in front of it and its backfill.
+struct AbutmentSpec {
+  double gap_m = 0.0;
+  double stiffness_N_per_m = 0.0;          ///< soil spring in compression (all models)
+  double tension_stiffness_N_per_m = 0.0;  ///< model 2; equals stiffness unless given
+  std::optional<double> mass_kg;           ///< model 2
+  double damping_N_s_per_m = 0.0;          ///< soil dashpot, model 2
+  std::optional<double> restitution;       ///< model 2, 0 <= e <= 1
+  double equivalent_damping_N_s_per_m = 0.0;          ///< model 3
+  std::optional<double> equivalent_damping_ratio;     ///< model 3, deck-on-abutment basis
+  double initial_velocity_m_s = 0.0;       ///< model 2
+  double initial_displacement_m = 0.0;     ///< model 2
+};
+
+/// Solver settings, apart from the model so a sweep can vary them.
+struct AnalysisSpec {
+  IntegratorKind integrator = IntegratorKind::kWilsonTheta;
+  double theta = 1.4;
+  double dt_s = 0.0;        ///< 0: the record's dt
+  int output_stride = 1;    ///< write every n-th step to history.csv
+};
+
+/// Everything a bridge file says. `file` is kept so later errors can name it.
+struct BridgeSpec {
+  std::string file;
+  std::string title;
+  double deck_mass_kg = 0.0;
+  double pier_stiffness_N_per_m = 0.0;
+  std::optional<double> pier_damping_N_s_per_m;
+  std::optional<double> pier_damping_ratio;
+  AbutmentSpec left;
+  AbutmentSpec right;
+  DamperVariant damper = DamperVariant::kPlain;
+
+  motion::MotionRequest motion;   ///< source resolved against the bridge file's folder
+  double motion_scale = 1.0;
+  double motion_duration_s = 0.0;  ///< 0: the whole record
+
+  double initial_deck_displacement_m = 0.0;
+  double initial_deck_velocity_m_s = 0.0;
+
+  AnalysisSpec analysis;
+
+  /// c_p in N s/m: given directly, or 2 zeta sqrt(k_p m_d), or 0.
+  double pier_damping() const;
+};
+
+}  // namespace bridgepound::model

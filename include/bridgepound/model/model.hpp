@@ -1,0 +1,99 @@
+#pragma once
+/// The immutable description of what is simulated: a line of lumped masses joined to the
+/// ground and to each other by springs, dashpots, gap springs and impact pairs.
+/// The source study's three models are presets built from a BridgeSpec (build_model);
+/// a multi-span bridge is another preset over the same elements.
+///
+/// Conventions (docs/theory.md): x_i is the displacement of mass i relative to the ground,
+/// positive toward the right abutment; every mass is loaded by -m_i a_g(t).
+
+#include <string>
+#include <vector>
+
+#include "bridgepound/model/bridge_spec.hpp"
+
+namespace bridgepound::model {
+
+/// The degrees of freedom an engine built for this project handles at most.
+inline constexpr int kMaxDof = 8;
+/// Index standing for the ground in an element's end.
+inline constexpr int kGround = -1;
+
+enum class ModelKind { kGapSpring = 1, kClassicalImpact = 2, kEquivalentDamper = 3 };
+enum class Side { kLeft, kRight };
+
+/// "gap-spring", "classical-impact", "equivalent-damper".
+const char* model_name(ModelKind kind);
+const char* side_name(Side side);
+/// Accepts 1, 2, 3 or the names; throws InputError (key "--model") otherwise.
+ModelKind parse_model_kind(const std::string& text);
+
+struct Mass {
+  std::string name;  ///< "deck", "abutment_left", ...
+  double mass_kg = 0.0;
+};
+
+/// Spring from a mass to the ground, bilinear about x = 0:
+/// force k_pos x for x > 0 and k_neg x for x < 0.
+struct GroundSpring {
+  int dof = 0;
+  double stiffness_pos_N_per_m = 0.0;
+  double stiffness_neg_N_per_m = 0.0;
+  bool is_bilinear() const { return stiffness_pos_N_per_m != stiffness_neg_N_per_m; }
+};
+
+/// Linear dashpot from a mass to the ground.
+struct GroundDashpot {
+  int dof = 0;
+  double damping_N_s_per_m = 0.0;
+};
+
+/// Spring behind a gap between ends a and b (kGround allowed): with u = x_a - x_b, the
+/// element is closed while u > gap and then pushes b forward and a back with
+/// k (u - gap) + c u'. compression_only clamps that force at >= 0.
+struct GapSpring {
+  int a = kGround;
+  int b = kGround;
+  double gap_m = 0.0;
+  double stiffness_N_per_m = 0.0;
+  double damping_N_s_per_m = 0.0;
+  bool compression_only = false;
+  Side side = Side::kRight;
+};
+
+/// Two masses that collide by Newton's law: separation d = gap - (x_a - x_b) >= 0; at
+/// d = 0 with closing speed w = x_a' - x_b' > 0 the relative velocity is reversed and
+/// scaled by e, momentum conserved.
+struct ImpactPair {
+  int a = 0;
+  int b = 0;
+  double gap_m = 0.0;
+  double restitution = 0.0;
+  Side side = Side::kRight;
+};
+
+struct Model {
+  ModelKind kind = ModelKind::kGapSpring;
+  std::vector<Mass> masses;
+  std::vector<GroundSpring> ground_springs;
+  std::vector<GroundDashpot> ground_dashpots;
+  std::vector<GapSpring> gaps;
+  std::vector<ImpactPair> impacts;
+  int deck = 0;  ///< the deck's dof (deck energy and outputs)
+  std::vector<double> initial_x_m;
+  std::vector<double> initial_v_m_s;
+  DamperVariant damper = DamperVariant::kPlain;  ///< what model 3's gaps use, for reports
+
+  int dof() const { return static_cast<int>(masses.size()); }
+};
+
+/// Builds one of the source study's models from a bridge. Checks what that model needs
+/// (abutment masses and restitution for model 2; the damper for model 3) and throws
+/// InputError naming the bridge file and key when something is missing.
+Model build_model(const BridgeSpec& bridge, ModelKind kind);
+
+/// Model 3's damper coefficient for one side: equivalent_damping, or
+/// ratio * 2 sqrt(k_abutment m_deck).
+double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side);
+
+}  // namespace bridgepound::model

@@ -1,0 +1,94 @@
+#pragma once
+/// Ground-motion records: reading them (PEER AT2, two-column, single-column text, built-in
+/// synthetic, sine and quiet records), and the piecewise-linear ground acceleration a_g(t)
+/// that every integrator uses.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace bridgepound::motion {
+
+/// How to read a record file.
+enum class Format { kAuto, kAt2, kTwoColumn, kSingleColumn };
+
+/// Units of a file's acceleration values when the file does not say.
+enum class AccelUnits { kG, kMetersPerSecond2 };
+
+/// What the user asked for: a path or "builtin:NAME[?k=v&...]", and how to read it.
+struct MotionRequest {
+  std::string source;               ///< path, or builtin:synthetic, builtin:sine?..., builtin:quiet?...
+  Format format = Format::kAuto;
+  AccelUnits units = AccelUnits::kG;  ///< for files whose header does not give units
+  double dt_s = 0.0;                ///< required for single-column files; 0 = not given
+};
+
+/// A uniformly sampled record of ground acceleration (m/s2), sample i at t = i * dt_s.
+/// Immutable once read; scale and truncation are applied by `prepare`.
+struct GroundMotion {
+  std::string source;       ///< as requested (path or builtin:...)
+  std::string description;  ///< event/station line of the header, or the built-in's parameters
+  double dt_s = 0.0;
+  std::vector<double> accel_m_s2;  ///< samples, SI
+
+  std::size_t points() const { return accel_m_s2.size(); }
+  /// Time of the last sample, (points - 1) dt.
+  double duration_s() const;
+  /// max |a|, m/s2, and the time of the first sample where it occurs.
+  double pga_m_s2() const;
+  double pga_time_s() const;
+};
+
+/// Reads a record. Files: errors name the file, the line and what was expected (NPTS
+/// disagreeing with the values, non-numeric tokens, dt <= 0, non-uniform or decreasing
+/// times in two-column files) and are thrown as bridgepound::InputError.
+/// Relative paths are taken as they are (the caller resolves them against the bridge file).
+GroundMotion read_motion(const MotionRequest& request);
+
+/// Parsers on text already in memory (for tests and fuzzing); `name` is used in messages.
+GroundMotion parse_at2(const std::string& text, const std::string& name);
+GroundMotion parse_two_column(const std::string& text, const std::string& name, AccelUnits units);
+GroundMotion parse_single_column(const std::string& text, const std::string& name,
+                                 AccelUnits units, double dt_s);
+
+/// Built-in records. `spec` is the part after "builtin:", e.g. "synthetic",
+/// "sine?amplitude=3&frequency=1.5&duration=10&dt=0.005", "quiet?duration=5&dt=0.01".
+/// Unknown names or parameters are InputError.
+GroundMotion builtin_motion(const std::string& spec);
+
+/// Names and one-line descriptions of the built-ins, for `bridgepound motion`.
+struct BuiltinInfo {
+  std::string name;
+  std::string description;
+};
+std::vector<BuiltinInfo> builtin_list();
+
+/// The record as an analysis uses it: values multiplied by `scale`, cut after
+/// `duration_s` (0 = the whole record; a duration longer than the record is an InputError
+/// naming both). The last sample kept is the first at or after duration_s.
+GroundMotion prepare(const GroundMotion& record, double scale, double duration_s);
+
+/// a_g(t) linear between samples; t is clamped to [0, duration]. O(1), no allocation.
+class Excitation {
+ public:
+  explicit Excitation(const GroundMotion& motion)
+      : a_(motion.accel_m_s2.data()), n_(motion.accel_m_s2.size()), dt_(motion.dt_s),
+        inv_dt_(1.0 / motion.dt_s) {}
+  double operator()(double t_s) const {
+    if (t_s <= 0.0) return a_[0];
+    const double s = t_s * inv_dt_;
+    std::size_t i = static_cast<std::size_t>(s);
+    if (i + 1 >= n_) return a_[n_ - 1];
+    const double f = s - static_cast<double>(i);
+    return a_[i] + f * (a_[i + 1] - a_[i]);
+  }
+  double dt_s() const { return dt_; }
+
+ private:
+  const double* a_;
+  std::size_t n_;
+  double dt_;
+  double inv_dt_;
+};
+
+}  // namespace bridgepound::motion

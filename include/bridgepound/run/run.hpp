@@ -1,0 +1,35 @@
+#pragma once
+/// One analysis as the command line runs it: bridge -> model, record -> prepared motion,
+/// solver settings, the run, and what it writes.
+
+#include <string>
+
+#include "bridgepound/integrate/simulate.hpp"
+#include "bridgepound/model/bridge_spec.hpp"
+#include "bridgepound/model/model.hpp"
+#include "bridgepound/motion/ground_motion.hpp"
+
+namespace bridgepound::run {
+
+/// Everything one analysis used and produced; the inputs are echoed into summary.json.
+struct Analysis {
+  model::BridgeSpec bridge;
+  model::Model model;
+  motion::GroundMotion record;   ///< as read
+  motion::GroundMotion motion;   ///< scaled and truncated: what was applied
+  integrate::SolverSettings settings;
+  integrate::RunResult result;
+};
+
+/// The solver settings a bridge asks for (dt defaults to the record's).
+integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const motion::GroundMotion& motion);
+
+/// Reads the record, builds the model and runs it. `record_history` false: summary and
+/// events only. Throws InputError / NumericalError.
+Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history = true);
+
+/// The same with a record already read (sweeps and calibrations read it once).
+Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
+                 const motion::GroundMotion& record, bool record_history = true);
+
+}  // namespace bridgepound::run

@@ -1,0 +1,393 @@
+#include "bridgepound/io/bridge_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/units/units.hpp"
+
+namespace bridgepound::io {
+namespace {
+
+namespace fs = std::filesystem;
+using units::Dimension;
+
+const std::set<std::string> kSideKeys = {
+    "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
+    "equivalent_damping", "equivalent_damping_ratio"};
+const std::set<std::string> kInitialSideKeys = {"abutment_velocity", "abutment_displacement"};
+
+std::string join(const std::set<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) s += (s.empty() ? "" : ", ") + k;
+  return s;
+}
+
+std::string node_text(const toml::node& n) {
+  if (auto s = n.as_string()) return s->get();
+  std::ostringstream o;
+  if (n.is_table()) return "(a table)";
+  if (n.is_array()) return "(an array)";
+  o << toml::toml_formatter{n};
+  return o.str();
+}
+
+/// Reads values out of the parsed document, turning every problem into an InputError that
+/// names where the value came from (the file and line, or the --set option).
+class Reader {
+ public:
+  Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& expected) const {
+    InputErrorInfo info{file_, 0, key, n ? node_text(*n) : "", expected};
+    if (n) {
+      const auto& src = n->source();
+      if (src.path && *src.path != file_) info.file = *src.path;  // from --set
+      else info.line = static_cast<long>(src.begin.line);
+    }
+    throw InputError(info);
+  }
+
+  bool from_override(const toml::node& n) const {
+    const auto& src = n.source();
+    return src.path && *src.path != file_;
+  }
+
+  double number(const toml::node& n, const std::string& key, Dimension dim) const {
+    double v = 0.0;
+    if (auto i = n.as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n.as_floating_point()) v = f->get();
+    else if (auto s = n.as_string()) {
+      try {
+        v = units::parse_si(s->get(), dim);
+      } catch (const std::invalid_argument& e) {
+        fail(&n, key, std::string(e.what()));
+      }
+    } else {
+      fail(&n, key, "expected " + units::describe(dim) + ": a number or a string with a unit");
+    }
+    if (!std::isfinite(v)) fail(&n, key, "expected a finite number");
+    return v;
+  }
+
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (auto s = n.as_string()) return s->get();
+    fail(&n, key, "expected a string");
+  }
+
+  long integer(const toml::node& n, const std::string& key) const {
+    if (auto i = n.as_integer()) return static_cast<long>(i->get());
+    fail(&n, key, "expected a whole number");
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+void check_keys(const Reader& r, const toml::table& t, const std::string& prefix,
+                const std::set<std::string>& allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!allowed.count(key))
+      r.fail(&v, prefix + key, "unknown key in [" + prefix.substr(0, prefix.size() - 1) +
+                                   "]; expected one of: " + join(allowed));
+  }
+}
+
+const toml::table* table_at(const Reader& r, const toml::table& root, const std::string& name,
+                            const std::string& full) {
+  const toml::node* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) r.fail(n, full, "expected a table [" + full + "]");
+  return n->as_table();
+}
+
+void apply_override(toml::table& root, const Override& o) {
+  const std::string& option = o.assignment;
+  const std::string where = o.origin.empty() ? "--set " + option : o.origin;
+  const auto eq = option.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError({"command line", 0, where, option, "expected KEY=VALUE, e.g. abutments.gap=0.03"});
+  std::string key = option.substr(0, eq);
+  std::string value = option.substr(eq + 1);
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  while (!value.empty() && value.front() == ' ') value.erase(0, 1);
+  toml::table snippet;
+  try {
+    snippet = toml::parse(key + " = " + value, where);
+  } catch (const toml::parse_error&) {
+    // Not a TOML value: take it as a string (paths, builtin:... sources).
+    std::ostringstream quoted;
+    quoted << toml::value<std::string>(value);
+    try {
+      snippet = toml::parse(key + " = " + quoted.str(), where);
+    } catch (const toml::parse_error&) {
+      throw InputError({"command line", 0, where, option,
+                        "expected KEY=VALUE with KEY a dotted bridge-file key, e.g. abutments.left.gap=0.03"});
+    }
+  }
+  // Merge: walk the dotted path, replacing the leaf.
+  std::function<void(toml::table&, toml::table&, const std::string&)> merge =
+      [&](toml::table& dst, toml::table& src, const std::string& prefix) {
+        for (auto& [k, v] : src) {
+          const std::string full = prefix + std::string(k.str());
+          if (auto* sub = v.as_table()) {
+            toml::node* existing = dst.get(k);
+            if (existing && !existing->is_table())
+              throw InputError({where, 0, full, node_text(*existing),
+                                "is a value in the bridge file, not a table"});
+            if (!existing) {
+              dst.insert_or_assign(k, toml::table{});
+              existing = dst.get(k);
+            }
+            merge(*existing->as_table(), *sub, full + ".");
+          } else {
+            dst.insert_or_assign(k, std::move(v));
+          }
+        }
+      };
+  merge(root, snippet, "");
+}
+
+motion::Format parse_format(const Reader& r, const toml::node& n) {
+  const std::string s = r.string(n, "motion.format");
+  if (s == "auto") return motion::Format::kAuto;
+  if (s == "at2") return motion::Format::kAt2;
+  if (s == "two-column") return motion::Format::kTwoColumn;
+  if (s == "single-column") return motion::Format::kSingleColumn;
+  r.fail(&n, "motion.format", "expected one of: auto, at2, two-column, single-column");
+}
+
+void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
+               model::AbutmentSpec& a, std::set<std::string>& given) {
+  auto num = [&](const char* k, Dimension d, auto&& check) -> std::optional<double> {
+    const toml::node* n = t.get(k);
+    if (!n) return std::nullopt;
+    const double v = r.number(*n, prefix + k, d);
+    check(n, prefix + k, v);
+    given.insert(k);
+    return v;
+  };
+  auto non_negative = [&](const toml::node* n, const std::string& key, double v) {
+    if (v < 0.0) r.fail(n, key, "expected a value >= 0");
+  };
+  auto positive = [&](const toml::node* n, const std::string& key, double v) {
+    if (v <= 0.0) r.fail(n, key, "expected a value > 0");
+  };
+  auto unit_interval = [&](const toml::node* n, const std::string& key, double v) {
+    if (v < 0.0 || v > 1.0) r.fail(n, key, "expected a coefficient of restitution 0 <= e <= 1");
+  };
+  if (auto v = num("gap", units::kLength, non_negative)) a.gap_m = *v;
+  if (auto v = num("stiffness", units::kStiffness, non_negative)) a.stiffness_N_per_m = *v;
+  if (auto v = num("tension_stiffness", units::kStiffness, non_negative)) a.tension_stiffness_N_per_m = *v;
+  if (auto v = num("mass", units::kMass, positive)) a.mass_kg = *v;
+  if (auto v = num("damping", units::kDampingCoefficient, non_negative)) a.damping_N_s_per_m = *v;
+  if (auto v = num("restitution", units::kDimensionless, unit_interval)) a.restitution = *v;
+  if (auto v = num("equivalent_damping", units::kDampingCoefficient, non_negative))
+    a.equivalent_damping_N_s_per_m = *v;
+  if (auto v = num("equivalent_damping_ratio", units::kDimensionless, non_negative))
+    a.equivalent_damping_ratio = *v;
+  if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
+    r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
+}
+
+}  // namespace
+
+model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
+                               const std::vector<Override>& overrides,
+                               const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError({name, static_cast<long>(e.source().begin.line), "", "",
+                      "not valid TOML: " + std::string(e.description())});
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+
+  const Reader r(name);
+  model::BridgeSpec b;
+  b.file = name;
+  check_keys(r, root, "", {"title", "deck", "pier", "abutments", "motion", "initial", "analysis"});
+
+  auto missing = [&](const std::string& key, const std::string& what) {
+    throw InputError({name, 0, key, "", "missing: " + what});
+  };
+
+  if (const toml::node* n = root.get("title")) b.title = r.string(*n, "title");
+
+  // [deck]
+  const toml::table* deck = table_at(r, root, "deck", "deck");
+  if (!deck) missing("deck.mass", "the deck mass (kg) in [deck]");
+  check_keys(r, *deck, "deck.", {"mass"});
+  const toml::node* dm = deck->get("mass");
+  if (!dm) missing("deck.mass", "the deck mass (kg)");
+  b.deck_mass_kg = r.number(*dm, "deck.mass", units::kMass);
+  if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
+
+  // [pier]
+  const toml::table* pier = table_at(r, root, "pier", "pier");
+  if (!pier) missing("pier.stiffness", "the pier stiffness (N/m) in [pier]");
+  check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping"});
+  const toml::node* ps = pier->get("stiffness");
+  if (!ps) missing("pier.stiffness", "the pier stiffness (N/m)");
+  b.pier_stiffness_N_per_m = r.number(*ps, "pier.stiffness", units::kStiffness);
+  if (b.pier_stiffness_N_per_m < 0.0) r.fail(ps, "pier.stiffness", "expected a stiffness >= 0");
+  const toml::node* pz = pier->get("damping_ratio");
+  const toml::node* pc = pier->get("damping");
+  if (pz && pc) r.fail(pc, "pier.damping", "give damping or damping_ratio, not both");
+  if (pz) {
+    const double z = r.number(*pz, "pier.damping_ratio", units::kDimensionless);
+    if (z < 0.0 || z >= 1.0) r.fail(pz, "pier.damping_ratio", "expected 0 <= ratio < 1");
+    b.pier_damping_ratio = z;
+  }
+  if (pc) {
+    const double c = r.number(*pc, "pier.damping", units::kDampingCoefficient);
+    if (c < 0.0) r.fail(pc, "pier.damping", "expected a damping coefficient >= 0");
+    b.pier_damping_N_s_per_m = c;
+  }
+
+  // [abutments], [abutments.left], [abutments.right]
+  const toml::table* ab = table_at(r, root, "abutments", "abutments");
+  if (!ab) missing("abutments.gap", "the [abutments] table (gap and stiffness)");
+  {
+    std::set<std::string> allowed = kSideKeys;
+    allowed.insert({"left", "right", "equivalent_damper"});
+    check_keys(r, *ab, "abutments.", allowed);
+  }
+  std::set<std::string> common;
+  model::AbutmentSpec both;
+  read_side(r, *ab, "abutments.", both, common);
+  if (const toml::node* n = ab->get("equivalent_damper")) {
+    const std::string v = r.string(*n, "abutments.equivalent_damper");
+    if (v == "plain") b.damper = model::DamperVariant::kPlain;
+    else if (v == "compression-only") b.damper = model::DamperVariant::kCompressionOnly;
+    else r.fail(n, "abutments.equivalent_damper", "expected \"plain\" or \"compression-only\"");
+  }
+  for (const char* side : {"left", "right"}) {
+    model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
+    a = both;
+    std::set<std::string> given = common;
+    const std::string prefix = std::string("abutments.") + side + ".";
+    if (const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side))) {
+      check_keys(r, *st, prefix, kSideKeys);
+      std::set<std::string> own;
+      read_side(r, *st, prefix, a, own);
+      // A side's damping given one way replaces the common value given the other way.
+      if (own.count("equivalent_damping")) a.equivalent_damping_ratio.reset();
+      if (own.count("equivalent_damping_ratio")) a.equivalent_damping_N_s_per_m = 0.0;
+      given.insert(own.begin(), own.end());
+    }
+    if (!given.count("gap")) missing(prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
+    if (!given.count("stiffness"))
+      missing(prefix + "stiffness", "the abutment stiffness (N/m): give abutments.stiffness or " + prefix + "stiffness");
+    if (!given.count("tension_stiffness")) a.tension_stiffness_N_per_m = a.stiffness_N_per_m;
+  }
+
+  // [motion]
+  std::string source_dir = base_dir;
+  if (const toml::table* mo = table_at(r, root, "motion", "motion")) {
+    check_keys(r, *mo, "motion.", {"source", "format", "units", "dt", "scale", "duration"});
+    if (const toml::node* n = mo->get("source")) {
+      b.motion.source = r.string(*n, "motion.source");
+      if (b.motion.source.empty()) r.fail(n, "motion.source", "expected a file path or builtin:NAME");
+      if (r.from_override(*n)) source_dir = ".";
+    }
+    if (const toml::node* n = mo->get("format")) b.motion.format = parse_format(r, *n);
+    if (const toml::node* n = mo->get("units")) {
+      const std::string u = r.string(*n, "motion.units");
+      if (u == "g") b.motion.units = motion::AccelUnits::kG;
+      else if (u == "m/s2" || u == "m/s^2") b.motion.units = motion::AccelUnits::kMetersPerSecond2;
+      else r.fail(n, "motion.units", "expected \"g\" or \"m/s2\"");
+    }
+    if (const toml::node* n = mo->get("dt")) {
+      b.motion.dt_s = r.number(*n, "motion.dt", units::kTime);
+      if (b.motion.dt_s <= 0.0) r.fail(n, "motion.dt", "expected a time step > 0");
+    }
+    if (const toml::node* n = mo->get("scale")) b.motion_scale = r.number(*n, "motion.scale", units::kDimensionless);
+    if (const toml::node* n = mo->get("duration")) {
+      b.motion_duration_s = r.number(*n, "motion.duration", units::kTime);
+      if (b.motion_duration_s <= 0.0) r.fail(n, "motion.duration", "expected a duration > 0");
+    }
+  }
+  if (b.motion.source.empty()) b.motion.source = "builtin:synthetic";
+  if (b.motion.source.rfind("builtin:", 0) != 0 && fs::path(b.motion.source).is_relative())
+    b.motion.source = (fs::path(source_dir) / b.motion.source).lexically_normal().string();
+
+  // [initial]
+  if (const toml::table* in = table_at(r, root, "initial", "initial")) {
+    check_keys(r, *in, "initial.", {"deck_displacement", "deck_velocity", "abutment_velocity",
+                                    "abutment_displacement", "left", "right"});
+    if (const toml::node* n = in->get("deck_displacement"))
+      b.initial_deck_displacement_m = r.number(*n, "initial.deck_displacement", units::kLength);
+    if (const toml::node* n = in->get("deck_velocity"))
+      b.initial_deck_velocity_m_s = r.number(*n, "initial.deck_velocity", units::kVelocity);
+    auto side_initial = [&](const toml::table& t, const std::string& prefix, model::AbutmentSpec& a) {
+      if (const toml::node* n = t.get("abutment_velocity"))
+        a.initial_velocity_m_s = r.number(*n, prefix + "abutment_velocity", units::kVelocity);
+      if (const toml::node* n = t.get("abutment_displacement"))
+        a.initial_displacement_m = r.number(*n, prefix + "abutment_displacement", units::kLength);
+    };
+    side_initial(*in, "initial.", b.left);
+    side_initial(*in, "initial.", b.right);
+    for (const char* side : {"left", "right"}) {
+      const std::string prefix = std::string("initial.") + side + ".";
+      if (const toml::table* st = table_at(r, *in, side, "initial." + std::string(side))) {
+        check_keys(r, *st, prefix, kInitialSideKeys);
+        side_initial(*st, prefix, std::string(side) == "left" ? b.left : b.right);
+      }
+    }
+  }
+
+  // [analysis]
+  if (const toml::table* an = table_at(r, root, "analysis", "analysis")) {
+    check_keys(r, *an, "analysis.", {"integrator", "theta", "dt", "output_stride"});
+    if (const toml::node* n = an->get("integrator")) {
+      const std::string s = r.string(*n, "analysis.integrator");
+      if (s == "wilson-theta") b.analysis.integrator = model::IntegratorKind::kWilsonTheta;
+      else r.fail(n, "analysis.integrator", "expected \"wilson-theta\" (the integrators this version has)");
+    }
+    if (const toml::node* n = an->get("theta")) {
+      b.analysis.theta = r.number(*n, "analysis.theta", units::kDimensionless);
+      if (b.analysis.theta < 1.37)
+        r.fail(n, "analysis.theta", "expected theta >= 1.37 (Wilson's method is unconditionally stable only there)");
+    }
+    if (const toml::node* n = an->get("dt")) {
+      b.analysis.dt_s = r.number(*n, "analysis.dt", units::kTime);
+      if (b.analysis.dt_s <= 0.0) r.fail(n, "analysis.dt", "expected a time step > 0");
+    }
+    if (const toml::node* n = an->get("output_stride")) {
+      const long s = r.integer(*n, "analysis.output_stride");
+      if (s < 1) r.fail(n, "analysis.output_stride", "expected a whole number >= 1");
+      b.analysis.output_stride = static_cast<int>(s);
+    }
+  }
+  return b;
+}
+
+std::vector<Override> set_overrides(const std::vector<std::string>& assignments) {
+  std::vector<Override> v;
+  for (const auto& a : assignments) v.push_back({a, "--set " + a});
+  return v;
+}
+
+model::BridgeSpec load_bridge_file(const std::string& path, const std::vector<Override>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || fs::is_directory(path))
+    throw InputError({path, 0, "", "", "cannot open the bridge file for reading"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  const fs::path dir = fs::path(path).parent_path();
+  return parse_bridge(text.str(), path, overrides, dir.empty() ? "." : dir.string());
+}
+
+}  // namespace bridgepound::io

@@ -1,0 +1,227 @@
+#include "bridgepound/io/outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <system_error>
+
+#include "bridgepound/core/error.hpp"
+
+namespace bridgepound::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool contains_input(const fs::path& dir, const std::vector<fs::path>& inputs) {
+  std::error_code ec;
+  const fs::path d = fs::weakly_canonical(dir, ec);
+  for (const auto& in : inputs) {
+    const fs::path p = fs::weakly_canonical(in, ec);
+    auto rel = p.lexically_relative(d);
+    if (!rel.empty() && *rel.begin() != "..") return true;
+  }
+  return false;
+}
+
+class Writer {
+ public:
+  explicit Writer(const fs::path& file) : file_(file), out_(file, std::ios::binary) {
+    if (!out_) throw std::runtime_error("cannot write " + file.string());
+  }
+  fmt::memory_buffer& buf() { return buf_; }
+  void flush_if_large() {
+    if (buf_.size() > (1u << 20)) flush();
+  }
+  void close() {
+    flush();
+    out_.close();
+    if (!out_) throw std::runtime_error("failed writing " + file_.string());
+  }
+
+ private:
+  void flush() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+  fs::path file_;
+  std::ofstream out_;
+  fmt::memory_buffer buf_;
+};
+
+void write_history(const run::Analysis& a, const fs::path& file) {
+  const auto& h = a.result.history;
+  const auto& m = a.model;
+  Writer w(file);
+  auto& b = w.buf();
+  const int n = h.dof;
+  const int d = m.deck;
+  fmt::format_to(std::back_inserter(b), "t_s,deck_x_m,deck_v_m_s,deck_energy_J");
+  for (int i = 0; i < n; ++i)
+    if (i != d) fmt::format_to(std::back_inserter(b), ",{0}_x_m,{0}_v_m_s", m.masses[i].name);
+  fmt::format_to(std::back_inserter(b),
+                 ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,deck_impact_loss_J,"
+                 "equivalent_damper_J,balance_residual_J\n");
+  for (std::size_t r = 0; r < h.t_s.size(); ++r) {
+    const double* x = &h.x_m[r * n];
+    const double* v = &h.v_m_s[r * n];
+    fmt::format_to(std::back_inserter(b), "{},{},{},{}", h.t_s[r], x[d], v[d], h.deck_energy_J[r]);
+    for (int i = 0; i < n; ++i)
+      if (i != d) fmt::format_to(std::back_inserter(b), ",{},{}", x[i], v[i]);
+    const auto& e = h.energy[r];
+    fmt::format_to(std::back_inserter(b), ",{},{},{},{},{},{},{},{}\n", e.input_J, e.kinetic_J,
+                   e.strain_J, e.damping_J, e.impact_dissipated_J, e.deck_impact_loss_J,
+                   e.equivalent_damper_J, e.residual_J());
+    w.flush_if_large();
+  }
+  w.close();
+}
+
+void write_events(const run::Analysis& a, const fs::path& file) {
+  Writer w(file);
+  auto& b = w.buf();
+  fmt::format_to(std::back_inserter(b),
+                 "t_s,side,kind,closing_speed_m_s,deck_v_before_m_s,abut_v_before_m_s,"
+                 "deck_v_after_m_s,abut_v_after_m_s,dissipated_J,deck_loss_J\n");
+  const bool impacts = a.model.kind == model::ModelKind::kClassicalImpact;
+  for (const auto& e : a.result.events) {
+    fmt::format_to(std::back_inserter(b), "{},{},{},{},{},", e.t_s, model::side_name(e.side),
+                   integrate::event_kind_name(e.kind), e.closing_speed_m_s, e.deck_v_before_m_s);
+    if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_before_m_s);
+    fmt::format_to(std::back_inserter(b), ",{},", e.deck_v_after_m_s);
+    if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_after_m_s);
+    fmt::format_to(std::back_inserter(b), ",{},{}\n", e.dissipated_J, e.deck_loss_J);
+    w.flush_if_large();
+  }
+  w.close();
+}
+
+}  // namespace
+
+OutputDir::OutputDir(fs::path target, bool replace, const std::vector<fs::path>& inputs)
+    : target_(std::move(target)), replace_(replace) {
+  std::error_code ec;
+  if (fs::exists(target_, ec)) {
+    if (!replace_)
+      throw InputError({"command line", 0, "--out", target_.string(),
+                        "already exists; bridgepound never writes over existing files: choose a new "
+                        "folder, or add --force to replace a folder of results"});
+    if (!fs::is_directory(target_))
+      throw InputError({"command line", 0, "--out", target_.string(), "exists and is not a folder"});
+    if (contains_input(target_, inputs))
+      throw InputError({"command line", 0, "--out", target_.string(),
+                        "holds an input of this run; it is never replaced"});
+  }
+  const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError({"command line", 0, "--out", target_.string(), "its parent folder does not exist"});
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    staging_ = parent / fmt::format(".{}.partial-{:08x}", target_.filename().string(), rd());
+    if (fs::create_directory(staging_, ec)) return;
+  }
+  throw std::runtime_error("cannot create a temporary folder beside " + target_.string());
+}
+
+OutputDir::~OutputDir() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void OutputDir::commit() {
+  std::error_code ec;
+  if (replace_ && fs::exists(target_, ec)) {
+    const fs::path old = staging_.string() + ".old";
+    fs::rename(target_, old);
+    fs::rename(staging_, target_);
+    fs::remove_all(old, ec);
+  } else {
+    fs::rename(staging_, target_);
+  }
+  committed_ = true;
+}
+
+fs::path default_output_dir(const std::string& input, const std::string& suffix) {
+  const std::string stem = fs::path(input).stem().string();
+  const std::string base = (stem.empty() ? std::string("bridgepound") : stem) + "-" + suffix;
+  fs::path p = base;
+  for (int i = 2; fs::exists(p); ++i) p = base + "-" + std::to_string(i);
+  return p;
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("failed writing " + file.string());
+}
+
+nlohmann::json summary_json(const run::Analysis& a) {
+  using nlohmann::json;
+  const auto& r = a.result;
+  const auto& e = r.energy;
+  const bool impacts = a.model.kind == model::ModelKind::kClassicalImpact;
+  json j;
+  j["model"] = model::model_name(a.model.kind);
+  j["title"] = a.bridge.title;
+  j["bridge_file"] = a.bridge.file;
+  json integ = {{"name", "wilson-theta"}, {"dt_s", a.settings.dt_s}, {"theta", a.settings.theta},
+                {"event_location", a.settings.locate_events}};
+  j["integrator"] = integ;
+  j["motion"] = {{"source", a.record.source},
+                 {"description", a.record.description},
+                 {"dt_s", a.record.dt_s},
+                 {"points", a.record.points()},
+                 {"pga_m_s2", a.record.pga_m_s2()},
+                 {"scale", a.bridge.motion_scale},
+                 {"applied_pga_m_s2", a.motion.pga_m_s2()},
+                 {"applied_points", a.motion.points()}};
+  j["duration_s"] = r.duration_s;
+  j["deck"] = {{"max_displacement_m", r.deck_max_x_m},
+               {"min_displacement_m", r.deck_min_x_m},
+               {"peak_abs_displacement_m", r.deck_peak_abs_x_m},
+               {"peak_time_s", r.deck_peak_time_s},
+               {"final_energy_J", r.final_deck_energy_J}};
+  if (impacts) {
+    j["impacts"] = {{"count", r.impacts_left + r.impacts_right}, {"left", r.impacts_left}, {"right", r.impacts_right}};
+    int begins = 0;
+    for (const auto& ev : r.events) begins += ev.kind == integrate::EventKind::kContactBegin;
+    j["persistent_contacts"] = begins;
+  } else {
+    j["closures"] = {{"left", r.closures_left}, {"right", r.closures_right}};
+  }
+  j["energy"] = {{"initial_J", e.initial_J},
+                 {"input_J", e.input_J},
+                 {"kinetic_J", e.kinetic_J},
+                 {"strain_J", e.strain_J},
+                 {"damping_J", e.damping_J},
+                 {"impact_dissipated_J", e.impact_dissipated_J},
+                 {"deck_impact_loss_J", e.deck_impact_loss_J},
+                 {"equivalent_damper_J", e.equivalent_damper_J},
+                 {"balance_residual_J", e.residual_J()},
+                 {"balance_error_rel", r.balance_error_rel}};
+  if (a.model.kind == model::ModelKind::kEquivalentDamper) {
+    j["equivalent_damper"] = {
+        {"variant", a.model.damper == model::DamperVariant::kPlain ? "plain" : "compression-only"},
+        {"left_N_s_m", a.model.gaps[1].damping_N_s_per_m},
+        {"right_N_s_m", a.model.gaps[0].damping_N_s_per_m}};
+  }
+  const double ratio = a.settings.dt_s / r.shortest_period_s;
+  j["steps"] = {{"count", r.steps}, {"split_at_events", r.substeps}};
+  j["shortest_period_s"] = r.shortest_period_s;
+  j["dt_over_shortest_period"] = ratio;
+  j["coarse"] = ratio > 0.05;
+  return j;
+}
+
+void write_run_outputs(const run::Analysis& a, const fs::path& dir) {
+  write_text(dir / "summary.json", summary_json(a).dump(2) + "\n");
+  if (a.settings.record_history) write_history(a, dir / "history.csv");
+  write_events(a, dir / "events.csv");
+}
+
+}  // namespace bridgepound::io

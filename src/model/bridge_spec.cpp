@@ -1,0 +1,13 @@
+#include "bridgepound/model/bridge_spec.hpp"
+
+#include <cmath>
+
+namespace bridgepound::model {
+
+double BridgeSpec::pier_damping() const {
+  if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
+  if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);
+  return 0.0;
+}
+
+}  // namespace bridgepound::model

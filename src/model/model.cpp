@@ -1,0 +1,101 @@
+#include "bridgepound/model/model.hpp"
+
+#include <cmath>
+
+#include "bridgepound/core/error.hpp"
+
+namespace bridgepound::model {
+
+const char* model_name(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::kGapSpring: return "gap-spring";
+    case ModelKind::kClassicalImpact: return "classical-impact";
+    case ModelKind::kEquivalentDamper: return "equivalent-damper";
+  }
+  return "?";
+}
+
+const char* side_name(Side side) { return side == Side::kLeft ? "left" : "right"; }
+
+ModelKind parse_model_kind(const std::string& text) {
+  if (text == "1" || text == "gap-spring") return ModelKind::kGapSpring;
+  if (text == "2" || text == "classical-impact") return ModelKind::kClassicalImpact;
+  if (text == "3" || text == "equivalent-damper") return ModelKind::kEquivalentDamper;
+  throw InputError({"command line", 0, "--model", text,
+                    "expected 1, 2, 3, gap-spring, classical-impact or equivalent-damper"});
+}
+
+double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
+  if (side.equivalent_damping_ratio)
+    return *side.equivalent_damping_ratio * 2.0 * std::sqrt(side.stiffness_N_per_m * bridge.deck_mass_kg);
+  return side.equivalent_damping_N_s_per_m;
+}
+
+namespace {
+
+void require(const BridgeSpec& bridge, bool present, const char* side, const char* key,
+             const char* why) {
+  if (present) return;
+  throw InputError({bridge.file, 0, std::string("abutments.") + side + "." + key, "",
+                    std::string("missing: ") + why + " (give abutments." + key +
+                        " for both sides, or abutments." + side + "." + key + ")"});
+}
+
+}  // namespace
+
+Model build_model(const BridgeSpec& bridge, ModelKind kind) {
+  Model m;
+  m.kind = kind;
+  m.damper = bridge.damper;
+  const double c_pier = bridge.pier_damping();
+
+  if (kind == ModelKind::kGapSpring || kind == ModelKind::kEquivalentDamper) {
+    // One degree of freedom: the deck on its pier, the abutments as gap springs to ground.
+    m.masses = {{"deck", bridge.deck_mass_kg}};
+    m.deck = 0;
+    m.ground_springs = {{0, bridge.pier_stiffness_N_per_m, bridge.pier_stiffness_N_per_m}};
+    if (c_pier > 0.0) m.ground_dashpots = {{0, c_pier}};
+    const bool damper = kind == ModelKind::kEquivalentDamper;
+    const bool clamp = damper && bridge.damper == DamperVariant::kCompressionOnly;
+    // Right: u = x_d - 0 closes at g_R; left: u = 0 - x_d closes at g_L.
+    m.gaps.push_back({0, kGround, bridge.right.gap_m, bridge.right.stiffness_N_per_m,
+                      damper ? equivalent_damping(bridge, bridge.right) : 0.0, clamp, Side::kRight});
+    m.gaps.push_back({kGround, 0, bridge.left.gap_m, bridge.left.stiffness_N_per_m,
+                      damper ? equivalent_damping(bridge, bridge.left) : 0.0, clamp, Side::kLeft});
+    m.initial_x_m = {bridge.initial_deck_displacement_m};
+    m.initial_v_m_s = {bridge.initial_deck_velocity_m_s};
+    return m;
+  }
+
+  // Model 2: dofs 0 = left abutment, 1 = deck, 2 = right abutment.
+  for (const auto* s : {"left", "right"}) {
+    const AbutmentSpec& a = std::string(s) == "left" ? bridge.left : bridge.right;
+    require(bridge, a.mass_kg.has_value(), s, "mass", "model 2 needs the abutment mass");
+    require(bridge, a.restitution.has_value(), s, "restitution",
+            "model 2 needs the coefficient of restitution");
+  }
+  m.masses = {{"abut_left", *bridge.left.mass_kg},
+              {"deck", bridge.deck_mass_kg},
+              {"abut_right", *bridge.right.mass_kg}};
+  m.deck = 1;
+  // Soil springs: compression is x_R > 0 on the right and x_L < 0 on the left.
+  m.ground_springs = {
+      {0, bridge.left.tension_stiffness_N_per_m, bridge.left.stiffness_N_per_m},
+      {1, bridge.pier_stiffness_N_per_m, bridge.pier_stiffness_N_per_m},
+      {2, bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m},
+  };
+  if (bridge.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({0, bridge.left.damping_N_s_per_m});
+  if (c_pier > 0.0) m.ground_dashpots.push_back({1, c_pier});
+  if (bridge.right.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({2, bridge.right.damping_N_s_per_m});
+  // Right pair: the deck (a) pushes the right abutment (b); left: the left abutment (a)
+  // meets the deck (b), d_L = g_L - (x_L - x_d).
+  m.impacts.push_back({0, 1, bridge.left.gap_m, *bridge.left.restitution, Side::kLeft});
+  m.impacts.push_back({1, 2, bridge.right.gap_m, *bridge.right.restitution, Side::kRight});
+  m.initial_x_m = {bridge.left.initial_displacement_m, bridge.initial_deck_displacement_m,
+                   bridge.right.initial_displacement_m};
+  m.initial_v_m_s = {bridge.left.initial_velocity_m_s, bridge.initial_deck_velocity_m_s,
+                     bridge.right.initial_velocity_m_s};
+  return m;
+}
+
+}  // namespace bridgepound::model

@@ -1,0 +1,159 @@
+/// GroundMotion's derived figures, read_motion (dispatch on source and format) and prepare
+/// (scale and truncation).
+
+#include "bridgepound/motion/ground_motion.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "bridgepound/core/error.hpp"
+
+namespace bridgepound::motion {
+
+// Defined in readers.cpp.
+namespace detail {
+GroundMotion parse_at2_with_default_units(const std::string& text, const std::string& name,
+                                          AccelUnits default_units);
+Format detect_format(const std::string& text);
+}  // namespace detail
+
+namespace {
+
+constexpr std::string_view kBuiltinPrefix = "builtin:";
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+/// Index of the first sample with the largest |a| (0 for an empty record).
+std::size_t peak_index(const std::vector<double>& a) {
+  std::size_t best = 0;
+  double peak = -1.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double v = std::fabs(a[i]);
+    if (v > peak) {
+      peak = v;
+      best = i;
+    }
+  }
+  return best;
+}
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
+                                    "a ground-motion file: cannot open a folder as a record"});
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
+                                    "a ground-motion file that can be read: cannot open it"});
+  }
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad() || content.bad()) {
+    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
+                                    "a ground-motion file that can be read: cannot open it "
+                                    "(reading failed)"});
+  }
+  return std::move(content).str();
+}
+
+}  // namespace
+
+double GroundMotion::duration_s() const {
+  return accel_m_s2.empty() ? 0.0 : static_cast<double>(accel_m_s2.size() - 1) * dt_s;
+}
+
+double GroundMotion::pga_m_s2() const {
+  return accel_m_s2.empty() ? 0.0 : std::fabs(accel_m_s2[peak_index(accel_m_s2)]);
+}
+
+double GroundMotion::pga_time_s() const {
+  return accel_m_s2.empty() ? 0.0 : static_cast<double>(peak_index(accel_m_s2)) * dt_s;
+}
+
+GroundMotion read_motion(const MotionRequest& request) {
+  const std::string& source = request.source;
+  if (source.compare(0, kBuiltinPrefix.size(), kBuiltinPrefix) == 0) {
+    GroundMotion m = builtin_motion(source.substr(kBuiltinPrefix.size()));
+    m.source = source;
+    return m;
+  }
+  if (source.empty()) {
+    throw InputError(InputErrorInfo{"", 0, "motion.source", "",
+                                    "a record file path or builtin:NAME (see `bridgepound "
+                                    "motion`)"});
+  }
+  const std::string text = read_file(source);
+  const Format format =
+      request.format == Format::kAuto ? detail::detect_format(text) : request.format;
+  GroundMotion m;
+  switch (format) {
+    case Format::kAt2:
+      m = detail::parse_at2_with_default_units(text, source, request.units);
+      break;
+    case Format::kTwoColumn:
+      m = parse_two_column(text, source, request.units);
+      break;
+    case Format::kSingleColumn:
+    case Format::kAuto:
+      m = parse_single_column(text, source, request.units, request.dt_s);
+      break;
+  }
+  m.source = source;
+  return m;
+}
+
+GroundMotion prepare(const GroundMotion& record, double scale, double duration_s) {
+  if (!std::isfinite(scale)) {
+    throw InputError(InputErrorInfo{"", 0, "motion.scale", format_double(scale),
+                                    "a finite scale factor"});
+  }
+  if (!std::isfinite(duration_s) || duration_s < 0.0) {
+    throw InputError(InputErrorInfo{"", 0, "motion.duration", format_double(duration_s),
+                                    "a finite duration >= 0 s (0 = the whole record)"});
+  }
+  GroundMotion out = record;
+  if (duration_s > 0.0 && !record.accel_m_s2.empty()) {
+    const double last_t = record.duration_s();
+    if (duration_s > last_t + 1e-9) {
+      throw InputError(InputErrorInfo{
+          "", 0, "motion.duration", format_double(duration_s),
+          "at most the record's duration, " + format_double(last_t) + " s (" +
+              std::to_string(record.points()) + " points at dt " + format_double(record.dt_s) +
+              " s, " + record.source + "); asked for " + format_double(duration_s) + " s"});
+    }
+    // Keep samples 0..k, k the first index with k dt >= duration (to within 1e-9 dt).
+    const double dt = record.dt_s;
+    const double threshold = duration_s - 1e-9 * dt;
+    const std::size_t last_index = record.points() - 1;
+    const double guess = std::ceil(threshold / dt);
+    std::size_t k = guess <= 0.0 ? 0
+                    : guess >= static_cast<double>(last_index)
+                        ? last_index
+                        : static_cast<std::size_t>(guess);
+    while (k > 0 && static_cast<double>(k - 1) * dt >= threshold) --k;
+    while (k < last_index && static_cast<double>(k) * dt < threshold) ++k;
+    out.accel_m_s2.resize(k + 1);
+  } else if (duration_s > 0.0 && duration_s > 1e-9) {
+    throw InputError(InputErrorInfo{"", 0, "motion.duration", format_double(duration_s),
+                                    "at most the record's duration, 0 s (the record " +
+                                        record.source + " is empty)"});
+  }
+  for (double& a : out.accel_m_s2) a *= scale;
+  return out;
+}
+
+}  // namespace bridgepound::motion

@@ -1,0 +1,440 @@
+/// Readers of ground-motion text: PEER AT2, two-column (time, acceleration) and
+/// single-column (acceleration only, dt given). Every error names the file and the line.
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/motion/ground_motion.hpp"
+#include "bridgepound/units/units.hpp"
+
+namespace bridgepound::motion {
+
+// Shared with ground_motion.cpp (which redeclares them); not part of the public interface.
+namespace detail {
+GroundMotion parse_at2_with_default_units(const std::string& text, const std::string& name,
+                                          AccelUnits default_units);
+Format detect_format(const std::string& text);
+}  // namespace detail
+
+namespace {
+
+constexpr const char* kAt2Layout =
+    "a PEER AT2 file: 4 header lines (title, event/station, units, 'NPTS= N, DT= dt SEC' or "
+    "'N dt NPTS, DT'), then N accelerations separated by whitespace";
+
+/// A line of the text (without its end-of-line characters) and its 1-based number.
+struct Line {
+  std::string_view text;
+  long number = 0;
+};
+
+/// Splits on '\n', strips a trailing '\r' (CRLF files) and a leading UTF-8 byte-order mark.
+/// A final newline does not start an extra (empty) line.
+std::vector<Line> split_lines(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::vector<Line> lines;
+  long number = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back({line, ++number});
+    start = end + 1;
+  }
+  return lines;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v' || c == '\r'; }
+
+bool is_alpha(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+
+char to_upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
+
+std::string upper(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), to_upper);
+  return out;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+/// Splits a line into tokens separated by whitespace (and by commas when `commas`).
+std::vector<std::string_view> tokens_of(std::string_view line, bool commas) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  const auto is_sep = [commas](char c) { return is_space(c) || (commas && c == ','); };
+  while (i < line.size()) {
+    while (i < line.size() && is_sep(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !is_sep(line[i])) ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+enum class NumberStatus { kOk, kNotNumber, kNotFinite };
+
+/// Parses a whole token as a double with std::from_chars (locale-independent). Accepts a
+/// leading '+' (which from_chars does not) and a leading dot (".2556093E-02").
+NumberStatus parse_number(std::string_view token, double& value) {
+  if (token.size() > 1 && token.front() == '+' && token[1] != '+' && token[1] != '-') {
+    token.remove_prefix(1);
+  }
+  if (token.empty()) return NumberStatus::kNotNumber;
+  const char* first = token.data();
+  const char* last = first + token.size();
+  const auto [ptr, ec] = std::from_chars(first, last, value, std::chars_format::general);
+  if (ptr != last) return NumberStatus::kNotNumber;
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kNotFinite;
+  if (ec != std::errc()) return NumberStatus::kNotNumber;
+  return std::isfinite(value) ? NumberStatus::kOk : NumberStatus::kNotFinite;
+}
+
+bool is_number(std::string_view token) {
+  double v = 0.0;
+  return parse_number(token, v) != NumberStatus::kNotNumber;
+}
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+[[noreturn]] void fail(const std::string& file, long line, std::string_view value,
+                       std::string expected) {
+  throw InputError(InputErrorInfo{file, line, "", std::string(value), std::move(expected)});
+}
+
+/// Parses a data token, throwing for non-numeric or non-finite ones.
+double data_value(std::string_view token, const std::string& name, long line,
+                  const char* what) {
+  double v = 0.0;
+  switch (parse_number(token, v)) {
+    case NumberStatus::kOk:
+      return v;
+    case NumberStatus::kNotFinite:
+      fail(name, line, token, std::string("a finite number (") + what + "), not NaN, inf or out of range");
+    case NumberStatus::kNotNumber:
+      break;
+  }
+  fail(name, line, token, std::string("a number (") + what + ")");
+}
+
+double units_factor(AccelUnits units) {
+  return units == AccelUnits::kG ? units::kStandardGravity_m_s2 : 1.0;
+}
+
+bool is_comment_or_blank(std::string_view line) {
+  const std::string_view t = trim(line);
+  return t.empty() || t.front() == '#' || t.front() == '%';
+}
+
+// ---- AT2 ----------------------------------------------------------------------------
+
+struct NptsDt {
+  long long npts = 0;
+  double dt_s = 0.0;
+};
+
+/// Skips blanks from `i` in `s`.
+std::size_t skip_blanks(const std::string& s, std::size_t i) {
+  while (i < s.size() && is_space(s[i])) ++i;
+  return i;
+}
+
+/// Reads the token of number characters starting at `i` (digits, '.', signs, exponent).
+std::string_view number_token(const std::string& s, std::size_t i) {
+  std::size_t j = i;
+  while (j < s.size() && ((s[j] >= '0' && s[j] <= '9') || s[j] == '.' || s[j] == '+' ||
+                          s[j] == '-' || s[j] == 'E')) {
+    ++j;
+  }
+  return std::string_view(s).substr(i, j - i);
+}
+
+long long parse_npts(std::string_view token, const std::string& name, long line) {
+  long long n = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), n);
+  if (ec != std::errc() || ptr != token.data() + token.size() || n <= 0) {
+    fail(name, line, token, "NPTS as a positive whole number of samples");
+  }
+  return n;
+}
+
+double parse_dt(std::string_view token, const std::string& name, long line) {
+  double dt = 0.0;
+  if (parse_number(token, dt) != NumberStatus::kOk || !(dt > 0.0)) {
+    fail(name, line, token, "DT as a positive, finite time step in seconds");
+  }
+  return dt;
+}
+
+/// Line 4 of an AT2 file: "NPTS=  4000, DT= .01000 SEC", "NPTS =   7500 , DT =   .020 SEC ,",
+/// "NPTS=   5372, DT=   .0100 SEC,   0 POLE @ ..." or "4000    0.0100    NPTS, DT".
+NptsDt parse_npts_dt(const Line& line, const std::string& name) {
+  const std::string u = upper(line.text);
+  const std::size_t npts_pos = u.find("NPTS");
+  const std::string expected = std::string("line 4 to give NPTS and DT (") + kAt2Layout + ")";
+  if (npts_pos == std::string::npos || u.find("DT") == std::string::npos) {
+    fail(name, line.number, trim(line.text), expected);
+  }
+  NptsDt out;
+  std::size_t i = skip_blanks(u, npts_pos + 4);
+  if (i < u.size() && u[i] == '=') {
+    // Keyword form: NPTS = n ... DT = dt.
+    out.npts = parse_npts(number_token(u, skip_blanks(u, i + 1)), name, line.number);
+    std::size_t dt_pos = 0;
+    std::size_t search = 0;
+    std::size_t eq = std::string::npos;
+    while ((dt_pos = u.find("DT", search)) != std::string::npos) {
+      const std::size_t k = skip_blanks(u, dt_pos + 2);
+      const bool word_start = dt_pos == 0 || !is_alpha(u[dt_pos - 1]);
+      if (word_start && k < u.size() && u[k] == '=') {
+        eq = k;
+        break;
+      }
+      search = dt_pos + 2;
+    }
+    if (eq == std::string::npos) fail(name, line.number, trim(line.text), expected);
+    out.dt_s = parse_dt(number_token(u, skip_blanks(u, eq + 1)), name, line.number);
+    return out;
+  }
+  // Numbers-first form: "4000    0.0100    NPTS, DT".
+  const std::vector<std::string_view> before =
+      tokens_of(std::string_view(u).substr(0, npts_pos), true);
+  if (before.size() != 2) fail(name, line.number, trim(line.text), expected);
+  out.npts = parse_npts(before[0], name, line.number);
+  out.dt_s = parse_dt(before[1], name, line.number);
+  return out;
+}
+
+/// Units named on an AT2 header line ("ACCELERATION TIME SERIES IN UNITS OF G",
+/// "The units are (g)"). Returns the factor to m/s2, or nothing if the line does not say
+/// UNITS; unknown units are an error.
+std::optional<double> parse_units(const Line& line, const std::string& name) {
+  const std::string u = upper(line.text);
+  std::size_t pos = 0;
+  while ((pos = u.find("UNIT", pos)) != std::string::npos) {
+    const bool starts_word = pos == 0 || !is_alpha(u[pos - 1]);
+    std::size_t i = pos + 4;
+    if (i < u.size() && u[i] == 'S') ++i;
+    if (starts_word && (i >= u.size() || !is_alpha(u[i]))) break;
+    pos += 4;
+  }
+  if (pos == std::string::npos) return std::nullopt;
+  std::size_t i = pos + 4;
+  if (i < u.size() && u[i] == 'S') ++i;
+  const auto is_unit_char = [](char c) {
+    return is_alpha(c) || (c >= '0' && c <= '9') || c == '/' || c == '^' || c == '*';
+  };
+  std::string word;
+  while (i < u.size()) {
+    while (i < u.size() && (is_space(u[i]) || u[i] == ':' || u[i] == '=' || u[i] == '(' ||
+                            u[i] == '[')) {
+      ++i;
+    }
+    const std::size_t start = i;
+    while (i < u.size() && is_unit_char(u[i])) ++i;
+    word = u.substr(start, i - start);
+    if (word == "OF" || word == "ARE" || word == "IN" || word == "IS") continue;
+    break;
+  }
+  static const char* const kG[] = {"G", "GS"};
+  static const char* const kCm[] = {"CM/S/S", "CM/S^2",     "CM/S2",    "CM/S**2", "CM/SEC/SEC",
+                                    "CM/SEC^2", "CM/SEC2", "CM/SEC**2", "GAL",     "GALS"};
+  static const char* const kM[] = {"M/S/S",    "M/S^2",   "M/S2",     "M/S**2",
+                                   "M/SEC/SEC", "M/SEC^2", "M/SEC2", "M/SEC**2"};
+  const auto in = [&word](const auto& list) {
+    return std::any_of(std::begin(list), std::end(list),
+                       [&word](const char* s) { return word == s; });
+  };
+  if (in(kG)) return units::kStandardGravity_m_s2;
+  if (in(kCm)) return 0.01;
+  if (in(kM)) return 1.0;
+  fail(name, line.number, word.empty() ? trim(line.text) : std::string_view(word),
+       "acceleration units on header line 3: G, CM/S/S (CM/S^2, CM/SEC/SEC, GAL) or "
+       "M/S/S (M/S^2, M/S2)");
+}
+
+/// First line of the header that names the event: line 2 of PEER files (line 1 is the
+/// agency's "... STRONG MOTION DATABASE RECORD"), line 1 of hand-written headers.
+std::string at2_description(const std::vector<Line>& lines) {
+  const std::string first = upper(lines[0].text);
+  const std::string_view l1 = trim(lines[0].text);
+  const std::string_view l2 = trim(lines[1].text);
+  if (l1.empty() || first.find("STRONG MOTION") != std::string::npos ||
+      first.find("STRONG-MOTION") != std::string::npos || first.find("PEER") == 0) {
+    return std::string(l2.empty() ? l1 : l2);
+  }
+  return std::string(l1);
+}
+
+}  // namespace
+
+namespace detail {
+
+GroundMotion parse_at2_with_default_units(const std::string& text, const std::string& name,
+                                          AccelUnits default_units) {
+  const std::vector<Line> lines = split_lines(text);
+  if (lines.size() < 4) {
+    fail(name, static_cast<long>(lines.size()), "",
+         std::string(kAt2Layout) + "; the file has only " + std::to_string(lines.size()) +
+             " line(s)");
+  }
+  const NptsDt header = parse_npts_dt(lines[3], name);
+  const double factor = parse_units(lines[2], name).value_or(units_factor(default_units));
+
+  GroundMotion m;
+  m.description = at2_description(lines);
+  m.dt_s = header.dt_s;
+  // Reserve no more than the text could hold, whatever NPTS claims.
+  m.accel_m_s2.reserve(static_cast<std::size_t>(
+      std::min<long long>(header.npts, static_cast<long long>(text.size() / 2 + 1))));
+  long long count = 0;
+  for (std::size_t li = 4; li < lines.size(); ++li) {
+    for (const std::string_view token : tokens_of(lines[li].text, false)) {
+      if (count == header.npts) {
+        fail(name, lines[li].number, token,
+             "no more than NPTS = " + std::to_string(header.npts) +
+                 " values (line 4); this is value " + std::to_string(count + 1));
+      }
+      m.accel_m_s2.push_back(data_value(token, name, lines[li].number, "an acceleration") *
+                             factor);
+      ++count;
+    }
+  }
+  if (count < header.npts) {
+    fail(name, lines.back().number, "",
+         "NPTS = " + std::to_string(header.npts) + " values (line 4), found only " +
+             std::to_string(count) + " before the end of the file");
+  }
+  return m;
+}
+
+Format detect_format(const std::string& text) {
+  const std::vector<Line> lines = split_lines(text);
+  const std::size_t header_lines = std::min<std::size_t>(4, lines.size());
+  for (std::size_t i = 0; i < header_lines; ++i) {
+    const std::string u = upper(lines[i].text);
+    if (u.find("NPTS") != std::string::npos && u.find("DT") != std::string::npos) {
+      return Format::kAt2;
+    }
+  }
+  if (lines.size() >= 4) {
+    const std::string first = upper(lines[0].text);
+    if (first.find("PEER") != std::string::npos ||
+        first.find("STRONG MOTION") != std::string::npos) {
+      return Format::kAt2;
+    }
+  }
+  for (const Line& line : lines) {
+    if (is_comment_or_blank(line.text)) continue;
+    const std::vector<std::string_view> tokens = tokens_of(line.text, true);
+    const bool numeric = std::all_of(tokens.begin(), tokens.end(), is_number);
+    if (!numeric && line.number == 1) continue;  // a header row such as "time,accel"
+    return (numeric && tokens.size() == 2) ? Format::kTwoColumn : Format::kSingleColumn;
+  }
+  return Format::kSingleColumn;
+}
+
+}  // namespace detail
+
+GroundMotion parse_at2(const std::string& text, const std::string& name) {
+  return detail::parse_at2_with_default_units(text, name, AccelUnits::kG);
+}
+
+GroundMotion parse_two_column(const std::string& text, const std::string& name,
+                              AccelUnits units) {
+  const double factor = units_factor(units);
+  std::vector<double> times;
+  std::vector<double> values;
+  std::vector<long> line_numbers;
+  for (const Line& line : split_lines(text)) {
+    if (is_comment_or_blank(line.text)) continue;
+    const std::vector<std::string_view> tokens = tokens_of(line.text, true);
+    if (line.number == 1 && !std::all_of(tokens.begin(), tokens.end(), is_number)) {
+      continue;  // header row, e.g. "time_s, accel_g"
+    }
+    for (const std::string_view token : tokens) {
+      data_value(token, name, line.number, "time or acceleration");
+    }
+    if (tokens.size() != 2) {
+      fail(name, line.number, trim(line.text),
+           "two numbers per line, time (s) and acceleration; found " +
+               std::to_string(tokens.size()));
+    }
+    times.push_back(data_value(tokens[0], name, line.number, "time"));
+    values.push_back(data_value(tokens[1], name, line.number, "acceleration") * factor);
+    line_numbers.push_back(line.number);
+  }
+  if (times.size() < 2) {
+    fail(name, line_numbers.empty() ? 0 : line_numbers.back(), "",
+         "at least two lines 'time acceleration' (found " + std::to_string(times.size()) + ")");
+  }
+  const double t0 = times[0];
+  const double dt = times[1] - t0;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    if (times[i] < times[i - 1]) {
+      fail(name, line_numbers[i], format_double(times[i]),
+           "increasing times: decreasing time after " + format_double(times[i - 1]) + " s");
+    }
+    if (!(times[i] > times[i - 1])) {
+      fail(name, line_numbers[i], format_double(times[i]),
+           "increasing times: time repeated (" + format_double(times[i - 1]) + " s)");
+    }
+    const double expected_t = t0 + static_cast<double>(i) * dt;
+    if (std::fabs(times[i] - expected_t) > 1e-6 * dt) {
+      fail(name, line_numbers[i], format_double(times[i]),
+           "a uniform time step of " + format_double(dt) + " s (lines " +
+               std::to_string(line_numbers[0]) + "-" + std::to_string(line_numbers[1]) +
+               "), i.e. t = " + format_double(expected_t) + " s: non-uniform time step");
+    }
+  }
+  GroundMotion m;
+  m.dt_s = dt;
+  m.accel_m_s2 = std::move(values);
+  m.description = "two-column record (time, acceleration), dt " + format_double(dt) + " s";
+  if (t0 != 0.0) {
+    m.description += "; times re-based: the first time, " + format_double(t0) + " s, is t = 0";
+  }
+  return m;
+}
+
+GroundMotion parse_single_column(const std::string& text, const std::string& name,
+                                 AccelUnits units, double dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    throw InputError(InputErrorInfo{
+        name, 0, "motion.dt", dt_s == 0.0 ? std::string() : format_double(dt_s),
+        "a positive, finite time step in seconds: dt is required for a single-column record, "
+        "which does not give it"});
+  }
+  const double factor = units_factor(units);
+  GroundMotion m;
+  m.dt_s = dt_s;
+  for (const Line& line : split_lines(text)) {
+    if (is_comment_or_blank(line.text)) continue;
+    for (const std::string_view token : tokens_of(line.text, true)) {
+      m.accel_m_s2.push_back(data_value(token, name, line.number, "an acceleration") * factor);
+    }
+  }
+  if (m.accel_m_s2.empty()) fail(name, 0, "", "at least one acceleration value (the file has none)");
+  m.description = "single-column record, dt " + format_double(dt_s) + " s";
+  return m;
+}
+
+}  // namespace bridgepound::motion

@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+file(GLOB BRIDGEPOUND_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(bridgepound_tests ${BRIDGEPOUND_TEST_SOURCES})
+target_link_libraries(bridgepound_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+# Real records live beside the repository (../shared); tests that need them skip, saying so,
+# where that folder is absent.
+target_compile_definitions(bridgepound_tests PRIVATE
+  BRIDGEPOUND_SHARED_MOTIONS="${CMAKE_SOURCE_DIR}/../shared/data/ground-motions"
+  BRIDGEPOUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  BRIDGEPOUND_CLI="$<TARGET_FILE:bridgepound_cli>")
+add_dependencies(bridgepound_tests bridgepound_cli)
+include(GoogleTest)
+gtest_discover_tests(bridgepound_tests DISCOVERY_TIMEOUT 60)
