@@ -1,0 +1,75 @@
+#pragma once
+// Shared helpers for the test suite: the example bridge in code, records, runs, fits.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bridgepound/integrate/simulate.hpp"
+#include "bridgepound/model/bridge_spec.hpp"
+#include "bridgepound/model/model.hpp"
+#include "bridgepound/motion/ground_motion.hpp"
+
+namespace bptest {
+
+namespace bp = bridgepound;
+
+/// The bridge of examples/two-span-overcrossing.toml, built in code.
+inline bp::model::BridgeSpec example_bridge() {
+  bp::model::BridgeSpec b;
+  b.file = "example";
+  b.deck_mass_kg = 8.0e5;
+  b.pier_stiffness_N_per_m = 4.93e7;
+  b.pier_damping_ratio = 0.05;
+  for (auto* a : {&b.left, &b.right}) {
+    a->gap_m = 0.025;
+    a->stiffness_N_per_m = 1.5e8;
+    a->tension_stiffness_N_per_m = 1.5e8;
+    a->mass_kg = 2.0e5;
+    a->restitution = 0.6;
+  }
+  return b;
+}
+
+inline std::string shared_motion(const std::string& name) {
+  return std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/" + name;
+}
+
+/// The first 10 s of El Centro 1940 (I-ELC180) from ../shared, or the built-in synthetic
+/// record where that folder is absent (said on stdout).
+inline bp::motion::GroundMotion el_centro_10s() {
+  const std::string path = shared_motion("elcentro-1940-ns-peer-i-elc180.at2");
+  bp::motion::MotionRequest r;
+  if (std::filesystem::exists(path)) {
+    r.source = path;
+  } else {
+    std::printf("[ NOTE     ] %s absent: using builtin:synthetic\n", path.c_str());
+    r.source = "builtin:synthetic";
+  }
+  return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
+}
+
+inline bp::integrate::RunResult run(const bp::model::Model& m, const bp::motion::GroundMotion& g,
+                                    double dt, bool history = false, bool locate = true) {
+  bp::integrate::SolverSettings s;
+  s.dt_s = dt;
+  s.record_history = history;
+  s.locate_events = locate;
+  return bp::integrate::simulate(m, g, s);
+}
+
+/// Least-squares slope of log(err) against log(dt).
+inline double loglog_slope(const std::vector<double>& dt, const std::vector<double>& err) {
+  const std::size_t n = dt.size();
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = std::log(dt[i]), y = std::log(err[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace bptest
