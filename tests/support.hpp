@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
+#include <sstream>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -24,13 +27,14 @@ inline bp::model::BridgeSpec example_bridge() {
   b.deck_mass_kg = 8.0e5;
   b.pier_stiffness_N_per_m = 4.93e7;
   b.pier_damping_ratio = 0.05;
-  for (auto* a : {&b.left, &b.right}) {
-    a->gap_m = 0.025;
-    a->stiffness_N_per_m = 1.5e8;
-    a->tension_stiffness_N_per_m = 1.5e8;
-    a->mass_kg = 2.0e5;
-    a->restitution = 0.6;
-  }
+  bp::model::AbutmentSpec a;
+  a.gap_m = 0.025;
+  a.stiffness_N_per_m = 1.5e8;
+  a.tension_stiffness_N_per_m = 1.5e8;
+  a.mass_kg = 2.0e5;
+  a.restitution = 0.6;
+  b.left = a;
+  b.right = a;
   return b;
 }
 
@@ -59,6 +63,25 @@ inline bp::integrate::RunResult run(const bp::model::Model& m, const bp::motion:
   s.record_history = history;
   s.locate_events = locate;
   return bp::integrate::simulate(m, g, s);
+}
+
+/// A built-in record, e.g. builtin("sine", {{"amplitude", 3}, {"frequency", 1.5}}).
+inline bp::motion::GroundMotion builtin(const char* name,
+                                        std::initializer_list<std::pair<const char*, double>> params) {
+  std::ostringstream s;
+  s.precision(17);
+  s << name;
+  char sep = '?';
+  for (const auto& [k, v] : params) s << sep << k << '=' << v, sep = '&';
+  return bp::motion::builtin_motion(s.str());
+}
+
+inline bp::motion::GroundMotion quiet(double duration, double dt) {
+  return builtin("quiet", {{"duration", duration}, {"dt", dt}});
+}
+
+inline bp::motion::GroundMotion sine(double amplitude, double frequency, double duration, double dt) {
+  return builtin("sine", {{"amplitude", amplitude}, {"frequency", frequency}, {"duration", duration}, {"dt", dt}});
 }
 
 /// Least-squares slope of log(err) against log(dt).

@@ -28,10 +28,6 @@ double period(const bp::model::Model& m) {
   return 2.0 * kPi * std::sqrt(m.masses[0].mass_kg / m.ground_springs[0].stiffness_pos_N_per_m);
 }
 
-bp::motion::GroundMotion quiet(double duration, double dt) {
-  return bp::motion::builtin_motion("quiet?duration=" + std::to_string(duration) + "&dt=" + std::to_string(dt));
-}
-
 /// Relative period elongation of Wilson's theta method (total form) for an undamped
 /// oscillator at dt/T, from the eigenvalues of its one-step amplification matrix on
 /// (x, v, a). Derived independently of the library (Bathe, 9.2.3 and 9.4).
@@ -133,9 +129,7 @@ double harmonic_error(double dt_over_t) {
   const auto m = linear_oscillator(zeta, xp(0.0), vp(0.0));
   const double dt = T * dt_over_t;
   const double duration = 4.0 * 2.0 * kPi / W;
-  const auto g = bp::motion::builtin_motion("sine?amplitude=" + std::to_string(A) + "&frequency=" +
-                                            std::to_string(W / (2 * kPi)) + "&duration=" +
-                                            std::to_string(duration) + "&dt=" + std::to_string(dt));
+  const auto g = sine(A, W / (2 * kPi), duration, dt);
   const auto res = run(m, g, dt, true);
   double err = 0.0;
   for (std::size_t i = 0; i < res.history.t_s.size(); ++i)

@@ -681,10 +681,15 @@ void Engine::interior_peak(const Kin& k0, const Kin& k1, double t, double h, Run
 }
 
 void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h) {
-  // Trapezoidal rule over the sub-step: second order, like the integrator.
-  energy_.input_J += 0.5 * h * (input_power(k0.v, t) + input_power(k1.v, t + h));
-  energy_.damping_J += 0.5 * h * (dashpot_power(k0.v) + dashpot_power(k1.v));
-  energy_.equivalent_damper_J += 0.5 * h * (damper_power(mask, k0.v) + damper_power(mask, k1.v));
+  // Simpson's rule on the method's own interpolant: within a step the acceleration is
+  // linear, so v(s) is quadratic and v(h/2) = v0 + h (3 a0 + a1) / 8. With a_g linear too,
+  // the input power is a cubic and Simpson integrates it exactly; the dashpot powers
+  // (quartics) to O(h^5). What is left in the balance is the integrator's own error.
+  Vec vm = k0.v + (h / 8.0) * (3.0 * k0.a + k1.a);
+  energy_.input_J += h / 6.0 * (input_power(k0.v, t) + 4.0 * input_power(vm, t + 0.5 * h) + input_power(k1.v, t + h));
+  energy_.damping_J += h / 6.0 * (dashpot_power(k0.v) + 4.0 * dashpot_power(vm) + dashpot_power(k1.v));
+  energy_.equivalent_damper_J +=
+      h / 6.0 * (damper_power(mask, k0.v) + 4.0 * damper_power(mask, vm) + damper_power(mask, k1.v));
 }
 
 }  // namespace
