@@ -33,6 +33,8 @@ add_library(bridgepound
   src/io/bridge_file.cpp
   src/io/outputs.cpp
   src/run/run.cpp
+  src/run/agreement.cpp
+  src/calibrate/calibrate.cpp
 )
 target_include_directories(bridgepound PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

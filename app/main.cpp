@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -106,6 +107,106 @@ int cmd_run(const std::string& bridge_file, const std::string& model_text, const
   return 0;
 }
 
+double parse_restitution(const std::string& text) {
+  std::size_t used = 0;
+  double e = -1.0;
+  try {
+    e = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(e >= 0.0 && e <= 1.0))
+    throw bp::InputError({"command line", 0, "--restitution", text,
+                          "expected coefficients of restitution 0 <= e <= 1, separated by commas"});
+  return e;
+}
+
+void print_calibration(const bp::calibrate::Result& c) {
+  const auto& g = c.agreement;
+  const double rel = c.target_deck_loss_J > 0
+                         ? std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J
+                         : 0.0;
+  if (c.reached)
+    fmt::print("  c_eq = {:.4g} N s/m  (zeta {:.2f} % deck-on-abutment, {:.2f} % deck-on-pier, "
+               "{:.2f} % deck-on-pier+abutment)\n",
+               c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
+               100 * c.zeta_deck_on_pier_and_abutment);
+  else
+    fmt::print("  NOT REACHED: no c_eq in [{:.3g}, {:.3g}] N s/m makes the damper take the deck's "
+               "impact loss; the closest, c = {:.4g} N s/m, takes {:.4g} J of {:.4g} J\n",
+               c.c_min_N_s_per_m, c.c_max_N_s_per_m, c.c_eq_N_s_per_m, c.achieved_deck_loss_J,
+               c.target_deck_loss_J);
+  fmt::print("  deck loss: impacts L2 = {:.6g} J, damper L3 = {:.6g} J (relative difference {:.1e})\n",
+             c.target_deck_loss_J, c.achieved_deck_loss_J, rel);
+  if (c.roots.size() > 1) {
+    std::string roots;
+    for (double r : c.roots) roots += fmt::format("{}{:.4g}", roots.empty() ? "" : ", ", r);
+    fmt::print("  every root in the range: {} N s/m (the smallest is used)\n", roots);
+  }
+  fmt::print("  agreement of deck displacement: peak ratio {:.3f}, rms difference {:.1f} %, correlation {:.3f}\n",
+             g.peak_ratio, 100 * g.rms_error_rel, g.correlation);
+  fmt::print("  agreement of deck energy:       rms difference {:.1f} %, correlation {:.3f}\n",
+             100 * g.energy_rms_error_rel, g.energy_correlation);
+  fmt::print("  model 3 runs: {}\n", c.model3_runs);
+}
+
+int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>& restitutions,
+                  const bp::calibrate::Settings& settings, const CommonOptions& opt) {
+  std::vector<double> es;
+  for (const auto& t : restitutions) es.push_back(parse_restitution(t));
+  const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
+  if (!(settings.zeta_min > 0.0 && settings.zeta_max > settings.zeta_min))
+    throw bp::InputError({"command line", 0, "--zeta-min/--zeta-max",
+                          fmt::format("{} .. {}", settings.zeta_min, settings.zeta_max),
+                          "expected 0 < zeta-min < zeta-max"});
+  if (settings.scan_points < 3)
+    throw bp::InputError({"command line", 0, "--scan-points", std::to_string(settings.scan_points), "expected >= 3"});
+  const fs::path target = opt.out.empty() ? bp::io::default_output_dir(bridge_file, "calibration") : fs::path(opt.out);
+  std::vector<fs::path> inputs = {bridge_file};
+  if (bridge.motion.source.rfind("builtin:", 0) != 0) inputs.push_back(bridge.motion.source);
+  bp::io::OutputDir dir(target, opt.force, inputs);
+  const auto record = bp::run::read_record(bridge);
+  if (es.empty()) {
+    const auto c = bp::calibrate::calibrate(bridge, record, settings);
+    bp::io::write_calibration_outputs(c, settings, dir.staging());
+    dir.commit();
+    fmt::print("calibration of model 3 against model 2 ({}), {} s of {}\n",
+               bridge.title.empty() ? bridge.file : bridge.title, c.model2.result.duration_s, record.source);
+    print_calibration(c);
+  } else {
+    std::string table = "restitution,equivalent_damping_N_s_m,zeta_deck_on_abutment,zeta_deck_on_pier,"
+                        "zeta_deck_on_pier_and_abutment,target_deck_loss_J,achieved_deck_loss_J,reached,"
+                        "peak_ratio,rms_error_rel,correlation\n";
+    std::string lines;
+    for (double e : es) {
+      auto b = bridge;
+      b.left.restitution = b.right.restitution = e;
+      const auto c = bp::calibrate::calibrate(b, record, settings);
+      const fs::path sub = dir.staging() / fmt::format("e{:.2f}", e);
+      fs::create_directory(sub);
+      bp::io::write_calibration_outputs(c, settings, sub);
+      table += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", e, c.c_eq_N_s_per_m, c.zeta_deck_on_abutment,
+                           c.zeta_deck_on_pier, c.zeta_deck_on_pier_and_abutment, c.target_deck_loss_J,
+                           c.achieved_deck_loss_J, c.reached, c.agreement.peak_ratio, c.agreement.rms_error_rel,
+                           c.agreement.correlation);
+      lines += fmt::format("  {:>5.2f}  {:>12.4g}  {:>8.2f}  {:>8.2f}  {:>8.2f}  {:>10.4g}  {:>7}  {:>6.3f}\n", e,
+                           c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
+                           100 * c.zeta_deck_on_pier_and_abutment, c.target_deck_loss_J,
+                           c.reached ? "yes" : "NO", c.agreement.peak_ratio);
+    }
+    bp::io::write_text(dir.staging() / "calibration_table.csv", table);
+    dir.commit();
+    fmt::print("equivalent damping against restitution ({}), {} s of {}\n",
+               bridge.title.empty() ? bridge.file : bridge.title,
+               bridge.motion_duration_s > 0 ? bridge.motion_duration_s : record.duration_s(), record.source);
+    fmt::print("      e     c_eq N s/m   zeta %   zeta %   zeta %     L2 (J)  reached   peak\n");
+    fmt::print("                        deck-abut deck-pier pier+abut                  ratio\n");
+    fmt::print("{}", lines);
+  }
+  fmt::print("  results in {}/\n", dir.target().string());
+  return 0;
+}
+
 int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt) {
   if (source.empty()) {
     fmt::print("Built-in records (use as builtin:NAME):\n");
@@ -149,6 +250,21 @@ int main(int argc, char** argv) {
   run->add_option("--model,-m", run_model, "1|gap-spring, 2|classical-impact, 3|equivalent-damper")->required();
   run_opt.add_to(run);
 
+  CommonOptions cal_opt;
+  std::string cal_bridge;
+  std::vector<std::string> cal_e;
+  bp::calibrate::Settings cal_settings;
+  auto* cal = app.add_subcommand("calibrate", "Model 3's equivalent damper from model 2: c_eq with L3 = L2");
+  cal->add_option("BRIDGE", cal_bridge, "Bridge file (TOML)")->required();
+  cal->add_option("--restitution", cal_e, "Calibrate for each of these e (comma-separated), e.g. 0.4,0.6,0.8")
+      ->delimiter(',');
+  cal->add_option("--zeta-min", cal_settings.zeta_min, "Lower end of the scanned range, as a deck-on-abutment damping ratio")
+      ->capture_default_str();
+  cal->add_option("--zeta-max", cal_settings.zeta_max, "Upper end of the scanned range, likewise")->capture_default_str();
+  cal->add_option("--scan-points", cal_settings.scan_points, "Log-spaced points of the bracketing scan")
+      ->capture_default_str();
+  cal_opt.add_to(cal);
+
   std::string motion_source, motion_format = "auto", motion_units = "g";
   double motion_dt = 0.0;
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
@@ -173,6 +289,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
   } catch (const bp::InputError& e) {
     std::fprintf(stderr, "bridgepound: error: %s\n", e.what());

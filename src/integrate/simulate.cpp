@@ -222,21 +222,25 @@ class Engine {
     const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v), qdd = reduce(sys, k0.a);
     const double ag0 = ag_(t), ag1 = ag_(t + h);
     const double ag_theta = ag0 + s_.theta * (ag1 - ag0);
-    Vec rhs = sys.fr - sys.mr * ag_theta;
-    rhs += (sys.mr.array() * (c.a0 * q + c.a2 * qd + 2.0 * qdd).array()).matrix();
-    rhs += sys.Cr * (c.a1 * q + 2.0 * qd + c.a3 * qdd);
-    Vec q_theta(sys.r);
+    // The total form solved for its increment d = q(t + theta h) - q(t):
+    //   Khat d = R(t + theta h) - K q + M (a2 q' + 2 q'') + C (2 q' + a3 q''),
+    // which is Bathe's Khat q_theta = R_hat less Khat q, exact in arithmetic but free of
+    // the cancellation of the a0 M q terms that would ruin very short sub-steps.
+    Vec rhs = sys.fr - sys.mr * ag_theta - sys.Kr * q;
+    rhs += (sys.mr.array() * (c.a2 * qd + 2.0 * qdd).array()).matrix();
+    rhs += sys.Cr * (2.0 * qd + c.a3 * qdd);
+    Vec d(sys.r);
     if (nominal) {
       if (!sys.has_full_step) {
         sys.full_step.compute(effective(sys, c));
         sys.has_full_step = true;
       }
-      q_theta = sys.full_step.solve(rhs);
+      d = sys.full_step.solve(rhs);
     } else {
       Ldlt f(effective(sys, c));
-      q_theta = f.solve(rhs);
+      d = f.solve(rhs);
     }
-    const Vec qdd1 = c.a4 * (q_theta - q) + c.a5 * qd + c.a6 * qdd;
+    const Vec qdd1 = c.a4 * d + c.a5 * qd + c.a6 * qdd;
     const Vec qd1 = qd + c.a7 * (qdd1 + qdd);
     const Vec q1 = q + h * qd + c.a8 * (qdd1 + 2.0 * qdd);
     expand(sys, q1, qd1, qdd1, k1);

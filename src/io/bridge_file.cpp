@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -30,11 +31,43 @@ std::string join(const std::set<std::string>& keys) {
   return s;
 }
 
-std::string node_text(const toml::node& n) {
+/// The text of each parsed source by its name (the file, or "--set KEY=VALUE"), so that
+/// messages can quote a value as the user wrote it ("0.05", not "0.050000000000000003").
+using SourceTexts = std::map<std::string, std::string>;
+
+/// The characters of the source that `n` was parsed from, or "" if unknown.
+std::string written_text(const toml::node& n, const SourceTexts& texts) {
+  const auto& src = n.source();
+  if (!src.path || src.begin.line == 0 || src.begin.line != src.end.line || src.end.column <= src.begin.column)
+    return {};
+  const auto it = texts.find(*src.path);
+  if (it == texts.end()) return {};
+  const std::string& text = it->second;
+  std::size_t pos = 0;
+  for (toml::source_index l = 1; l < src.begin.line; ++l) {
+    pos = text.find('\n', pos);
+    if (pos == std::string::npos) return {};
+    ++pos;
+  }
+  // Columns count code points from 1; step over UTF-8 continuation bytes.
+  auto advance = [&](std::size_t p, toml::source_index points) {
+    for (; points > 0 && p < text.size() && text[p] != '\n'; --points) {
+      ++p;
+      while (p < text.size() && (static_cast<unsigned char>(text[p]) & 0xC0) == 0x80) ++p;
+    }
+    return p;
+  };
+  const std::size_t first = advance(pos, src.begin.column - 1);
+  const std::size_t last = advance(first, src.end.column - src.begin.column);
+  return text.substr(first, last - first);
+}
+
+std::string node_text(const toml::node& n, const SourceTexts& texts) {
   if (auto s = n.as_string()) return s->get();
-  std::ostringstream o;
   if (n.is_table()) return "(a table)";
   if (n.is_array()) return "(an array)";
+  if (std::string w = written_text(n, texts); !w.empty()) return w;
+  std::ostringstream o;
   o << toml::toml_formatter{n};
   return o.str();
 }
@@ -43,16 +76,23 @@ std::string node_text(const toml::node& n) {
 /// names where the value came from (the file and line, or the --set option).
 class Reader {
  public:
-  Reader(std::string file) : file_(std::move(file)) {}
+  Reader(std::string file, const SourceTexts& texts) : file_(std::move(file)), texts_(texts) {}
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& expected) const {
-    InputErrorInfo info{file_, 0, key, n ? node_text(*n) : "", expected};
+    InputErrorInfo info{file_, 0, key, n ? node_text(*n, texts_) : "", expected};
     if (n) {
       const auto& src = n->source();
       if (src.path && *src.path != file_) info.file = *src.path;  // from --set
       else info.line = static_cast<long>(src.begin.line);
     }
     throw InputError(info);
+  }
+
+  /// Where a value was written: the file and its line, or the option that set it.
+  model::Origin origin(const toml::node& n) const {
+    const auto& src = n.source();
+    if (src.path && *src.path != file_) return {*src.path, 0};
+    return {file_, static_cast<long>(src.begin.line)};
   }
 
   bool from_override(const toml::node& n) const {
@@ -91,6 +131,7 @@ class Reader {
 
  private:
   std::string file_;
+  const SourceTexts& texts_;
 };
 
 void check_keys(const Reader& r, const toml::table& t, const std::string& prefix,
@@ -98,8 +139,10 @@ void check_keys(const Reader& r, const toml::table& t, const std::string& prefix
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     if (!allowed.count(key))
-      r.fail(&v, prefix + key, "unknown key in [" + prefix.substr(0, prefix.size() - 1) +
-                                   "]; expected one of: " + join(allowed));
+      r.fail(&v, prefix + key,
+             (prefix.empty() ? std::string("unknown key at the top level")
+                             : "unknown key in [" + prefix.substr(0, prefix.size() - 1) + "]") +
+                 "; expected one of: " + join(allowed));
   }
 }
 
@@ -111,7 +154,7 @@ const toml::table* table_at(const Reader& r, const toml::table& root, const std:
   return n->as_table();
 }
 
-void apply_override(toml::table& root, const Override& o) {
+void apply_override(toml::table& root, const Override& o, SourceTexts& texts) {
   const std::string& option = o.assignment;
   const std::string where = o.origin.empty() ? "--set " + option : o.origin;
   const auto eq = option.find('=');
@@ -122,19 +165,22 @@ void apply_override(toml::table& root, const Override& o) {
   while (!key.empty() && key.back() == ' ') key.pop_back();
   while (!value.empty() && value.front() == ' ') value.erase(0, 1);
   toml::table snippet;
+  std::string snippet_text = key + " = " + value;
   try {
-    snippet = toml::parse(key + " = " + value, where);
+    snippet = toml::parse(snippet_text, where);
   } catch (const toml::parse_error&) {
     // Not a TOML value: take it as a string (paths, builtin:... sources).
     std::ostringstream quoted;
     quoted << toml::value<std::string>(value);
+    snippet_text = key + " = " + quoted.str();
     try {
-      snippet = toml::parse(key + " = " + quoted.str(), where);
+      snippet = toml::parse(snippet_text, where);
     } catch (const toml::parse_error&) {
       throw InputError({"command line", 0, where, option,
                         "expected KEY=VALUE with KEY a dotted bridge-file key, e.g. abutments.left.gap=0.03"});
     }
   }
+  texts[where] = snippet_text;
   // Merge: walk the dotted path, replacing the leaf.
   std::function<void(toml::table&, toml::table&, const std::string&)> merge =
       [&](toml::table& dst, toml::table& src, const std::string& prefix) {
@@ -143,7 +189,7 @@ void apply_override(toml::table& root, const Override& o) {
           if (auto* sub = v.as_table()) {
             toml::node* existing = dst.get(k);
             if (existing && !existing->is_table())
-              throw InputError({where, 0, full, node_text(*existing),
+              throw InputError({where, 0, full, node_text(*existing, texts),
                                 "is a value in the bridge file, not a table"});
             if (!existing) {
               dst.insert_or_assign(k, toml::table{});
@@ -212,9 +258,10 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
     throw InputError({name, static_cast<long>(e.source().begin.line), "", "",
                       "not valid TOML: " + std::string(e.description())});
   }
-  for (const auto& o : overrides) apply_override(root, o);
+  SourceTexts texts{{name, text}};
+  for (const auto& o : overrides) apply_override(root, o, texts);
 
-  const Reader r(name);
+  const Reader r(name, texts);
   model::BridgeSpec b;
   b.file = name;
   check_keys(r, root, "", {"title", "deck", "pier", "abutments", "motion", "initial", "analysis"});
@@ -297,6 +344,7 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
   std::string source_dir = base_dir;
   if (const toml::table* mo = table_at(r, root, "motion", "motion")) {
     check_keys(r, *mo, "motion.", {"source", "format", "units", "dt", "scale", "duration"});
+    for (const auto& [k, v] : *mo) b.origins["motion." + std::string(k.str())] = r.origin(v);
     if (const toml::node* n = mo->get("source")) {
       b.motion.source = r.string(*n, "motion.source");
       if (b.motion.source.empty()) r.fail(n, "motion.source", "expected a file path or builtin:NAME");
@@ -367,7 +415,9 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
     }
     if (const toml::node* n = an->get("output_stride")) {
       const long s = r.integer(*n, "analysis.output_stride");
-      if (s < 1) r.fail(n, "analysis.output_stride", "expected a whole number >= 1");
+      if (s < 1 || s > std::numeric_limits<int>::max())
+        r.fail(n, "analysis.output_stride",
+               "expected a whole number >= 1 and <= " + std::to_string(std::numeric_limits<int>::max()));
       b.analysis.output_stride = static_cast<int>(s);
     }
   }

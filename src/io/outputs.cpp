@@ -224,4 +224,49 @@ void write_run_outputs(const run::Analysis& a, const fs::path& dir) {
   write_events(a, dir / "events.csv");
 }
 
+nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Settings& s) {
+  using nlohmann::json;
+  const auto& g = c.agreement;
+  json scan = json::array();
+  for (const auto& p : c.scan) scan.push_back({{"c_N_s_m", p.c_N_s_per_m}, {"deck_loss_J", p.deck_loss_J}});
+  return json{
+      {"equivalent_damping_N_s_m", c.c_eq_N_s_per_m},
+      {"equivalent_damping_ratio",
+       {{"deck_on_abutment", c.zeta_deck_on_abutment},
+        {"deck_on_pier", c.zeta_deck_on_pier},
+        {"deck_on_pier_and_abutment", c.zeta_deck_on_pier_and_abutment}}},
+      {"damper", c.model3.model.damper == model::DamperVariant::kPlain ? "plain" : "compression-only"},
+      {"restitution", {{"left", c.model2.bridge.left.restitution.value_or(0.0)},
+                       {"right", c.model2.bridge.right.restitution.value_or(0.0)}}},
+      {"target_deck_loss_J", c.target_deck_loss_J},
+      {"achieved_deck_loss_J", c.achieved_deck_loss_J},
+      {"deck_loss_error_rel", c.target_deck_loss_J > 0
+                                  ? std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J
+                                  : 0.0},
+      {"roots", c.roots},
+      {"reached", c.reached},
+      {"iterations", c.model3_runs},
+      {"search", {{"basis", "zeta = c / (2 sqrt(k_R m_d))"},
+                  {"zeta_min", s.zeta_min},
+                  {"zeta_max", s.zeta_max},
+                  {"c_min_N_s_m", c.c_min_N_s_per_m},
+                  {"c_max_N_s_m", c.c_max_N_s_per_m},
+                  {"scan_points", s.scan_points},
+                  {"scan", scan}}},
+      {"agreement", {{"peak_ratio", g.peak_ratio},
+                     {"rms_error_rel", g.rms_error_rel},
+                     {"correlation", g.correlation},
+                     {"energy_rms_error_rel", g.energy_rms_error_rel},
+                     {"energy_correlation", g.energy_correlation}}},
+  };
+}
+
+void write_calibration_outputs(const calibrate::Result& c, const calibrate::Settings& s, const fs::path& dir) {
+  write_text(dir / "calibration.json", calibration_json(c, s).dump(2) + "\n");
+  fs::create_directory(dir / "model2");
+  write_run_outputs(c.model2, dir / "model2");
+  fs::create_directory(dir / "model3");
+  write_run_outputs(c.model3, dir / "model3");
+}
+
 }  // namespace bridgepound::io

@@ -1,5 +1,7 @@
 #include "bridgepound/run/run.hpp"
 
+#include "bridgepound/core/error.hpp"
+
 namespace bridgepound::run {
 
 integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const motion::GroundMotion& motion) {
@@ -17,15 +19,36 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
   a.bridge = bridge;
   a.model = model::build_model(bridge, kind);
   a.record = record;
-  a.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+  try {
+    a.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+  } catch (const InputError& e) {
+    throw with_origin(bridge, e);
+  }
   a.settings = solver_settings(bridge, a.motion);
   a.settings.record_history = record_history;
   a.result = integrate::simulate(a.model, a.motion, a.settings);
   return a;
 }
 
+motion::GroundMotion read_record(const model::BridgeSpec& bridge) {
+  try {
+    return motion::read_motion(bridge.motion);
+  } catch (const InputError& e) {
+    throw with_origin(bridge, e);
+  }
+}
+
+InputError with_origin(const model::BridgeSpec& bridge, const InputError& e) {
+  InputErrorInfo info = e.info();
+  if (!info.file.empty() || info.key.empty()) return e;
+  const auto it = bridge.origins.find(info.key);
+  info.file = it != bridge.origins.end() ? it->second.file : bridge.file;
+  if (it != bridge.origins.end()) info.line = it->second.line;
+  return InputError(info);
+}
+
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history) {
-  return analyze(bridge, kind, motion::read_motion(bridge.motion), record_history);
+  return analyze(bridge, kind, read_record(bridge), record_history);
 }
 
 }  // namespace bridgepound::run

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/run/run.hpp"
 
 namespace bridgepound::io {
@@ -44,6 +45,13 @@ nlohmann::json summary_json(const run::Analysis& a);
 
 /// Writes summary.json, history.csv (if recorded) and events.csv into `dir`.
 void write_run_outputs(const run::Analysis& a, const std::filesystem::path& dir);
+
+/// calibration.json as a JSON value (interface.md, Outputs of calibrate).
+nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Settings& s);
+
+/// Writes calibration.json and the two runs' outputs in model2/ and model3/ under `dir`.
+void write_calibration_outputs(const calibrate::Result& c, const calibrate::Settings& s,
+                               const std::filesystem::path& dir);
 
 /// Writes text to a file (whole), throwing std::runtime_error on failure.
 void write_text(const std::filesystem::path& file, const std::string& text);

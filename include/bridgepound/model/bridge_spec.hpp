@@ -2,6 +2,7 @@
 /// The bridge as the user described it (a bridge file after units are converted and every
 /// rule of the interface is checked): plain values, SI units, nothing derived yet.
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -40,6 +41,12 @@ struct AnalysisSpec {
   int output_stride = 1;    ///< write every n-th step to history.csv
 };
 
+/// Where a key's value was written: a file and line, or the command-line option.
+struct Origin {
+  std::string file;
+  long line = 0;
+};
+
 /// Everything a bridge file says. `file` is kept so later errors can name it.
 struct BridgeSpec {
   std::string file;
@@ -60,6 +67,10 @@ struct BridgeSpec {
   double initial_deck_velocity_m_s = 0.0;
 
   AnalysisSpec analysis;
+
+  /// Where the motion keys came from, so errors found later (reading the record) can name
+  /// the file and line or the option.
+  std::map<std::string, Origin> origins;
 
   /// c_p in N s/m: given directly, or 2 zeta sqrt(k_p m_d), or 0.
   double pier_damping() const;

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "bridgepound/core/error.hpp"
+
 #include "bridgepound/integrate/simulate.hpp"
 #include "bridgepound/model/bridge_spec.hpp"
 #include "bridgepound/model/model.hpp"
@@ -20,6 +22,14 @@ struct Analysis {
   integrate::SolverSettings settings;
   integrate::RunResult result;
 };
+
+/// Reads the bridge's record; an error is given the file and line (or option) where the
+/// motion key was written.
+motion::GroundMotion read_record(const model::BridgeSpec& bridge);
+
+/// `e` with the file and line of its key filled in from `bridge.origins` (or the bridge
+/// file) where the error did not say where the key came from.
+InputError with_origin(const model::BridgeSpec& bridge, const InputError& e);
 
 /// The solver settings a bridge asks for (dt defaults to the record's).
 integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const motion::GroundMotion& motion);

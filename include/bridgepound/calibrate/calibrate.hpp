@@ -1,0 +1,60 @@
+#pragma once
+/// Model 3's equivalent damper calibrated to model 2 (physics.md, Calibration): find
+/// c_eq >= 0 with L3(T; c_eq) = L2(T) for the same bridge, record, scale and duration.
+///
+/// L3 is not monotone in c_eq (it rises from 0, peaks, and falls again as a stiff damper
+/// locks the deck to the abutment), so the range is scanned in log c_eq to bracket every
+/// sign change of L3 - L2, each bracket is refined by TOMS 748 (Boost.Math), and a bracket
+/// across which L3 jumps (a gap closing that appears or vanishes with c_eq) is not a root.
+
+#include <vector>
+
+#include "bridgepound/model/bridge_spec.hpp"
+#include "bridgepound/run/agreement.hpp"
+#include "bridgepound/run/run.hpp"
+
+namespace bridgepound::calibrate {
+
+struct Settings {
+  /// Scanned range as damping ratios on the deck-on-abutment basis,
+  /// zeta = c / (2 sqrt(k_R m_d)).
+  double zeta_min = 1e-4;
+  double zeta_max = 10.0;
+  int scan_points = 49;             ///< log-spaced, ends included
+  double loss_rel_tol = 1e-9;       ///< |L3 - L2| / L2 at which a root is accepted
+};
+
+struct ScanPoint {
+  double c_N_s_per_m;
+  double deck_loss_J;  ///< L3
+};
+
+struct Result {
+  double target_deck_loss_J = 0.0;    ///< L2
+  double c_eq_N_s_per_m = 0.0;        ///< the chosen root (the smallest), or the closest value
+  double achieved_deck_loss_J = 0.0;  ///< L3 at c_eq
+  std::vector<double> roots;          ///< every root found in the range, ascending
+  bool reached = false;
+  int model3_runs = 0;                ///< analyses of model 3 the search took
+  std::vector<ScanPoint> scan;
+  double zeta_deck_on_abutment = 0.0;
+  double zeta_deck_on_pier = 0.0;
+  double zeta_deck_on_pier_and_abutment = 0.0;
+  double c_min_N_s_per_m = 0.0, c_max_N_s_per_m = 0.0;
+  run::Agreement agreement;
+  run::Analysis model2;               ///< with history
+  run::Analysis model3;               ///< at c_eq, with history
+};
+
+/// Runs model 2 on `bridge`, then finds model 3's c_eq (the same on both sides). Throws
+/// InputError / NumericalError as run::analyze does.
+Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record,
+                 const Settings& settings = {});
+
+/// The three damping ratios of physics.md for a coefficient c on a bridge.
+struct Ratios {
+  double deck_on_abutment, deck_on_pier, deck_on_pier_and_abutment;
+};
+Ratios damping_ratios(const model::BridgeSpec& bridge, double c_N_s_per_m);
+
+}  // namespace bridgepound::calibrate

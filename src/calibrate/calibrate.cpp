@@ -1,0 +1,101 @@
+#include "bridgepound/calibrate/calibrate.hpp"
+
+#include <algorithm>
+#include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+
+namespace bridgepound::calibrate {
+
+Ratios damping_ratios(const model::BridgeSpec& b, double c) {
+  const double m = b.deck_mass_kg, kr = b.right.stiffness_N_per_m, kp = b.pier_stiffness_N_per_m;
+  auto z = [&](double k) { return k > 0 ? c / (2.0 * std::sqrt(k * m)) : 0.0; };
+  return {z(kr), z(kp), z(kp + kr)};
+}
+
+namespace {
+
+/// The bridge with model 3's damper set to c on both sides.
+model::BridgeSpec with_damper(const model::BridgeSpec& b, double c) {
+  model::BridgeSpec out = b;
+  for (auto* side : {&out.left, &out.right}) {
+    side->equivalent_damping_ratio.reset();
+    side->equivalent_damping_N_s_per_m = c;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
+  Result r;
+  r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
+  const double target = r.model2.result.energy.deck_impact_loss_J;
+  r.target_deck_loss_J = target;
+  const double c_unit = 2.0 * std::sqrt(bridge.right.stiffness_N_per_m * bridge.deck_mass_kg);
+  r.c_min_N_s_per_m = s.zeta_min * c_unit;
+  r.c_max_N_s_per_m = s.zeta_max * c_unit;
+
+  auto loss = [&](double c) {
+    ++r.model3_runs;
+    return run::analyze(with_damper(bridge, c), model::ModelKind::kEquivalentDamper, record, false)
+        .result.energy.equivalent_damper_J;
+  };
+
+  if (target <= 0.0) {
+    // No impact took energy from the deck: no damper is needed.
+    r.reached = true;
+    r.roots = {0.0};
+    r.c_eq_N_s_per_m = 0.0;
+  } else {
+    const double s0 = std::log(r.c_min_N_s_per_m), s1 = std::log(r.c_max_N_s_per_m);
+    const int n = std::max(3, s.scan_points);
+    std::vector<double> sv(n), fv(n);
+    for (int i = 0; i < n; ++i) {
+      sv[i] = s0 + (s1 - s0) * i / (n - 1);
+      const double l3 = loss(std::exp(sv[i]));
+      r.scan.push_back({std::exp(sv[i]), l3});
+      fv[i] = l3 - target;
+    }
+    auto f = [&](double sl) { return loss(std::exp(sl)) - target; };
+    for (int i = 0; i + 1 < n; ++i) {
+      if (fv[i] == 0.0) {
+        r.roots.push_back(std::exp(sv[i]));
+        continue;
+      }
+      if ((fv[i] < 0.0) == (fv[i + 1] < 0.0) || fv[i + 1] == 0.0) continue;
+      std::uintmax_t iters = 100;
+      const auto tol = [](double a, double b) { return std::abs(b - a) <= 1e-14 * std::max(std::abs(a), std::abs(b)); };
+      const auto br = boost::math::tools::toms748_solve(f, sv[i], sv[i + 1], fv[i], fv[i + 1], tol, iters);
+      const double fa = f(br.first), fb = f(br.second);
+      const double best = std::abs(fa) <= std::abs(fb) ? br.first : br.second;
+      // A sign change across a jump of L3 (a closing gained or lost) is not a root.
+      if (std::min(std::abs(fa), std::abs(fb)) <= s.loss_rel_tol * target) r.roots.push_back(std::exp(best));
+    }
+    if (fv[n - 1] == 0.0) r.roots.push_back(std::exp(sv[n - 1]));
+    std::sort(r.roots.begin(), r.roots.end());
+    if (!r.roots.empty()) {
+      r.reached = true;
+      r.c_eq_N_s_per_m = r.roots.front();
+    } else {
+      // Unreached: the closest L3 to the target, refined around the best scan point.
+      int best = 0;
+      for (int i = 1; i < n; ++i)
+        if (std::abs(fv[i]) < std::abs(fv[best])) best = i;
+      const double lo = sv[std::max(0, best - 1)], hi = sv[std::min(n - 1, best + 1)];
+      const auto m = boost::math::tools::brent_find_minima([&](double sl) { return std::abs(f(sl)); }, lo, hi, 40);
+      r.c_eq_N_s_per_m = std::abs(m.second) < std::abs(fv[best]) ? std::exp(m.first) : std::exp(sv[best]);
+    }
+  }
+  r.model3 = run::analyze(with_damper(bridge, r.c_eq_N_s_per_m), model::ModelKind::kEquivalentDamper, record, true);
+  ++r.model3_runs;
+  r.achieved_deck_loss_J = r.model3.result.energy.equivalent_damper_J;
+  const Ratios z = damping_ratios(bridge, r.c_eq_N_s_per_m);
+  r.zeta_deck_on_abutment = z.deck_on_abutment;
+  r.zeta_deck_on_pier = z.deck_on_pier;
+  r.zeta_deck_on_pier_and_abutment = z.deck_on_pier_and_abutment;
+  r.agreement = run::agreement(r.model2.result, r.model2.model.deck, r.model3.result, r.model3.model.deck);
+  return r;
+}
+
+}  // namespace bridgepound::calibrate

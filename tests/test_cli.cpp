@@ -1,0 +1,578 @@
+// The command line (interface.md, "Command line"): bad input exits with status 2, names the
+// file, line, key and value on stderr, prints nothing on stdout and leaves no output folder
+// (finished or half-written) behind; good input writes a new results folder.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCli = BRIDGEPOUND_CLI;
+const std::string kExample = std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-span-overcrossing.toml";
+
+/// A valid bridge file with a short, quiet record so that runs take no time.
+const std::string kBridge = R"(title = "CLI test bridge"
+
+[deck]
+mass = 8.0e5
+
+[pier]
+stiffness = 4.93e7
+damping_ratio = 0.05
+
+[abutments]
+gap = 0.025
+stiffness = 1.5e8
+mass = 2.0e5
+restitution = 0.6
+
+[motion]
+source = "builtin:quiet?duration=1&dt=0.01"
+
+[initial]
+deck_velocity = 0.5
+
+[analysis]
+theta = 1.4
+dt = 0.01
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  if (pos == std::string::npos) {
+    ADD_FAILURE() << "'" << from << "' is not in the document";
+    return text;
+  }
+  return text.replace(pos, from.size(), to);
+}
+
+/// 1-based number of the first line that starts with `needle`.
+long line_of(const std::string& text, const std::string& needle) {
+  std::istringstream in(text);
+  std::string line;
+  for (long n = 1; std::getline(in, line); ++n)
+    if (line.rfind(needle, 0) == 0) return n;
+  ADD_FAILURE() << "no line starts with '" << needle << "'";
+  return 0;
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << file;
+}
+
+/// Single-quoted for /bin/sh.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (int i = 0;; ++i) {
+      root_ = fs::path("/tmp") / ("bridgepound-cli-" + name + "-" + std::to_string(::getpid()) + "-" + std::to_string(i));
+      if (fs::create_directory(root_)) break;
+      ASSERT_LT(i, 1000) << "cannot create a temporary folder under /tmp";
+    }
+    work_ = root_ / "work";
+    capture_ = root_ / "capture";
+    fs::create_directory(work_);
+    fs::create_directory(capture_);
+  }
+
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  /// Runs the program in the work folder.
+  Result run(const std::vector<std::string>& args) const {
+    std::string cmd = "cd ";
+    cmd += quote(work_.string());
+    cmd += " && ";
+    cmd += quote(kCli);
+    for (const auto& a : args) {
+      cmd += ' ';
+      cmd += quote(a);
+    }
+    cmd += " >";
+    cmd += quote((capture_ / "stdout").string());
+    cmd += " 2>";
+    cmd += quote((capture_ / "stderr").string());
+    cmd += " </dev/null";
+    Result r;
+    const int raw = std::system(cmd.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = read(capture_ / "stdout");
+    r.err = read(capture_ / "stderr");
+    return r;
+  }
+
+  /// Writes an input file into the work folder.
+  void input(const std::string& name, const std::string& text) const { write(work_ / name, text); }
+
+  /// Names of what the work folder (or `dir` under it) holds, hidden entries included.
+  std::set<std::string> entries(const fs::path& dir = {}) const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir.empty() ? work_ : dir)) names.insert(e.path().filename().string());
+    return names;
+  }
+
+  /// Everything below the work folder whose name has ".partial-" in it (staging folders).
+  std::vector<std::string> staging_left() const {
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(work_))
+      if (contains(e.path().filename().string(), ".partial-")) found.push_back(e.path().string());
+    return found;
+  }
+
+  /// Exit status 2, nothing on stdout, every needle on stderr, and the work folder holds
+  /// exactly what it held before (no results, no staging folder).
+  void expect_rejected(const Result& r, const std::set<std::string>& before,
+                       const std::vector<std::string>& needles) const {
+    EXPECT_EQ(r.status, 2) << "stderr: " << r.err << "\nstdout: " << r.out;
+    EXPECT_EQ(r.out, "") << "nothing is printed as a result after an error";
+    for (const auto& n : needles) EXPECT_TRUE(contains(r.err, n)) << "'" << n << "' not in stderr: " << r.err;
+    EXPECT_EQ(entries(), before) << "stderr: " << r.err;
+    EXPECT_TRUE(staging_left().empty()) << staging_left().front();
+  }
+
+  /// A bad bridge file "bad.toml" run with model M and the extra arguments is rejected,
+  /// naming each needle.
+  void expect_bad_file(const std::string& text, const std::vector<std::string>& needles,
+                       const std::vector<std::string>& extra = {}, const std::string& model = "1") const {
+    input("bad.toml", text);
+    const auto before = entries();
+    std::vector<std::string> args = {"run", "bad.toml", "--model", model};
+    args.insert(args.end(), extra.begin(), extra.end());
+    expect_rejected(run(args), before, needles);
+  }
+
+  /// The new result folders in the work folder after a run (not hidden, not `before`).
+  std::vector<fs::path> new_folders(const std::set<std::string>& before) const {
+    std::vector<fs::path> v;
+    for (const auto& name : entries())
+      if (!before.count(name) && name[0] != '.' && fs::is_directory(work_ / name)) v.push_back(work_ / name);
+    return v;
+  }
+
+  fs::path root_, work_, capture_;
+};
+
+/// "FILE:LINE" of `needle` in the document `text`.
+std::string at(const std::string& file, const std::string& text, const std::string& needle) {
+  return file + ":" + std::to_string(line_of(text, needle));
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad bridge files
+
+TEST_F(Cli, UnknownTopLevelKeyIsRejected) {
+  const std::string text = "colour = \"red\"\n" + kBridge;
+  expect_bad_file(text, {at("bad.toml", text, "colour"), "colour", "red"});
+}
+
+TEST_F(Cli, UnknownKeyInTableIsRejected) {
+  const std::string text = replace(kBridge, "[pier]\n", "[pier]\nstifness = 4e7\n");
+  expect_bad_file(text, {at("bad.toml", text, "stifness"), "pier.stifness", "4e7"});
+}
+
+TEST_F(Cli, UnknownKeyInSideTableIsRejected) {
+  const std::string text = kBridge + "\n[abutments.left]\ngapp = 0.03\n";
+  expect_bad_file(text, {at("bad.toml", text, "gapp"), "abutments.left.gapp", "0.03"});
+}
+
+TEST_F(Cli, StringWhereNumberIsRejected) {
+  const std::string text = replace(kBridge, "mass = 8.0e5", "mass = \"heavy\"");
+  expect_bad_file(text, {at("bad.toml", text, "mass = \"heavy\""), "deck.mass", "heavy"});
+}
+
+TEST_F(Cli, TableWhereValueIsRejected) {
+  const std::string text = replace(kBridge, "stiffness = 4.93e7", "stiffness = { value = 4.93e7 }");
+  expect_bad_file(text, {at("bad.toml", text, "stiffness = {"), "pier.stiffness"});
+}
+
+TEST_F(Cli, NumberWhereStringIsRejected) {
+  const std::string text = replace(kBridge, "title = \"CLI test bridge\"", "title = 42");
+  expect_bad_file(text, {at("bad.toml", text, "title"), "title", "42"});
+}
+
+TEST_F(Cli, MissingDeckMassIsRejected) {
+  expect_bad_file(replace(kBridge, "mass = 8.0e5\n", ""), {"bad.toml", "deck.mass", "missing"});
+}
+
+TEST_F(Cli, MissingPierStiffnessIsRejected) {
+  expect_bad_file(replace(kBridge, "stiffness = 4.93e7\n", ""), {"bad.toml", "pier.stiffness", "missing"});
+}
+
+TEST_F(Cli, AbutmentGapForOneSideOnlyIsRejected) {
+  const std::string text = replace(kBridge, "gap = 0.025\n", "") + "\n[abutments.left]\ngap = 0.03\n";
+  expect_bad_file(text, {"bad.toml", "abutments.right.gap", "missing"});
+}
+
+TEST_F(Cli, MissingAbutmentStiffnessIsRejected) {
+  expect_bad_file(replace(kBridge, "stiffness = 1.5e8\n", ""), {"bad.toml", "stiffness", "abutments.stiffness"});
+}
+
+TEST_F(Cli, NonPositiveMassIsRejected) {
+  const std::string text = replace(kBridge, "mass = 8.0e5", "mass = -8.0e5");
+  expect_bad_file(text, {at("bad.toml", text, "mass = -8.0e5"), "deck.mass", "-8.0e5"});
+}
+
+TEST_F(Cli, NegativeGapIsRejected) {
+  const std::string text = replace(kBridge, "gap = 0.025", "gap = -0.025");
+  expect_bad_file(text, {at("bad.toml", text, "gap = -0.025"), "abutments.gap", "-0.025"});
+}
+
+TEST_F(Cli, RestitutionAboveOneIsRejected) {
+  const std::string text = replace(kBridge, "restitution = 0.6", "restitution = 1.2");
+  expect_bad_file(text, {at("bad.toml", text, "restitution"), "abutments.restitution", "1.2"});
+}
+
+TEST_F(Cli, ThetaBelowLimitInFileIsRejected) {
+  const std::string text = replace(kBridge, "theta = 1.4", "theta = 1.3");
+  expect_bad_file(text, {at("bad.toml", text, "theta"), "analysis.theta", "1.3"});
+}
+
+TEST_F(Cli, DampingGivenBothWaysIsRejected) {
+  const std::string text = replace(kBridge, "damping_ratio = 0.05", "damping_ratio = 0.05\ndamping = 1e5");
+  expect_bad_file(text, {"bad.toml:", "pier.damping", "damping_ratio"});
+}
+
+TEST_F(Cli, UnknownUnitIsRejected) {
+  const std::string text = replace(kBridge, "gap = 0.025", "gap = \"3 furlongs\"");
+  expect_bad_file(text, {at("bad.toml", text, "gap ="), "abutments.gap", "3 furlongs"});
+}
+
+TEST_F(Cli, DimensionallyWrongUnitIsRejected) {
+  const std::string text = replace(kBridge, "gap = 0.025", "gap = \"25 kg\"");
+  expect_bad_file(text, {at("bad.toml", text, "gap ="), "abutments.gap", "25 kg"});
+}
+
+TEST_F(Cli, UnitsInTheFileAreAccepted) {
+  std::string text = replace(kBridge, "stiffness = 4.93e7", "stiffness = \"280 kip/in\"");
+  text = replace(text, "gap = 0.025", "gap = \"1 in\"");
+  input("units.toml", text);
+  const auto before = entries();
+  const auto r = run({"run", "units.toml", "--model", "1", "--no-history"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(new_folders(before).size(), 1u);
+}
+
+TEST_F(Cli, TomlSyntaxErrorIsRejectedWithItsLine) {
+  const std::string text = replace(kBridge, "dt = 0.01", "dt = = 0.01");
+  expect_bad_file(text, {at("bad.toml", text, "dt = = 0.01")});
+}
+
+// ---------------------------------------------------------------------------------------
+// --set
+
+TEST_F(Cli, SetOverridesAreApplied) {
+  input("b.toml", kBridge);
+  const auto r = run({"run", "b.toml", "--model", "1", "--out", "res", "--set", "analysis.dt=0.005", "--set",
+                      "motion.source=builtin:quiet?duration=0.5&dt=0.005"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  EXPECT_DOUBLE_EQ(j["integrator"]["dt_s"].get<double>(), 0.005);
+  EXPECT_EQ(j["motion"]["source"], "builtin:quiet?duration=0.5&dt=0.005");
+  EXPECT_NEAR(j["duration_s"].get<double>(), 0.5, 1e-9);
+}
+
+TEST_F(Cli, SetValueThatIsNotTomlIsTakenAsAString) {
+  input("b.toml", kBridge);
+  const auto r = run({"run", "b.toml", "--model", "1", "--out", "res", "--no-history", "--duration", "1", "--set",
+                      "motion.source=builtin:sine?amplitude=1"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  EXPECT_EQ(j["motion"]["source"], "builtin:sine?amplitude=1");
+  EXPECT_FALSE(fs::exists(work_ / "res" / "history.csv")) << "--no-history";
+  EXPECT_TRUE(fs::exists(work_ / "res" / "events.csv"));
+}
+
+TEST_F(Cli, UnknownKeyViaSetIsRejected) {
+  expect_bad_file(kBridge, {"--set deck.colour=1", "deck.colour"}, {"--set", "deck.colour=1"});
+}
+
+TEST_F(Cli, ImpossibleValueViaSetIsRejected) {
+  expect_bad_file(kBridge, {"--set abutments.left.gap=-0.1", "abutments.left.gap", "-0.1"},
+                  {"--set", "abutments.left.gap=-0.1"});
+}
+
+TEST_F(Cli, MalformedSetIsRejected) {
+  expect_bad_file(kBridge, {"--set deck.mass", "KEY=VALUE"}, {"--set", "deck.mass"});
+}
+
+// ---------------------------------------------------------------------------------------
+// Command-line options
+
+TEST_F(Cli, UnknownModelIsRejected) {
+  expect_bad_file(kBridge, {"--model", "4"}, {}, "4");
+}
+
+TEST_F(Cli, NegativeDtIsRejected) {
+  expect_bad_file(kBridge, {"--dt", "-1", "analysis.dt"}, {"--dt", "-1"});
+}
+
+TEST_F(Cli, ZeroDurationIsRejected) {
+  expect_bad_file(kBridge, {"--duration", "0"}, {"--duration", "0"});
+}
+
+TEST_F(Cli, ThetaBelowLimitIsRejected) {
+  expect_bad_file(kBridge, {"--theta", "1.2"}, {"--theta", "1.2"});
+}
+
+TEST_F(Cli, UnknownOptionIsRejected) {
+  expect_bad_file(kBridge, {"--frobnicate"}, {"--frobnicate"});
+}
+
+TEST_F(Cli, MissingModelIsRejected) {
+  input("b.toml", kBridge);
+  const auto before = entries();
+  expect_rejected(run({"run", "b.toml"}), before, {"--model"});
+}
+
+TEST_F(Cli, MissingBridgeFileIsRejected) {
+  const auto before = entries();
+  expect_rejected(run({"run", "nosuch.toml", "--model", "1"}), before, {"nosuch.toml"});
+}
+
+TEST_F(Cli, MissingRecordFileIsRejected) {
+  const std::string text =
+      replace(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"records/missing.at2\"");
+  expect_bad_file(text, {"missing.at2", "motion.source"});
+}
+
+TEST_F(Cli, MissingRecordViaMotionOptionIsRejected) {
+  expect_bad_file(kBridge, {"nosuch.at2", "motion.source"}, {"--motion", "nosuch.at2"});
+}
+
+TEST_F(Cli, UnknownBuiltinMotionIsRejected) {
+  expect_bad_file(kBridge, {"--motion builtin:nosuch", "motion.source", "'builtin:nosuch'"},
+                  {"--motion", "builtin:nosuch"});
+}
+
+TEST_F(Cli, BadBuiltinParameterViaSetIsRejected) {
+  expect_bad_file(kBridge, {"--set motion.source=builtin:sine?amplitude=x", "motion.source"},
+                  {"--set", "motion.source=builtin:sine?amplitude=x"});
+}
+
+TEST_F(Cli, DurationLongerThanRecordIsRejected) {
+  // The record is 1 s long; the message names the option that asked for more.
+  expect_bad_file(kBridge, {"--duration 5", "motion.duration", "'5'"}, {"--duration", "5"});
+}
+
+TEST_F(Cli, DurationLongerThanRecordInTheFileIsRejected) {
+  const std::string text = replace(kBridge, "[motion]\n", "[motion]\nduration = 5\n");
+  expect_bad_file(text, {"bad.toml", "motion.duration", "'5'"});
+}
+
+TEST_F(Cli, Model2WithoutAbutmentMassIsRejected) {
+  expect_bad_file(replace(kBridge, "mass = 2.0e5\n", ""), {"bad.toml", "abutments.left.mass"}, {}, "2");
+}
+
+TEST_F(Cli, Model2WithoutRightAbutmentMassIsRejected) {
+  const std::string text = replace(kBridge, "mass = 2.0e5\n", "") + "\n[abutments.left]\nmass = 2.0e5\n";
+  expect_bad_file(text, {"bad.toml", "abutments.right.mass"}, {}, "classical-impact");
+}
+
+TEST_F(Cli, Model2WithoutRestitutionIsRejected) {
+  expect_bad_file(replace(kBridge, "restitution = 0.6\n", ""), {"bad.toml", "restitution"}, {}, "2");
+}
+
+TEST_F(Cli, Model1DoesNotNeedAbutmentMass) {
+  std::string text = replace(kBridge, "mass = 2.0e5\n", "");
+  text = replace(text, "restitution = 0.6\n", "");
+  input("b.toml", text);
+  const auto r = run({"run", "b.toml", "--model", "gap-spring", "--out", "res"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work_ / "res" / "summary.json"));
+}
+
+// ---------------------------------------------------------------------------------------
+// Output folders
+
+TEST_F(Cli, ExampleRunWritesResultsIntoANewFolder) {
+  const auto before = entries();
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto folders = new_folders(before);
+  ASSERT_EQ(folders.size(), 1u);
+  const fs::path dir = folders[0];
+  EXPECT_EQ(dir.filename().string().rfind("two-span-overcrossing", 0), 0u) << "named after the input: " << dir;
+  EXPECT_TRUE(contains(r.out, dir.filename().string())) << "stdout names the folder: " << r.out;
+  EXPECT_EQ(entries(dir), (std::set<std::string>{"summary.json", "history.csv", "events.csv"}));
+  EXPECT_TRUE(staging_left().empty());
+
+  const auto j = nlohmann::json::parse(read(dir / "summary.json"));
+  EXPECT_EQ(j["model"], "gap-spring");
+  EXPECT_NEAR(j["duration_s"].get<double>(), 2.0, 1e-9);
+  EXPECT_EQ(j["motion"]["source"], "builtin:synthetic");
+  for (const char* key : {"max_displacement_m", "min_displacement_m", "peak_abs_displacement_m", "peak_time_s"})
+    EXPECT_TRUE(j["deck"].contains(key)) << key;
+  EXPECT_TRUE(j.contains("closures"));
+  EXPECT_TRUE(j["energy"].contains("balance_error_rel"));
+
+  std::istringstream history(read(dir / "history.csv"));
+  std::string header, row, last;
+  std::getline(history, header);
+  EXPECT_EQ(header.rfind("t_s,deck_x_m,deck_v_m_s,deck_energy_J", 0), 0u) << header;
+  std::size_t rows = 0;
+  while (std::getline(history, row))
+    if (!row.empty()) {
+      last = row;
+      ++rows;
+    }
+  const double dt = j["integrator"]["dt_s"].get<double>();
+  ASSERT_GT(dt, 0.0);
+  EXPECT_GE(rows, static_cast<std::size_t>(std::llround(2.0 / dt)));
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), 2.0, 1e-9) << "the last row is at the end of the run";
+
+  const std::string events = read(dir / "events.csv");
+  EXPECT_EQ(events.rfind("t_s,side,kind", 0), 0u) << events.substr(0, 80);
+}
+
+TEST_F(Cli, RunningAgainCreatesASecondFolder) {
+  const auto before = entries();
+  ASSERT_EQ(run({"run", kExample, "--model", "1", "--duration", "2"}).status, 0);
+  const auto first = new_folders(before);
+  ASSERT_EQ(first.size(), 1u);
+  const std::string summary = read(first[0] / "summary.json");
+  const auto time = fs::last_write_time(first[0] / "summary.json");
+
+  const auto middle = entries();
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto second = new_folders(middle);
+  ASSERT_EQ(second.size(), 1u) << "a second run writes a new folder";
+  EXPECT_NE(second[0], first[0]);
+  EXPECT_EQ(second[0].filename().string().rfind("two-span-overcrossing", 0), 0u) << second[0];
+  EXPECT_TRUE(fs::exists(second[0] / "summary.json"));
+  EXPECT_EQ(read(first[0] / "summary.json"), summary) << "the first folder is never overwritten";
+  EXPECT_EQ(fs::last_write_time(first[0] / "summary.json"), time);
+  EXPECT_TRUE(staging_left().empty());
+}
+
+TEST_F(Cli, OutToAnExistingFolderIsRefused) {
+  fs::create_directory(work_ / "results");
+  write(work_ / "results" / "notes.txt", "mine\n");
+  const auto before = entries();
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "results"});
+  expect_rejected(r, before, {"--out", "results"});
+  EXPECT_EQ(entries(work_ / "results"), std::set<std::string>{"notes.txt"});
+  EXPECT_EQ(read(work_ / "results" / "notes.txt"), "mine\n");
+}
+
+TEST_F(Cli, OutToAnExistingFileIsRefused) {
+  write(work_ / "results.txt", "mine\n");
+  const auto before = entries();
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "results.txt"});
+  expect_rejected(r, before, {"--out", "results.txt"});
+  EXPECT_EQ(read(work_ / "results.txt"), "mine\n");
+}
+
+TEST_F(Cli, OutIntoAMissingParentIsRefused) {
+  const auto before = entries();
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "no/such/dir"});
+  expect_rejected(r, before, {"--out", "no/such/dir"});
+}
+
+TEST_F(Cli, OutToANewFolderWritesThere) {
+  const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "mine"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(entries(), std::set<std::string>{"mine"});
+  EXPECT_EQ(entries(work_ / "mine"), (std::set<std::string>{"summary.json", "history.csv", "events.csv"}));
+}
+
+TEST_F(Cli, RelativeRecordIsTakenFromTheBridgeFilesFolder) {
+  fs::create_directory(work_ / "bridges");
+  std::string record = "# time (s), acceleration (g)\n";
+  for (int i = 0; i <= 100; ++i) record += std::to_string(i * 0.01) + " " + std::to_string(0.1 * std::sin(i * 0.3)) + "\n";
+  write(work_ / "bridges" / "rec.txt", record);
+  write(work_ / "bridges" / "b.toml",
+        replace(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"rec.txt\""));
+  const auto r = run({"run", "bridges/b.toml", "--model", "1", "--out", "res"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  EXPECT_EQ(fs::path(j["motion"]["source"].get<std::string>()), fs::path("bridges/rec.txt"));
+  EXPECT_EQ(j["motion"]["points"], 101);
+}
+
+// ---------------------------------------------------------------------------------------
+// Other commands
+
+TEST_F(Cli, VersionExitsZero) {
+  const auto r = run({"--version"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "bridgepound")) << r.out;
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(Cli, HelpExitsZero) {
+  const auto r = run({"run", "--help"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "--model")) << r.out;
+}
+
+TEST_F(Cli, NoCommandIsRejected) {
+  const auto r = run({});
+  EXPECT_EQ(r.status, 2) << r.err;
+}
+
+TEST_F(Cli, MotionSyntheticHasItsPoints) {
+  const auto r = run({"motion", "builtin:synthetic"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // interface.md: dt 0.01 s, 20 s, so 20 / 0.01 + 1 samples.
+  const std::string expected = std::to_string(std::lround(20.0 / 0.01) + 1);
+  std::istringstream in(r.out);
+  std::string line;
+  bool found = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("points:", 0) != 0) continue;
+    found = true;
+    std::istringstream fields(line.substr(7));
+    std::string value;
+    fields >> value;
+    EXPECT_EQ(value, expected) << line;
+  }
+  EXPECT_TRUE(found) << r.out;
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(Cli, MotionOfAMissingFileIsRejected) {
+  const auto before = entries();
+  expect_rejected(run({"motion", "nosuch.at2"}), before, {"nosuch.at2"});
+}
+
+}  // namespace

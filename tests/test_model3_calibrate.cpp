@@ -1,0 +1,180 @@
+// Model 3 (equivalent damper) and its calibration against model 2.
+
+#include <cmath>
+
+#include "bridgepound/calibrate/calibrate.hpp"
+#include "support.hpp"
+
+namespace {
+
+using namespace bptest;
+namespace bp = bridgepound;
+using bp::model::ModelKind;
+
+bp::motion::GroundMotion synthetic_10s() {
+  bp::motion::MotionRequest r;
+  r.source = "builtin:synthetic";
+  return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
+}
+
+TEST(Model3, ZeroDamperIsModel1ToTheLastDigit) {
+  auto b = example_bridge();
+  b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 0.0;
+  const auto g = el_centro_10s();
+  for (auto variant : {bp::model::DamperVariant::kPlain, bp::model::DamperVariant::kCompressionOnly}) {
+    b.damper = variant;
+    const auto r1 = run(bp::model::build_model(b, ModelKind::kGapSpring), g, 0.005, true);
+    const auto r3 = run(bp::model::build_model(b, ModelKind::kEquivalentDamper), g, 0.005, true);
+    EXPECT_EQ(r1.deck_peak_abs_x_m, r3.deck_peak_abs_x_m);
+    EXPECT_EQ(r1.deck_peak_time_s, r3.deck_peak_time_s);
+    EXPECT_EQ(r1.final_deck_energy_J, r3.final_deck_energy_J);
+    EXPECT_EQ(r1.energy.input_J, r3.energy.input_J);
+    EXPECT_EQ(r1.energy.damping_J, r3.energy.damping_J);
+    EXPECT_EQ(r3.energy.equivalent_damper_J, 0.0);
+    EXPECT_EQ(r1.closures_left, r3.closures_left);
+    EXPECT_EQ(r1.closures_right, r3.closures_right);
+    ASSERT_EQ(r1.history.x_m.size(), r3.history.x_m.size());
+    for (std::size_t i = 0; i < r1.history.x_m.size(); ++i) ASSERT_EQ(r1.history.x_m[i], r3.history.x_m[i]) << i;
+    ASSERT_EQ(r1.events.size(), r3.events.size());
+    for (std::size_t i = 0; i < r1.events.size(); ++i) EXPECT_EQ(r1.events[i].t_s, r3.events[i].t_s);
+  }
+}
+
+TEST(Model3, DamperEnergyBalancesAndGrowsWithDamping) {
+  auto b = example_bridge();
+  const auto g = el_centro_10s();
+  double previous = 0.0;
+  for (double c : {1e5, 1e6, 3e6}) {
+    b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = c;
+    const auto r = run(bp::model::build_model(b, ModelKind::kEquivalentDamper), g, 0.002);
+    EXPECT_GT(r.energy.equivalent_damper_J, previous);
+    EXPECT_LT(r.balance_error_rel, 1e-3);
+    previous = r.energy.equivalent_damper_J;
+  }
+}
+
+/// A deck (no pier, no ground motion) thrown at the right abutment's spring and damper.
+bp::model::Model thrown_deck(bool compression_only, double m, double k, double c, double gap, double v0) {
+  bp::model::Model md;
+  md.kind = ModelKind::kEquivalentDamper;
+  md.masses = {{"deck", m}};
+  md.gaps = {{0, bp::model::kGround, gap, k, c, compression_only, bp::model::Side::kRight}};
+  md.initial_x_m = {0.0};
+  md.initial_v_m_s = {v0};
+  md.damper = compression_only ? bp::model::DamperVariant::kCompressionOnly : bp::model::DamperVariant::kPlain;
+  return md;
+}
+
+TEST(Model3, CompressionOnlyDamperLetsGoWhenItsForceReachesZero) {
+  // While engaged, u = x - g obeys m u'' + c u' + k u = 0 from u = 0, u' = v0:
+  //   u = v0/wd e^(-z w t) sin(wd t). The compression-only damper lets go when
+  // k u + c u' = 0 (still compressed, u > 0) and the deck then flies at constant speed.
+  // The plain dashpot instead holds on until u = 0 and pulls on the way out.
+  const double m = 8e5, k = 1.5e8, c = 4e6, gap = 0.01, v0 = 0.5;
+  const double w = std::sqrt(k / m), z = c / (2 * std::sqrt(k * m)), wd = w * std::sqrt(1 - z * z);
+  auto u = [&](double t) { return v0 / wd * std::exp(-z * w * t) * std::sin(wd * t); };
+  auto ud = [&](double t) {
+    return v0 * std::exp(-z * w * t) * (std::cos(wd * t) - z * w / wd * std::sin(wd * t));
+  };
+  double lo = 0.01 / wd, hi = 3.14159 / wd;  // k u + c u' > 0 at lo, < 0 at hi
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (k * u(mid) + c * ud(mid) > 0 ? lo : hi) = mid;
+  }
+  const double t_release = gap / v0 + lo, v_release = ud(lo);
+  const auto r = run(thrown_deck(true, m, k, c, gap, v0), quiet(0.5, 0.01), 1e-5, true);
+  ASSERT_GE(r.events.size(), 2u);
+  EXPECT_EQ(r.events[1].kind, bp::integrate::EventKind::kOpen);
+  EXPECT_NEAR(r.events[1].t_s, t_release, 1e-7);
+  EXPECT_NEAR(r.history.v_m_s.back(), v_release, 1e-6 * v0);  // free flight afterwards
+  EXPECT_GT(u(lo), 0.0);
+  EXPECT_LT(r.balance_error_rel, 1e-6);
+  // The damper took the deck's kinetic energy less what it keeps, spring energy included.
+  EXPECT_NEAR(r.energy.equivalent_damper_J, 0.5 * m * (v0 * v0 - v_release * v_release), 1e-5 * m * v0 * v0);
+
+  const auto plain = run(thrown_deck(false, m, k, c, gap, v0), quiet(0.5, 0.01), 1e-5, true);
+  EXPECT_GT(plain.events[1].t_s, t_release);                        // holds on longer
+  EXPECT_LT(std::abs(plain.history.v_m_s.back()), std::abs(v_release));  // and pulls
+}
+
+class Calibration : public ::testing::TestWithParam<double> {};
+
+TEST_P(Calibration, DamperTakesTheDecksImpactLossUnderElCentro) {
+  auto b = example_bridge();
+  b.left.restitution = b.right.restitution = GetParam();
+  b.analysis.dt_s = 0.005;
+  const auto c = bp::calibrate::calibrate(b, el_centro_10s());
+  ASSERT_TRUE(c.reached);
+  EXPECT_GT(c.target_deck_loss_J, 0.0);
+  EXPECT_LT(std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J, 1e-6);
+  EXPECT_EQ(c.c_eq_N_s_per_m, c.roots.front());
+  for (std::size_t i = 1; i < c.roots.size(); ++i) EXPECT_LT(c.roots[i - 1], c.roots[i]);
+  const double zeta = c.c_eq_N_s_per_m / (2.0 * std::sqrt(b.right.stiffness_N_per_m * b.deck_mass_kg));
+  EXPECT_DOUBLE_EQ(c.zeta_deck_on_abutment, zeta);
+  EXPECT_GT(c.agreement.correlation, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Restitution, Calibration, ::testing::Values(0.4, 0.6, 0.7, 0.8),
+                         [](const auto& info) { return std::string("e").append(std::to_string(static_cast<int>(info.param * 10))); });
+
+TEST(CalibrationSynthetic, ReachedOrHonestlyUnreached) {
+  // Under builtin:synthetic the example bridge's deck loses so much to the impacts at
+  // e = 0.6 that no plain damper active only while the gap is closed takes as much
+  // (docs/validation.md); the others are reached.
+  const auto g = synthetic_10s();
+  for (double e : {0.4, 0.6, 0.7, 0.8}) {
+    auto b = example_bridge();
+    b.left.restitution = b.right.restitution = e;
+    b.analysis.dt_s = 0.005;
+    const auto c = bp::calibrate::calibrate(b, g);
+    const double rel = std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J;
+    if (c.reached) {
+      EXPECT_LT(rel, 1e-6) << e;
+    } else {
+      EXPECT_TRUE(c.roots.empty()) << e;
+      // The closest value is reported: no scanned point comes closer.
+      for (const auto& p : c.scan)
+        EXPECT_GE(std::abs(p.deck_loss_J - c.target_deck_loss_J) + 1e-9 * c.target_deck_loss_J,
+                  std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J)) << e;
+    }
+  }
+}
+
+TEST(Calibration, EquivalentDampingGrowsAsRestitutionFalls) {
+  for (const auto& g : {el_centro_10s(), synthetic_10s()}) {
+    double zeta[2];
+    int i = 0;
+    for (double e : {0.7, 0.4}) {
+      auto b = example_bridge();
+      b.left.restitution = b.right.restitution = e;
+      b.analysis.dt_s = 0.005;
+      zeta[i++] = bp::calibrate::calibrate(b, g).zeta_deck_on_abutment;
+    }
+    EXPECT_GT(zeta[1], zeta[0]) << g.source;
+  }
+}
+
+TEST(Calibration, UnreachableTargetIsFlaggedWithTheClosestValue) {
+  auto b = example_bridge();
+  b.analysis.dt_s = 0.005;
+  bp::calibrate::Settings s;
+  s.zeta_min = 1e-5;
+  s.zeta_max = 1e-3;  // far too small a damper to take the impact loss
+  const auto c = bp::calibrate::calibrate(b, el_centro_10s(), s);
+  EXPECT_FALSE(c.reached);
+  EXPECT_TRUE(c.roots.empty());
+  EXPECT_LT(c.achieved_deck_loss_J, c.target_deck_loss_J);
+  // L3 rises with c in this range, so the closest is the top of the range.
+  EXPECT_NEAR(c.c_eq_N_s_per_m, c.c_max_N_s_per_m, 1e-6 * c.c_max_N_s_per_m);
+}
+
+TEST(Calibration, NoImpactsNeedNoDamper) {
+  auto b = example_bridge();
+  b.left.gap_m = b.right.gap_m = 1.0;
+  const auto c = bp::calibrate::calibrate(b, el_centro_10s());
+  EXPECT_TRUE(c.reached);
+  EXPECT_EQ(c.c_eq_N_s_per_m, 0.0);
+  EXPECT_EQ(c.target_deck_loss_J, 0.0);
+}
+
+}  // namespace
