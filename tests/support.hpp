@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <string>
@@ -42,19 +43,36 @@ inline std::string shared_motion(const std::string& name) {
   return std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/" + name;
 }
 
-/// The first 10 s of El Centro 1940 (I-ELC180) from ../shared, or the built-in synthetic
-/// record where that folder is absent (said on stdout).
-inline bp::motion::GroundMotion el_centro_10s() {
+/// The first 10 s of El Centro 1940 (I-ELC180) from ../shared, or nothing where that
+/// folder is absent (tests that need it skip, saying so).
+inline std::optional<bp::motion::GroundMotion> el_centro_10s() {
   const std::string path = shared_motion("elcentro-1940-ns-peer-i-elc180.at2");
+  if (!std::filesystem::exists(path)) return std::nullopt;
   bp::motion::MotionRequest r;
-  if (std::filesystem::exists(path)) {
-    r.source = path;
-  } else {
-    std::printf("[ NOTE     ] %s absent: using builtin:synthetic\n", path.c_str());
-    r.source = "builtin:synthetic";
-  }
+  r.source = path;
   return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
 }
+
+/// The first 10 s of the built-in synthetic record.
+inline bp::motion::GroundMotion synthetic_10s() {
+  bp::motion::MotionRequest r;
+  r.source = "builtin:synthetic";
+  return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
+}
+
+/// El Centro where it is there, else the synthetic record: for checks that hold for any
+/// earthquake record.
+inline bp::motion::GroundMotion record_10s() {
+  auto g = el_centro_10s();
+  return g ? *g : synthetic_10s();
+}
+
+/// Declares `var`, the El Centro record, or skips the test with a visible message.
+#define BP_EL_CENTRO_OR_SKIP(var)                                                              \
+  const auto var##_opt = ::bptest::el_centro_10s();                                             \
+  if (!var##_opt)                                                                               \
+    GTEST_SKIP() << "El Centro record absent (" << ::bptest::shared_motion("") << "): skipped"; \
+  const auto& var = *var##_opt
 
 inline bp::integrate::RunResult run(const bp::model::Model& m, const bp::motion::GroundMotion& g,
                                     double dt, bool history = false, bool locate = true) {

@@ -154,8 +154,7 @@ struct Series {
 // Model 1's abutment force is continuous at a closing, so even a switch deferred to the
 // step end costs only O(dt^2) per closing; the first-order penalty of unlocated events is
 // shown on Model 2's impacts (test_model2.cpp).
-Series el_centro_series(bool locate) {
-  const auto g = el_centro_10s();
+Series el_centro_series(const bp::motion::GroundMotion& g, bool locate) {
   const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kGapSpring);
   const double dt0 = 0.005;
   const auto ref = run(m, g, dt0 / 64.0, false, locate);
@@ -174,7 +173,8 @@ Series el_centro_series(bool locate) {
 }
 
 TEST(Model1ElCentro, PeakAndEnergyConvergeAtSecondOrderWithManyClosures) {
-  const Series s = el_centro_series(true);
+  BP_EL_CENTRO_OR_SKIP(g);
+  const Series s = el_centro_series(g, true);
   EXPECT_GE(loglog_slope(s.dt, s.peak_err), 1.8);
   EXPECT_GE(loglog_slope(s.dt, s.energy_err), 1.8);
   for (int c : s.closures) EXPECT_EQ(c, s.closures.front());
@@ -182,13 +182,14 @@ TEST(Model1ElCentro, PeakAndEnergyConvergeAtSecondOrderWithManyClosures) {
 }
 
 TEST(Model1ElCentro, BalanceErrorSmallAndSecondOrder) {
-  const Series s = el_centro_series(true);
+  BP_EL_CENTRO_OR_SKIP(g);
+  const Series s = el_centro_series(g, true);
   EXPECT_LT(s.balance[0], 2e-3);  // dt = 0.005 s
   EXPECT_GE(loglog_slope(s.dt, s.balance), 1.8);
 }
 
 TEST(Model1ElCentro, EnergyLedgerHoldsAtEveryOutputStep) {
-  const auto g = el_centro_10s();
+  const auto g = record_10s();
   const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kGapSpring);
   const auto r = run(m, g, 0.0025, true);
   double emax = 0.0;
@@ -201,7 +202,7 @@ TEST(Model1ElCentro, EnergyLedgerHoldsAtEveryOutputStep) {
 }
 
 TEST(Model1Events, ClosingsAreLocatedOnTheGap) {
-  const auto g = el_centro_10s();
+  const auto g = record_10s();
   const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kGapSpring);
   const auto r = run(m, g, 0.005, true);
   int closes = 0;

@@ -123,7 +123,7 @@ TEST(Model2Energy, ElasticImpactsLoseNothingAndBalanceAtSecondOrder) {
 
 TEST(Model2Energy, LedgerBalancesWithDissipativeImpacts) {
   const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kClassicalImpact);
-  const auto r = run(m, el_centro_10s(), 0.001);
+  const auto r = run(m, record_10s(), 0.001);
   EXPECT_GT(r.energy.impact_dissipated_J, 0.0);
   EXPECT_LT(r.balance_error_rel, 1e-4);
   // The deck's loss is part of, and here less than, what the impacts dissipate and hand on.
@@ -171,7 +171,7 @@ int count(const bp::integrate::RunResult& r, EventKind k) {
 
 TEST(Model2PersistentContact, PlasticImpactsStickAndPart) {
   const auto m = bp::model::build_model(undamped_bridge(0.0), bp::model::ModelKind::kClassicalImpact);
-  const auto r = run(m, el_centro_10s(), 0.001, true);
+  const auto r = run(m, record_10s(), 0.001, true);
   EXPECT_GT(r.impacts_left + r.impacts_right, 0);
   EXPECT_GT(count(r, EventKind::kContactBegin), 0);
   EXPECT_GT(count(r, EventKind::kContactEnd), 0);
@@ -268,7 +268,7 @@ std::vector<Rk4Impact> rk4_impacts(const bp::model::BridgeSpec& b, const bp::mot
 
 TEST(Model2ElCentro, ImpactSequenceMatchesAnIndependentEventDrivenSolver) {
   const auto b = example_bridge();
-  const auto g = el_centro_10s();
+  BP_EL_CENTRO_OR_SKIP(g);
   const auto ref = rk4_impacts(b, g, 2e-5, 8);
   ASSERT_EQ(ref.size(), 8u);
   const auto m = bp::model::build_model(b, bp::model::ModelKind::kClassicalImpact);
@@ -285,7 +285,7 @@ TEST(Model2ElCentro, ImpactSequenceMatchesAnIndependentEventDrivenSolver) {
 
 TEST(Model2ElCentro, PeakConvergesAndFirstImpactTimesAgree) {
   const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kClassicalImpact);
-  const auto g = el_centro_10s();
+  BP_EL_CENTRO_OR_SKIP(g);
   const auto ref = run(m, g, 0.005 / 64);
   std::vector<double> dts, errs;
   for (int k = 0; k <= 4; ++k) {
@@ -309,7 +309,7 @@ TEST(Model2ElCentro, PeakConvergesAndFirstImpactTimesAgree) {
 TEST(Model2Events, WithoutLocationImpactsConvergeOnlyAtFirstOrder) {
   // The proof that locating each impact inside the step matters.
   const auto b = example_bridge();
-  const auto g = el_centro_10s();
+  BP_EL_CENTRO_OR_SKIP(g);
   const auto ref = rk4_impacts(b, g, 2e-5, 1);
   const auto m = bp::model::build_model(b, bp::model::ModelKind::kClassicalImpact);
   std::vector<double> dts, located, unlocated;

@@ -11,16 +11,10 @@ using namespace bptest;
 namespace bp = bridgepound;
 using bp::model::ModelKind;
 
-bp::motion::GroundMotion synthetic_10s() {
-  bp::motion::MotionRequest r;
-  r.source = "builtin:synthetic";
-  return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
-}
-
 TEST(Model3, ZeroDamperIsModel1ToTheLastDigit) {
   auto b = example_bridge();
   b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 0.0;
-  const auto g = el_centro_10s();
+  const auto g = record_10s();
   for (auto variant : {bp::model::DamperVariant::kPlain, bp::model::DamperVariant::kCompressionOnly}) {
     b.damper = variant;
     const auto r1 = run(bp::model::build_model(b, ModelKind::kGapSpring), g, 0.005, true);
@@ -42,7 +36,7 @@ TEST(Model3, ZeroDamperIsModel1ToTheLastDigit) {
 
 TEST(Model3, DamperEnergyBalancesAndGrowsWithDamping) {
   auto b = example_bridge();
-  const auto g = el_centro_10s();
+  const auto g = record_10s();
   double previous = 0.0;
   for (double c : {1e5, 1e6, 3e6}) {
     b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = c;
@@ -103,7 +97,8 @@ TEST_P(Calibration, DamperTakesTheDecksImpactLossUnderElCentro) {
   auto b = example_bridge();
   b.left.restitution = b.right.restitution = GetParam();
   b.analysis.dt_s = 0.005;
-  const auto c = bp::calibrate::calibrate(b, el_centro_10s());
+  BP_EL_CENTRO_OR_SKIP(g);
+  const auto c = bp::calibrate::calibrate(b, g);
   ASSERT_TRUE(c.reached);
   EXPECT_GT(c.target_deck_loss_J, 0.0);
   EXPECT_LT(std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J, 1e-6);
@@ -141,7 +136,9 @@ TEST(CalibrationSynthetic, ReachedOrHonestlyUnreached) {
 }
 
 TEST(Calibration, EquivalentDampingGrowsAsRestitutionFalls) {
-  for (const auto& g : {el_centro_10s(), synthetic_10s()}) {
+  std::vector<bp::motion::GroundMotion> records = {synthetic_10s()};
+  if (auto ec = el_centro_10s()) records.push_back(*ec);
+  for (const auto& g : records) {
     double zeta[2];
     int i = 0;
     for (double e : {0.7, 0.4}) {
@@ -160,7 +157,7 @@ TEST(Calibration, UnreachableTargetIsFlaggedWithTheClosestValue) {
   bp::calibrate::Settings s;
   s.zeta_min = 1e-5;
   s.zeta_max = 1e-3;  // far too small a damper to take the impact loss
-  const auto c = bp::calibrate::calibrate(b, el_centro_10s(), s);
+  const auto c = bp::calibrate::calibrate(b, record_10s(), s);
   EXPECT_FALSE(c.reached);
   EXPECT_TRUE(c.roots.empty());
   EXPECT_LT(c.achieved_deck_loss_J, c.target_deck_loss_J);
@@ -171,7 +168,7 @@ TEST(Calibration, UnreachableTargetIsFlaggedWithTheClosestValue) {
 TEST(Calibration, NoImpactsNeedNoDamper) {
   auto b = example_bridge();
   b.left.gap_m = b.right.gap_m = 1.0;
-  const auto c = bp::calibrate::calibrate(b, el_centro_10s());
+  const auto c = bp::calibrate::calibrate(b, record_10s());
   EXPECT_TRUE(c.reached);
   EXPECT_EQ(c.c_eq_N_s_per_m, 0.0);
   EXPECT_EQ(c.target_deck_loss_J, 0.0);

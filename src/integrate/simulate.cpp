@@ -110,6 +110,7 @@ class Engine {
 
   RunResult run();
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
+  bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(const Kin& k0, const Kin& k1, double t, double h, RunResult& out) const;
 
  private:
@@ -594,7 +595,11 @@ RunResult Engine::run() {
       int first = -1;
       double tau_first = h;
       for (int i = 0; i < nsw; ++i) {
-        if (switch_value(mask, i, trial, t + h) >= -tolerance(mask, i)) continue;
+        double end = h;  // the bracket's far end: the step end, or an interior dip
+        if (switch_value(mask, i, trial, t + h) >= -tolerance(mask, i)) {
+          // Valid at both ends; a grazing crossing may still dip inside the step.
+          if (!s_.locate_events || !interior_dip(mask, i, k, trial, h, end)) continue;
+        }
         if (!s_.locate_events) {
           if (first < 0) first = i;
           continue;
@@ -604,12 +609,12 @@ RunResult Engine::run() {
           wilson_step(mask, k, t, tau, probe, false);
           return switch_value(mask, i, probe, t + tau) - offset;
         };
-        const double f0 = switch_value(mask, i, k, t) - offset, fh = f(h);
+        const double f0 = switch_value(mask, i, k, t) - offset, fh = f(end);
         double hi = 0.0;
         if (f0 > 0.0 && fh < 0.0) {
           std::uintmax_t iters = 200;
           const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
-          const auto r = boost::math::tools::toms748_solve(f, 0.0, h, f0, fh, tol, iters);
+          const auto r = boost::math::tools::toms748_solve(f, 0.0, end, f0, fh, tol, iters);
           hi = r.second;
         } else if (fh >= 0.0) {
           continue;  // violated only within rounding of the bracket: not an event
@@ -653,6 +658,66 @@ RunResult Engine::run() {
   const double scale = std::max(out.max_abs_input_J, energy_.initial_J);
   out.balance_error_rel = scale > 0.0 ? max_residual_ / scale : 0.0;
   return out;
+}
+
+bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const {
+  // Switching functions that are linear in the displacements follow the step's cubic
+  // interpolant, g(s) = g0 + g1 s + g2 s^2 + g3 s^3; a minimum below -tol inside the step
+  // is a crossing that both step ends miss (a gap that closes and opens within one step).
+  double c[kMaxDof];
+  for (int j = 0; j < n_; ++j) c[j] = 0.0;
+  const Switch& sw = switches_[i];
+  const bool on = bit(mask, i);
+  switch (sw.kind) {
+    case SwitchKind::kGap: {
+      const auto& g = m_.gaps[sw.index];
+      if (g.compression_only) return false;
+      const double sign = on ? 1.0 : -1.0;
+      if (g.a != kGround) c[g.a] += sign;
+      if (g.b != kGround) c[g.b] -= sign;
+      break;
+    }
+    case SwitchKind::kSoil:
+      c[m_.ground_springs[sw.index].dof] = on ? -1.0 : 1.0;
+      break;
+    case SwitchKind::kStick: {
+      if (on) return false;
+      const auto& p = m_.impacts[sw.index];
+      c[p.a] -= 1.0;
+      c[p.b] += 1.0;
+      break;
+    }
+  }
+  double g1 = 0.0, g2 = 0.0, g3 = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    g1 += c[j] * k0.v(j);
+    g2 += c[j] * 0.5 * k0.a(j);
+    g3 += c[j] * (k1.a(j) - k0.a(j)) / (6.0 * h);
+  }
+  const double g0 = switch_value(mask, i, k0, 0.0);
+  // Stationary points: 3 g3 s^2 + 2 g2 s + g1 = 0.
+  const double A = 3.0 * g3, B = 2.0 * g2, C = g1;
+  double roots[2];
+  int nr = 0;
+  if (std::abs(A) * h < 1e-12 * (std::abs(B) + std::abs(C) / h)) {
+    if (B != 0.0) roots[nr++] = -C / B;
+  } else {
+    const double disc = B * B - 4.0 * A * C;
+    if (disc < 0.0) return false;
+    const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    if (q != 0.0) roots[nr++] = C / q;
+    roots[nr++] = q / A;
+  }
+  const double tol = tolerance(mask, i);
+  for (int r = 0; r < nr; ++r) {
+    const double s = roots[r];
+    if (!(s > 0.0 && s < h)) continue;
+    if (g0 + s * (g1 + s * (g2 + s * g3)) < -tol) {
+      at = s;
+      return true;
+    }
+  }
+  return false;
 }
 
 void Engine::interior_peak(const Kin& k0, const Kin& k1, double t, double h, RunResult& out) const {
