@@ -57,12 +57,13 @@ std::uint64_t fnv1a(const std::vector<double>& values) {
 /// A small AT2 text with the given line 4 and values (5 per line).
 std::string at2_text(const std::string& line4, const std::string& units_line,
                      const std::vector<std::string>& values, const std::string& eol = "\n") {
-  std::string s = "PEER NGA STRONG MOTION DATABASE RECORD" + eol +
-                  "Test Event, 1/1/2000, Test Station, 90" + eol + units_line + eol + line4;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    s += (i % 5 == 0 ? eol : std::string("  ")) + values[i];
-  }
-  return s + eol;
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + string.
+  std::string s;
+  s.append("PEER NGA STRONG MOTION DATABASE RECORD").append(eol);
+  s.append("Test Event, 1/1/2000, Test Station, 90").append(eol).append(units_line).append(eol).append(line4);
+  for (std::size_t i = 0; i < values.size(); ++i) s.append(i % 5 == 0 ? eol : std::string("  ")).append(values[i]);
+  s.append(eol);
+  return s;
 }
 
 const std::vector<std::string> kSeven = {".1000000E+00", "-.2556093E-02", "0.00630",
@@ -558,7 +559,7 @@ TEST(Builtin, ErrorsNameTheWholeSource) {
         "sine?frequency=-1", "sine?amplitude=", "quiet?duration=5&"}) {
     const auto e = expect_input_error([&] { bm::builtin_motion(spec); });
     EXPECT_EQ(e.info().key, "motion.source") << spec;
-    EXPECT_EQ(e.info().value, "builtin:" + spec);
+    EXPECT_EQ(e.info().value, std::string("builtin:").append(spec));
     EXPECT_TRUE(contains(e.info().expected, "builtin:quiet?duration=D&dt=H")) << e.what();
   }
   const auto e = expect_input_error([] { bm::read_motion({"builtin:sine?freq=2"}); });
