@@ -1,2 +1,84 @@
+// Google Benchmark suite: whole analyses and a calibration of the example bridge.
+//   ./build/bench/bridgepound_bench            (every benchmark, counters in the table)
+// Uses the first 10 s of El Centro 1940 from ../shared where present, else the built-in
+// synthetic record (the benchmark's label says which).
+
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
+#include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/integrate/simulate.hpp"
+#include "bridgepound/model/model.hpp"
+#include "bridgepound/motion/ground_motion.hpp"
+
+namespace {
+
+namespace bp = bridgepound;
+
+bp::model::BridgeSpec example_bridge() {
+  bp::model::BridgeSpec b;
+  b.deck_mass_kg = 8.0e5;
+  b.pier_stiffness_N_per_m = 4.93e7;
+  b.pier_damping_ratio = 0.05;
+  bp::model::AbutmentSpec a;
+  a.gap_m = 0.025;
+  a.stiffness_N_per_m = a.tension_stiffness_N_per_m = 1.5e8;
+  a.mass_kg = 2.0e5;
+  a.restitution = 0.6;
+  a.equivalent_damping_N_s_per_m = 3.4e6;
+  b.left = b.right = a;
+  b.analysis.dt_s = 0.005;
+  return b;
+}
+
+const bp::motion::GroundMotion& record() {
+  static const bp::motion::GroundMotion g = [] {
+    const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
+    bp::motion::MotionRequest r;
+    r.source = std::filesystem::exists(path) ? path : "builtin:synthetic";
+    return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
+  }();
+  return g;
+}
+
+void analysis(benchmark::State& state, bp::model::ModelKind kind) {
+  const auto m = bp::model::build_model(example_bridge(), kind);
+  bp::integrate::SolverSettings s;
+  s.dt_s = 0.005;
+  s.record_history = false;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto r = bp::integrate::simulate(m, record(), s);
+    benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
+    steps += r.steps;
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["analyses_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(record().source.rfind("builtin:", 0) == 0 ? "synthetic 10 s, dt 0.005" : "El Centro 10 s, dt 0.005");
+}
+
+void BM_Model1Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kGapSpring); }
+void BM_Model2Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kClassicalImpact); }
+void BM_Model3Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kEquivalentDamper); }
+
+void BM_Calibration(benchmark::State& state) {
+  const auto b = example_bridge();
+  int runs = 0;
+  for (auto _ : state) {
+    const auto c = bp::calibrate::calibrate(b, record());
+    benchmark::DoNotOptimize(c.c_eq_N_s_per_m);
+    runs = c.model3_runs;
+  }
+  state.counters["model3_runs"] = runs;
+  state.counters["calibrations_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_Model1Analysis)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Model2Analysis)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Model3Analysis)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Calibration)->Unit(benchmark::kMillisecond);
+
+}  // namespace

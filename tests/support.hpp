@@ -102,6 +102,14 @@ inline bp::motion::GroundMotion sine(double amplitude, double frequency, double 
   return builtin("sine", {{"amplitude", amplitude}, {"frequency", frequency}, {"duration", duration}, {"dt", dt}});
 }
 
+/// Prints a measured figure beside the test's output, for docs/validation.md.
+#define BP_MEASURED(...)                \
+  do {                                  \
+    std::printf("[ MEASURED ] ");       \
+    std::printf(__VA_ARGS__);           \
+    std::printf("\n");                  \
+  } while (0)
+
 /// Least-squares slope of log(err) against log(dt).
 inline double loglog_slope(const std::vector<double>& dt, const std::vector<double>& err) {
   const std::size_t n = dt.size();

@@ -84,6 +84,8 @@ TEST(Model1LinearOscillator, FreeVibrationMatchesClosedFormAtSecondOrder) {
   const double e200 = free_vibration_error(1.0 / 200.0);
   const double e400 = free_vibration_error(1.0 / 400.0);
   const double e800 = free_vibration_error(1.0 / 800.0);
+  BP_MEASURED("free vibration, max error / amplitude over 2 periods: dt=T/200 %.3e, T/400 %.3e, T/800 %.3e "
+              "(ratios %.2f, %.2f)", e200, e400, e800, e200 / e400, e400 / e800);
   EXPECT_LT(e200, 3e-3);
   EXPECT_GE(e200 / e400, 3.5);
   EXPECT_GE(e400 / e800, 3.5);
@@ -94,6 +96,7 @@ TEST(Model1LinearOscillator, PeriodElongationIsWilsonsOwn) {
   EXPECT_NEAR(predicted, 1.8e-4, 0.2e-4);  // the textbook figure for theta = 1.4 at dt/T = 1/200
   double measured = 0.0;
   free_vibration_error(1.0 / 200.0, &measured);
+  BP_MEASURED("period elongation at dt = T/200: predicted %.4e, measured %.4e", predicted, measured);
   // Zero crossings are interpolated linearly between steps: that adds O(dt^2) of its own,
   // far below the elongation at this step.
   EXPECT_NEAR(measured, predicted, 0.1 * predicted);
@@ -141,6 +144,8 @@ TEST(Model1LinearOscillator, HarmonicSteadyStateMatchesClosedFormAtSecondOrder) 
   const double e200 = harmonic_error(1.0 / 200.0);
   const double e400 = harmonic_error(1.0 / 400.0);
   const double e800 = harmonic_error(1.0 / 800.0);
+  BP_MEASURED("harmonic steady state, max error / amplitude: dt=T/200 %.3e, T/400 %.3e, T/800 %.3e", e200, e400,
+              e800);
   EXPECT_LT(e200, 3e-3);
   EXPECT_GE(e200 / e400, 3.5);
   EXPECT_GE(e400 / e800, 3.5);
@@ -175,6 +180,13 @@ Series el_centro_series(const bp::motion::GroundMotion& g, bool locate) {
 TEST(Model1ElCentro, PeakAndEnergyConvergeAtSecondOrderWithManyClosures) {
   BP_EL_CENTRO_OR_SKIP(g);
   const Series s = el_centro_series(g, true);
+  BP_MEASURED("El Centro 10 s, dt 0.005..0.0003125 against dt 0.005/64: slope of peak error %.2f, of final deck "
+              "energy error %.2f; closings %d left, %d right at every dt",
+              loglog_slope(s.dt, s.peak_err), loglog_slope(s.dt, s.energy_err), s.closures.front() / 1000,
+              s.closures.front() % 1000);
+  for (std::size_t i = 0; i < s.dt.size(); ++i)
+    BP_MEASURED("  dt %.6g: peak error %.3e m, energy error %.3e J, balance %.3e", s.dt[i], s.peak_err[i],
+                s.energy_err[i], s.balance[i]);
   EXPECT_GE(loglog_slope(s.dt, s.peak_err), 1.8);
   EXPECT_GE(loglog_slope(s.dt, s.energy_err), 1.8);
   for (int c : s.closures) EXPECT_EQ(c, s.closures.front());
@@ -184,6 +196,7 @@ TEST(Model1ElCentro, PeakAndEnergyConvergeAtSecondOrderWithManyClosures) {
 TEST(Model1ElCentro, BalanceErrorSmallAndSecondOrder) {
   BP_EL_CENTRO_OR_SKIP(g);
   const Series s = el_centro_series(g, true);
+  BP_MEASURED("balance_error_rel at dt 0.005: %.3e; slope %.2f", s.balance[0], loglog_slope(s.dt, s.balance));
   EXPECT_LT(s.balance[0], 2e-3);  // dt = 0.005 s
   EXPECT_GE(loglog_slope(s.dt, s.balance), 1.8);
 }

@@ -116,6 +116,8 @@ TEST(Model2Energy, ElasticImpactsLoseNothingAndBalanceAtSecondOrder) {
   // What remains is Wilson's algorithmic damping of the abutment modes (T = 0.23 s, see
   // the test above): about 3e-4 of the input at dt = 0.001 for this 10 s sine, 4e-5 at
   // 0.0005, falling faster than second order.
+  BP_MEASURED("e = 1, sine 3 m/s2 1.5 Hz 10 s: balance_error_rel %.3e (dt 0.001), %.3e (0.0005), %.3e (0.00025), "
+              "slope %.2f", errs[0], errs[1], errs[2], loglog_slope(dts, errs));
   EXPECT_LT(errs[0], 5e-4);
   EXPECT_LT(errs[1], 1e-4);
   EXPECT_GE(loglog_slope(dts, errs), 1.8);
@@ -278,6 +280,8 @@ TEST(Model2ElCentro, ImpactSequenceMatchesAnIndependentEventDrivenSolver) {
     if (e.kind == EventKind::kImpact) impacts.push_back(e);
   ASSERT_GE(impacts.size(), ref.size());
   for (std::size_t i = 0; i < ref.size(); ++i) {
+    BP_MEASURED("impact %zu: t %.6f s (RK4 %.6f), closing speed %.6f m/s (RK4 %.6f)", i, impacts[i].t_s, ref[i].t,
+                impacts[i].closing_speed_m_s, ref[i].w);
     EXPECT_NEAR(impacts[i].t_s, ref[i].t, 1e-4) << "impact " << i;
     EXPECT_NEAR(impacts[i].closing_speed_m_s, ref[i].w, 2e-3 * std::abs(ref[i].w)) << "impact " << i;
   }
@@ -293,6 +297,7 @@ TEST(Model2ElCentro, PeakConvergesAndFirstImpactTimesAgree) {
     dts.push_back(dt);
     errs.push_back(std::abs(run(m, g, dt).deck_peak_abs_x_m - ref.deck_peak_abs_x_m));
   }
+  BP_MEASURED("model 2 El Centro: slope of peak error %.2f", loglog_slope(dts, errs));
   EXPECT_GE(loglog_slope(dts, errs), 1.8);
   auto impact_times = [&](double dt) {
     std::vector<double> t;
@@ -303,7 +308,10 @@ TEST(Model2ElCentro, PeakConvergesAndFirstImpactTimesAgree) {
   const auto a = impact_times(0.001), c = impact_times(0.0005);
   ASSERT_EQ(a.size(), 5u);
   ASSERT_EQ(c.size(), 5u);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(a[i], c[i], 1e-4) << "impact " << i;
+  for (int i = 0; i < 5; ++i) {
+    BP_MEASURED("impact %d: t %.7f s (dt 0.001), %.7f s (dt 0.0005)", i, a[i], c[i]);
+    EXPECT_NEAR(a[i], c[i], 1e-4) << "impact " << i;
+  }
 }
 
 TEST(Model2Events, WithoutLocationImpactsConvergeOnlyAtFirstOrder) {
@@ -319,6 +327,8 @@ TEST(Model2Events, WithoutLocationImpactsConvergeOnlyAtFirstOrder) {
     located.push_back(std::abs(run(m, g, dt, false, true).events.front().closing_speed_m_s - ref[0].w));
     unlocated.push_back(std::abs(run(m, g, dt, false, false).events.front().closing_speed_m_s - ref[0].w));
   }
+  BP_MEASURED("first impact's closing speed: slope %.2f located, %.2f unlocated", loglog_slope(dts, located),
+              loglog_slope(dts, unlocated));
   EXPECT_LT(loglog_slope(dts, unlocated), 1.4);
   EXPECT_GE(loglog_slope(dts, located), 1.8);
 }

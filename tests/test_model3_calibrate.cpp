@@ -101,6 +101,12 @@ TEST_P(Calibration, DamperTakesTheDecksImpactLossUnderElCentro) {
   const auto c = bp::calibrate::calibrate(b, g);
   ASSERT_TRUE(c.reached);
   EXPECT_GT(c.target_deck_loss_J, 0.0);
+  BP_MEASURED("El Centro e %.1f: c_eq %.4g N s/m, zeta %.2f %% (deck on abutment), %.2f %% (pier), %.2f %% "
+              "(pier+abutment); L2 %.6g J, |L3-L2|/L2 %.1e; %zu root(s); %d model-3 runs; peak ratio %.3f",
+              GetParam(), c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
+              100 * c.zeta_deck_on_pier_and_abutment, c.target_deck_loss_J,
+              std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J, c.roots.size(),
+              c.model3_runs, c.agreement.peak_ratio);
   EXPECT_LT(std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J, 1e-6);
   EXPECT_EQ(c.c_eq_N_s_per_m, c.roots.front());
   for (std::size_t i = 1; i < c.roots.size(); ++i) EXPECT_LT(c.roots[i - 1], c.roots[i]);
@@ -123,6 +129,9 @@ TEST(CalibrationSynthetic, ReachedOrHonestlyUnreached) {
     b.analysis.dt_s = 0.005;
     const auto c = bp::calibrate::calibrate(b, g);
     const double rel = std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J;
+    BP_MEASURED("synthetic e %.1f: %s, c_eq %.4g N s/m, zeta %.2f %%, L2 %.6g J, |L3-L2|/L2 %.1e", e,
+                c.reached ? "reached" : "NOT reached", c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment,
+                c.target_deck_loss_J, rel);
     if (c.reached) {
       EXPECT_LT(rel, 1e-6) << e;
     } else {
