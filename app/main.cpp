@@ -178,10 +178,12 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
                         "zeta_deck_on_pier_and_abutment,target_deck_loss_J,achieved_deck_loss_J,reached,"
                         "peak_ratio,rms_error_rel,correlation\n";
     std::string lines;
+    double duration_run = 0.0;
     for (double e : es) {
       auto b = bridge;
       b.left.restitution = b.right.restitution = e;
       const auto c = bp::calibrate::calibrate(b, record, settings);
+      duration_run = c.model2.result.duration_s;
       const fs::path sub = dir.staging() / fmt::format("e{:.2f}", e);
       fs::create_directory(sub);
       bp::io::write_calibration_outputs(c, settings, sub);
@@ -197,8 +199,7 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
     bp::io::write_text(dir.staging() / "calibration_table.csv", table);
     dir.commit();
     fmt::print("equivalent damping against restitution ({}), {} s of {}\n",
-               bridge.title.empty() ? bridge.file : bridge.title,
-               bridge.motion_duration_s > 0 ? bridge.motion_duration_s : record.duration_s(), record.source);
+               bridge.title.empty() ? bridge.file : bridge.title, duration_run, record.source);
     fmt::print("      e     c_eq N s/m   zeta %   zeta %   zeta %     L2 (J)  reached   peak\n");
     fmt::print("                        deck-abut deck-pier pier+abut                  ratio\n");
     fmt::print("{}", lines);

@@ -5,6 +5,8 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 
+#include "bridgepound/core/error.hpp"
+
 namespace bridgepound::calibrate {
 
 Ratios damping_ratios(const model::BridgeSpec& b, double c) {
@@ -32,6 +34,10 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
   const double target = r.model2.result.energy.deck_impact_loss_J;
   r.target_deck_loss_J = target;
+  if (!(bridge.right.stiffness_N_per_m > 0.0))
+    throw InputError({bridge.file, 0, "abutments.right.stiffness", "0",
+                      "the calibration's range is set in damping ratios of the deck on the abutment "
+                      "spring; expected an abutment stiffness > 0"});
   const double c_unit = 2.0 * std::sqrt(bridge.right.stiffness_N_per_m * bridge.deck_mass_kg);
   r.c_min_N_s_per_m = s.zeta_min * c_unit;
   r.c_max_N_s_per_m = s.zeta_max * c_unit;

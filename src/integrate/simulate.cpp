@@ -89,7 +89,7 @@ struct WilsonCoef {
 class Engine {
  public:
   Engine(const model::Model& m, const motion::GroundMotion& motion, const SolverSettings& s)
-      : m_(m), ag_(motion), s_(s), n_(m.dof()), duration_(motion.duration_s()) {
+      : m_(m), ag_(motion), s_(s), n_(m.dof()), duration_(motion.analysis_end_s()) {
     if (n_ < 1 || n_ > kMaxDof) throw NumericalError("model has an unsupported number of dofs", 0.0);
     for (int i = 0; i < static_cast<int>(m.gaps.size()); ++i) switches_.push_back({SwitchKind::kGap, i});
     for (int i = 0; i < static_cast<int>(m.ground_springs.size()); ++i)
@@ -263,7 +263,10 @@ class Engine {
     const double u = gap_u(g, k.x) - g.gap_m;
     if (!g.compression_only) return u;
     const double force = g.stiffness_N_per_m * u + g.damping_N_s_per_m * gap_ud(g, k.v);
-    return std::min(u, force / g.stiffness_N_per_m);  // in metres, so one tolerance serves
+    // In metres, so one tolerance serves; a spring of zero stiffness scales by c x 1 s.
+    const double scale = g.stiffness_N_per_m > 0.0 ? g.stiffness_N_per_m
+                         : g.damping_N_s_per_m > 0.0 ? g.damping_N_s_per_m : 1.0;
+    return std::min(u, force / scale);
   }
 
   /// Contact force of stuck pair i (> 0: compressive), from the full residual.
@@ -360,10 +363,10 @@ class Engine {
     }
     return p;
   }
-  double input_power(const Vec& v, double t) const {
+  double input_power(const Vec& v, double ag) const {
     double s = 0.0;
     for (int i = 0; i < n_; ++i) s += mass_[i] * v(i);
-    return -s * ag_(t);
+    return -s * ag;
   }
 
   // ---- event handling ---------------------------------------------------------------
@@ -615,6 +618,8 @@ RunResult Engine::run() {
           std::uintmax_t iters = 200;
           const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
           const auto r = boost::math::tools::toms748_solve(f, 0.0, end, f0, fh, tol, iters);
+          if (iters >= 200 && !tol(r.first, r.second))
+            throw NumericalError("an event could not be located within its step", t);
           hi = r.second;
         } else if (fh >= 0.0) {
           continue;  // violated only within rounding of the bracket: not an event
@@ -754,8 +759,11 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
   // linear, so v(s) is quadratic and v(h/2) = v0 + h (3 a0 + a1) / 8. With a_g linear too,
   // the input power is a cubic and Simpson integrates it exactly; the dashpot powers
   // (quartics) to O(h^5). What is left in the balance is the integrator's own error.
+  // The load is the one the integrator saw: a_g linear between the step's ends.
   Vec vm = k0.v + (h / 8.0) * (3.0 * k0.a + k1.a);
-  energy_.input_J += h / 6.0 * (input_power(k0.v, t) + 4.0 * input_power(vm, t + 0.5 * h) + input_power(k1.v, t + h));
+  const double ag0 = ag_(t), ag1 = ag_(t + h);
+  energy_.input_J += h / 6.0 * (input_power(k0.v, ag0) + 4.0 * input_power(vm, 0.5 * (ag0 + ag1)) +
+                                input_power(k1.v, ag1));
   energy_.damping_J += h / 6.0 * (dashpot_power(k0.v) + 4.0 * dashpot_power(vm) + dashpot_power(k1.v));
   energy_.equivalent_damper_J +=
       h / 6.0 * (damper_power(mask, k0.v) + 4.0 * damper_power(mask, vm) + damper_power(mask, k1.v));

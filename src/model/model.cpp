@@ -95,6 +95,13 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
                    bridge.right.initial_displacement_m};
   m.initial_v_m_s = {bridge.left.initial_velocity_m_s, bridge.initial_deck_velocity_m_s,
                      bridge.right.initial_velocity_m_s};
+  for (const auto& p : m.impacts) {
+    const double d = p.gap_m - (m.initial_x_m[p.a] - m.initial_x_m[p.b]);
+    if (d < 0.0)
+      throw InputError({bridge.file, 0, "initial", std::to_string(d) + " m",
+                        std::string("the initial displacements close the ") + side_name(p.side) +
+                            " gap beyond contact (separation < 0); expected separations >= 0"});
+  }
   return m;
 }
 

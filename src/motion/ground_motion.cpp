@@ -152,6 +152,11 @@ GroundMotion prepare(const GroundMotion& record, double scale, double duration_s
                                     "at most the record's duration, 0 s (the record " +
                                         record.source + " is empty)"});
   }
+  if (out.points() < 2)
+    throw InputError(InputErrorInfo{"", 0, duration_s > 0.0 ? "motion.duration" : "motion.source",
+                                    duration_s > 0.0 ? format_double(duration_s) : record.source,
+                                    "a record of at least two samples to analyse (one step)"});
+  if (duration_s > 0.0) out.end_s = duration_s;
   for (double& a : out.accel_m_s2) a *= scale;
   return out;
 }

@@ -30,10 +30,15 @@ struct GroundMotion {
   std::string description;  ///< event/station line of the header, or the built-in's parameters
   double dt_s = 0.0;
   std::vector<double> accel_m_s2;  ///< samples, SI
+  /// Where an analysis ends, s: a requested duration (set by `prepare`, at most the last
+  /// sample's time), or 0 for the last sample.
+  double end_s = 0.0;
 
   std::size_t points() const { return accel_m_s2.size(); }
   /// Time of the last sample, (points - 1) dt.
   double duration_s() const;
+  /// How long an analysis of this motion runs: end_s if set, else duration_s().
+  double analysis_end_s() const { return end_s > 0.0 ? end_s : duration_s(); }
   /// max |a|, m/s2, and the time of the first sample where it occurs.
   double pga_m_s2() const;
   double pga_time_s() const;
@@ -65,7 +70,9 @@ std::vector<BuiltinInfo> builtin_list();
 
 /// The record as an analysis uses it: values multiplied by `scale`, cut after
 /// `duration_s` (0 = the whole record; a duration longer than the record is an InputError
-/// naming both). The last sample kept is the first at or after duration_s.
+/// naming both). The last sample kept is the first at or after duration_s, and end_s is
+/// set to duration_s so the analysis stops exactly there. Fewer than two samples left is an
+/// InputError.
 GroundMotion prepare(const GroundMotion& record, double scale, double duration_s);
 
 /// a_g(t) linear between samples; t is clamped to [0, duration]. O(1), no allocation.
