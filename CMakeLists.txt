@@ -35,6 +35,8 @@ add_library(bridgepound
   src/run/run.cpp
   src/run/agreement.cpp
   src/calibrate/calibrate.cpp
+  src/report/plot.cpp
+  src/study/study.cpp
 )
 target_include_directories(bridgepound PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
