@@ -20,6 +20,11 @@ find_package(Boost 1.71 REQUIRED)
 
 add_library(bridgepound_warnings INTERFACE)
 target_compile_options(bridgepound_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wrestrict falsely inside libstdc++ for "literal" + std::string at -O2
+# (GCC bug 105651, fixed in GCC 13); the code is correct, so that one warning is off there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(bridgepound_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_library(bridgepound
   src/core/error.cpp

@@ -4,7 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <mutex>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +20,7 @@
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/run/run.hpp"
+#include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
 
 namespace bp = bridgepound;
@@ -208,6 +214,51 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
   return 0;
 }
 
+/// A progress bar on stderr (cases done, rate, time left), redrawn at most 10 times a second.
+class ProgressBar {
+ public:
+  void operator()(std::size_t done, std::size_t total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double s = std::chrono::duration<double>(now - start_).count();
+    const double rate = s > 0 ? static_cast<double>(done) / s : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+    const int width = 30, filled = static_cast<int>(width * done / std::max<std::size_t>(1, total));
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu cases, %.0f/s, %.0f s left ", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), done, total, rate, left);
+    if (done == total) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
+};
+
+int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, bool force) {
+  if (jobs < 0) throw bp::InputError({"command line", 0, "--jobs", std::to_string(jobs), "expected a number of jobs >= 1 (0: every core)"});
+  const auto study = bp::study::load_study(study_file);
+  const fs::path target = out.empty() ? bp::io::default_output_dir(study_file, "sweep") : fs::path(out);
+  std::vector<fs::path> inputs = {study_file, study.bridge_file};
+  for (const auto& m : study.motions)
+    if (m.rfind("builtin:", 0) != 0) inputs.push_back(m);
+  bp::io::OutputDir dir(target, force, inputs);
+  bp::study::Options opt;
+  opt.jobs = jobs;
+  ProgressBar bar;
+  if (isatty(STDERR_FILENO)) opt.progress = [&bar](std::size_t d, std::size_t t) { bar(d, t); };
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string csv = bp::study::run_study(study, opt);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bp::io::write_text(dir.staging() / "results.csv", csv);
+  dir.commit();
+  const auto n = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+  fmt::print("sweep {}: {} analyses in {:.2f} s\n  results in {}/results.csv\n", study_file, n, seconds,
+             dir.target().string());
+  return 0;
+}
+
 int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt) {
   if (source.empty()) {
     fmt::print("Built-in records (use as builtin:NAME):\n");
@@ -266,6 +317,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cal_opt.add_to(cal);
 
+  std::string sweep_file, sweep_out;
+  int sweep_jobs = 0;
+  bool sweep_force = false;
+  auto* sweep = app.add_subcommand("sweep", "Many analyses: the cartesian product of a study file's models, motions "
+                                            "and varied bridge keys, in parallel; one results.csv");
+  sweep->add_option("STUDY", sweep_file, "Study file (TOML)")->required();
+  sweep->add_option("--jobs,-j", sweep_jobs, "Parallel jobs (default: every core)");
+  sweep->add_option("--out", sweep_out, "Results folder (default: a new folder named after the study)");
+  sweep->add_flag("--force", sweep_force, "Replace an existing results folder given with --out");
+
   std::string motion_source, motion_format = "auto", motion_units = "g";
   double motion_dt = 0.0;
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
@@ -290,6 +351,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force);
     if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
   } catch (const bp::InputError& e) {

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 file(GLOB BRIDGEPOUND_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(bridgepound_tests ${BRIDGEPOUND_TEST_SOURCES})
 target_link_libraries(bridgepound_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json fmt::fmt)
 # Real records live beside the repository (../shared); tests that need them skip, saying so,
 # where that folder is absent.
 target_compile_definitions(bridgepound_tests PRIVATE

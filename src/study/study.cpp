@@ -1,1 +1,348 @@
-// placeholder
+#include "bridgepound/study/study.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <toml++/toml.h>
+
+#include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/run/run.hpp"
+#include "bridgepound/units/units.hpp"
+
+namespace bridgepound::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+long line_of(const toml::node& n) { return static_cast<long>(n.source().begin.line); }
+
+[[noreturn]] void fail(const std::string& file, const toml::node* n, const std::string& key,
+                       const std::string& value, const std::string& expected) {
+  throw InputError({file, n ? line_of(*n) : 0, key, value, expected});
+}
+
+std::string value_text(const toml::node& n) {
+  if (auto s = n.as_string()) return s->get();
+  std::ostringstream o;
+  o << toml::toml_formatter{n};
+  return o.str();
+}
+
+/// A value as TOML text for an override: strings quoted, floats in their shortest form.
+std::string as_toml(const toml::node& n) {
+  if (auto f = n.as_floating_point()) return fmt::format("{}", f->get());
+  std::ostringstream o;
+  o << toml::toml_formatter{n};
+  return o.str();
+}
+
+std::string number_text(double v) { return fmt::format("{}", v); }
+
+void read_range(const std::string& file, const std::string& key, const toml::table& t, Parameter& p) {
+  for (const auto& [k, v] : t)
+    if (k.str() != "log" && k.str() != "linear" && k.str() != "points")
+      fail(file, &v, "vary." + key + "." + std::string(k.str()), value_text(v),
+           "unknown key in a range; expected log = [a, b] or linear = [a, b], and points = N");
+  const toml::node* lg = t.get("log");
+  const toml::node* li = t.get("linear");
+  const toml::node* pts = t.get("points");
+  if ((lg != nullptr) == (li != nullptr))
+    fail(file, &t, "vary." + key, "", "a range needs exactly one of log = [a, b] or linear = [a, b]");
+  const toml::node* ends = lg ? lg : li;
+  const auto* arr = ends->as_array();
+  auto num = [&](const toml::node* n) -> std::optional<double> {
+    if (!n) return std::nullopt;
+    if (auto i = n->as_integer()) return static_cast<double>(i->get());
+    if (auto f = n->as_floating_point()) return f->get();
+    return std::nullopt;
+  };
+  if (!arr || arr->size() != 2 || !num(arr->get(0)) || !num(arr->get(1)))
+    fail(file, ends, "vary." + key, value_text(*ends), "expected two numbers (SI), e.g. [1e7, 1e9]");
+  const double a = *num(arr->get(0)), b = *num(arr->get(1));
+  if (!pts || !pts->as_integer() || pts->as_integer()->get() < 2 || pts->as_integer()->get() > 100000)
+    fail(file, pts ? pts : &t, "vary." + key + ".points", pts ? value_text(*pts) : "",
+         "expected a whole number of points, 2 to 100000");
+  const long n = static_cast<long>(pts->as_integer()->get());
+  if (lg && !(a > 0.0 && b > 0.0))
+    fail(file, ends, "vary." + key, value_text(*ends), "a logarithmic range needs both ends > 0");
+  if (!std::isfinite(a) || !std::isfinite(b))
+    fail(file, ends, "vary." + key, value_text(*ends), "expected finite ends");
+  for (long i = 0; i < n; ++i) {
+    const double f = static_cast<double>(i) / static_cast<double>(n - 1);
+    const double v = i == n - 1 ? b : lg ? a * std::pow(b / a, f) : a + (b - a) * f;
+    p.values.push_back(number_text(v));
+  }
+}
+
+/// Flattens [vary] (or [set]) into dotted keys; a table holding log/linear/points is a range.
+void flatten_into(const toml::table& t, const std::string& prefix,
+                  std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix + std::string(k.str());
+    if (const auto* sub = v.as_table(); sub && !sub->contains("log") && !sub->contains("linear") && !sub->contains("points"))
+      flatten_into(*sub, key + ".", out);
+    else
+      out.emplace_back(key, &v);
+  }
+}
+
+/// The same in the order the keys are written in the file (toml++ keeps tables sorted).
+std::vector<std::pair<std::string, const toml::node*>> flatten(const toml::table& t) {
+  std::vector<std::pair<std::string, const toml::node*>> out;
+  flatten_into(t, "", out);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    const auto &pa = a.second->source().begin, &pb = b.second->source().begin;
+    return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
+  });
+  return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+StudySpec parse_study(const std::string& text, const std::string& name, const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError({name, static_cast<long>(e.source().begin.line), "", "",
+                      "not valid TOML: " + std::string(e.description())});
+  }
+  StudySpec s;
+  s.file = name;
+  for (const auto& [k, v] : root) {
+    static const char* known[] = {"bridge", "models", "motions", "duration", "calibrate", "vary", "set"};
+    if (std::find(std::begin(known), std::end(known), k.str()) == std::end(known))
+      fail(name, &v, std::string(k.str()), "",
+           "unknown key in a study file; expected one of: bridge, models, motions, duration, calibrate, vary, set");
+  }
+  auto resolve = [&](const std::string& p) {
+    if (p.rfind("builtin:", 0) == 0 || fs::path(p).is_absolute()) return p;
+    return (fs::path(base_dir) / p).lexically_normal().string();
+  };
+  const toml::node* br = root.get("bridge");
+  if (!br) throw InputError({name, 0, "bridge", "", "missing: the bridge file the study varies"});
+  if (!br->as_string()) fail(name, br, "bridge", value_text(*br), "expected a path (string)");
+  s.bridge_file = resolve(br->as_string()->get());
+
+  const toml::node* mo = root.get("models");
+  if (!mo) throw InputError({name, 0, "models", "", "missing: the models to run, e.g. models = [1, 2]"});
+  const auto* marr = mo->as_array();
+  if (!marr || marr->empty()) fail(name, mo, "models", value_text(*mo), "expected a list of models, e.g. [1, 2]");
+  for (const auto& m : *marr) {
+    const std::string t = m.as_integer() ? std::to_string(m.as_integer()->get())
+                          : m.as_string() ? m.as_string()->get() : value_text(m);
+    try {
+      s.models.push_back(model::parse_model_kind(t));
+    } catch (const InputError&) {
+      fail(name, &m, "models", t, "expected 1, 2, 3, gap-spring, classical-impact or equivalent-damper");
+    }
+  }
+  if (const toml::node* mt = root.get("motions")) {
+    const auto* arr = mt->as_array();
+    if (!arr || arr->empty()) fail(name, mt, "motions", value_text(*mt), "expected a list of record paths or builtin:NAME");
+    for (const auto& m : *arr) {
+      if (!m.as_string()) fail(name, &m, "motions", value_text(m), "expected a path or builtin:NAME (string)");
+      s.motions.push_back(resolve(m.as_string()->get()));
+    }
+  }
+  if (const toml::node* d = root.get("duration")) {
+    double v = -1;
+    if (auto i = d->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = d->as_floating_point()) v = f->get();
+    else if (auto str = d->as_string()) {
+      try {
+        v = units::parse_si(str->get(), units::kTime);
+      } catch (const std::invalid_argument& e) {
+        fail(name, d, "duration", str->get(), e.what());
+      }
+    }
+    if (!(v > 0.0) || !std::isfinite(v)) fail(name, d, "duration", value_text(*d), "expected a duration > 0 s");
+    s.duration_s = v;
+  }
+  if (const toml::node* c = root.get("calibrate")) {
+    if (!c->as_boolean()) fail(name, c, "calibrate", value_text(*c), "expected true or false");
+    s.calibrate = c->as_boolean()->get();
+    if (s.calibrate && std::find(s.models.begin(), s.models.end(), model::ModelKind::kEquivalentDamper) == s.models.end())
+      fail(name, c, "calibrate", "true", "a calibration per case gives model 3's damper: add 3 to models");
+  }
+  if (const toml::node* v = root.get("vary")) {
+    if (!v->as_table()) fail(name, v, "vary", value_text(*v), "expected a table [vary]");
+    for (const auto& [key, node] : flatten(*v->as_table())) {
+      Parameter p;
+      p.key = key;
+      if (const auto* arr = node->as_array()) {
+        if (arr->empty()) fail(name, node, "vary." + key, "[]", "expected at least one value");
+        for (const auto& x : *arr) p.values.push_back(as_toml(x));
+      } else if (const auto* t = node->as_table()) {
+        read_range(name, key, *t, p);
+      } else {
+        fail(name, node, "vary." + key, value_text(*node),
+             "expected a list of values or a range {log = [a, b], points = N}");
+      }
+      s.vary.push_back(std::move(p));
+    }
+  }
+  if (const toml::node* st = root.get("set")) {
+    if (!st->as_table()) fail(name, st, "set", value_text(*st), "expected a table [set]");
+    for (const auto& [key, node] : flatten(*st->as_table())) s.set.emplace_back(key, as_toml(*node));
+  }
+  return s;
+}
+
+StudySpec load_study(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || fs::is_directory(path)) throw InputError({path, 0, "", "", "cannot open the study file for reading"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  const fs::path dir = fs::path(path).parent_path();
+  return parse_study(text.str(), path, dir.empty() ? "." : dir.string());
+}
+
+std::vector<Case> cases(const StudySpec& s) {
+  std::vector<Case> out;
+  const std::size_t nm = std::max<std::size_t>(1, s.motions.size());
+  std::vector<std::size_t> idx(s.vary.size(), 0);
+  for (std::size_t m = 0; m < nm; ++m) {
+    std::fill(idx.begin(), idx.end(), 0);
+    while (true) {
+      for (auto kind : s.models) out.push_back({out.size(), m, idx, kind});
+      // Odometer: the last parameter varies fastest.
+      int p = static_cast<int>(idx.size()) - 1;
+      while (p >= 0 && ++idx[p] == s.vary[p].values.size()) idx[p--] = 0;
+      if (p < 0) break;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+struct Prepared {
+  model::BridgeSpec bridge;
+  const motion::GroundMotion* record = nullptr;
+};
+
+}  // namespace
+
+std::string run_study(const StudySpec& s, const Options& options) {
+  std::ifstream in(s.bridge_file, std::ios::binary);
+  if (!in || fs::is_directory(s.bridge_file))
+    throw InputError({s.file, 0, "bridge", s.bridge_file, "cannot open the bridge file for reading"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string bridge_text = text.str();
+  const fs::path bdir = fs::path(s.bridge_file).parent_path();
+  const std::string base_dir = bdir.empty() ? "." : bdir.string();
+
+  // Every case's bridge is built (and so checked) before anything runs.
+  const std::vector<Case> all = cases(s);
+  std::vector<Prepared> prepared(all.size());
+  std::map<std::string, motion::GroundMotion> records;
+  for (const Case& c : all) {
+    std::vector<io::Override> o;
+    for (const auto& [k, v] : s.set) o.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
+    if (!s.motions.empty())
+      o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
+                   s.file + ": motions = " + s.motions[c.motion]});
+    if (s.duration_s > 0.0)
+      o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
+    for (std::size_t p = 0; p < s.vary.size(); ++p) {
+      const std::string& v = s.vary[p].values[c.values[p]];
+      o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
+    }
+    Prepared& pc = prepared[c.index];
+    pc.bridge = io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
+    (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
+    const auto& mr = pc.bridge.motion;
+    const std::string key = fmt::format("{}\n{}\n{}\n{}", mr.source, static_cast<int>(mr.format),
+                                        static_cast<int>(mr.units), mr.dt_s);
+    auto it = records.find(key);
+    if (it == records.end()) it = records.emplace(key, run::read_record(pc.bridge)).first;
+    pc.record = &it->second;
+  }
+
+  // Run in parallel; each case writes only its own row.
+  std::vector<std::string> rows(all.size());
+  std::vector<std::exception_ptr> errors(all.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < all.size(); i = next++) {
+      try {
+        const Case& c = all[i];
+        const Prepared& pc = prepared[i];
+        run::Analysis a;
+        std::string calib;
+        if (s.calibrate && c.model == model::ModelKind::kEquivalentDamper) {
+          auto cal = calibrate::calibrate(pc.bridge, *pc.record);
+          calib = fmt::format(",{},{},{},{},{},{},{},{},{}", cal.c_eq_N_s_per_m, cal.zeta_deck_on_abutment,
+                              cal.zeta_deck_on_pier, cal.zeta_deck_on_pier_and_abutment, cal.reached,
+                              cal.target_deck_loss_J, cal.agreement.peak_ratio, cal.agreement.rms_error_rel,
+                              cal.agreement.correlation);
+          a = std::move(cal.model3);
+        } else {
+          a = run::analyze(pc.bridge, c.model, *pc.record, false);
+          if (s.calibrate) calib = ",,,,,,,,,";
+        }
+        const auto& r = a.result;
+        const auto& e = r.energy;
+        std::string row = fmt::format("{},{},{}", i, csv_field(pc.record->source), model::model_name(c.model));
+        for (std::size_t p = 0; p < s.vary.size(); ++p) {
+          std::string v = s.vary[p].values[c.values[p]];
+          if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
+            v = v.substr(1, v.size() - 2);  // a string value: its text
+          row += "," + csv_field(v);
+        }
+        row += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.deck_peak_abs_x_m, r.deck_max_x_m,
+                           r.deck_min_x_m, r.deck_peak_time_s, r.closures_left, r.closures_right, r.impacts_left,
+                           r.impacts_right, e.input_J, e.impact_dissipated_J, e.deck_impact_loss_J,
+                           e.equivalent_damper_J, e.damping_J, r.balance_error_rel);
+        rows[i] = row + calib + "\n";
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      const std::size_t d = ++done;
+      if (options.progress) options.progress(d, all.size());
+    }
+  };
+  int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(1, all.size())));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);  // the first failing case, whatever the number of jobs
+
+  std::string csv = "case,motion,model";
+  for (const auto& p : s.vary) csv += "," + csv_field(p.key);
+  csv += ",peak_abs_displacement_m,max_displacement_m,min_displacement_m,peak_time_s,closures_left,"
+         "closures_right,impacts_left,impacts_right,input_J,impact_dissipated_J,deck_impact_loss_J,"
+         "equivalent_damper_J,damping_J,balance_error_rel";
+  if (s.calibrate)
+    csv += ",c_eq_N_s_m,zeta_deck_on_abutment,zeta_deck_on_pier,zeta_deck_on_pier_and_abutment,"
+           "calibration_reached,target_deck_loss_J,agreement_peak_ratio,agreement_rms_error_rel,"
+           "agreement_correlation";
+  csv += "\n";
+  for (const auto& r : rows) csv += r;
+  return csv;
+}
+
+}  // namespace bridgepound::study

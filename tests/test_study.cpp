@@ -1,0 +1,136 @@
+// Studies: reading study files, the order of cases, and results independent of --jobs.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/run/run.hpp"
+#include "bridgepound/study/study.hpp"
+#include "support.hpp"
+
+namespace {
+
+namespace bp = bridgepound;
+namespace fs = std::filesystem;
+
+const std::string kExampleDir = std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples";
+
+bp::study::StudySpec study(const std::string& text) {
+  return bp::study::parse_study(text, "s.toml", kExampleDir);
+}
+
+TEST(Study, RangesListsAndOrder) {
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1, "classical-impact"]
+motions = ["builtin:synthetic", "builtin:sine?amplitude=2&frequency=1&duration=5&dt=0.01"]
+[vary]
+"abutments.stiffness" = { log = [1e7, 1e9], points = 3 }
+abutments.gap = ["25 mm", 0.05]
+)");
+  ASSERT_EQ(s.vary.size(), 2u);
+  EXPECT_EQ(s.vary[0].key, "abutments.stiffness");
+  ASSERT_EQ(s.vary[0].values.size(), 3u);
+  EXPECT_DOUBLE_EQ(std::stod(s.vary[0].values[1]), 1e8);
+  EXPECT_EQ(s.vary[1].key, "abutments.gap");
+  EXPECT_EQ(s.vary[1].values[0], "'25 mm'");  // TOML text, applied as abutments.gap = '25 mm'
+  const auto c = bp::study::cases(s);
+  ASSERT_EQ(c.size(), 2u * 3u * 2u * 2u);
+  // Motions outermost, then the parameters in file order (first slowest), then models.
+  EXPECT_EQ(c[0].motion, 0u);
+  EXPECT_EQ(c[1].model, bp::model::ModelKind::kClassicalImpact);
+  EXPECT_EQ(c[2].values, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(c[4].values, (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(c[12].motion, 1u);
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(c[i].index, i);
+}
+
+void expect_error(const std::string& text, const std::string& key, long line) {
+  try {
+    (void)study(text);
+    FAIL() << "accepted: " << text;
+  } catch (const bp::InputError& e) {
+    EXPECT_EQ(e.info().key, key) << e.what();
+    EXPECT_EQ(e.info().line, line) << e.what();
+    EXPECT_EQ(e.info().file, "s.toml");
+  }
+}
+
+TEST(Study, BadStudyFilesNameFileLineAndKey) {
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\ncolour = 3\n", "colour", 3);
+  expect_error("bridge = \"b.toml\"\nmodels = [4]\n", "models", 2);
+  expect_error("bridge = \"b.toml\"\nmodels = []\n", "models", 2);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { log = [0, 1], points = 3 }\n",
+               "vary.abutments.gap", 4);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { linear = [0, 1], points = 1 }\n",
+               "vary.abutments.gap.points", 4);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = 3\n", "vary.abutments.gap", 4);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\ncalibrate = true\n", "calibrate", 3);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\nduration = \"3 kg\"\n", "duration", 3);
+}
+
+TEST(Study, ABadVariedValueIsCaughtBeforeAnythingRuns) {
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1]
+[vary]
+"abutments.restitution" = [0.5, 1.5]
+)");
+  try {
+    (void)bp::study::run_study(s, {});
+    FAIL();
+  } catch (const bp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("[vary] abutments.restitution = 1.5"), std::string::npos) << e.what();
+    EXPECT_EQ(e.info().key, "abutments.restitution");
+  }
+}
+
+TEST(Study, ResultsAreTheSameForAnyNumberOfJobs) {
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1, 2, 3]
+duration = 5.0
+[vary]
+"abutments.stiffness" = { log = [3e7, 3e8], points = 4 }
+"abutments.restitution" = [0.4, 0.8]
+"abutments.equivalent_damping" = [1e6]
+)");
+  bp::study::Options one, two, many;
+  one.jobs = 1;
+  two.jobs = 2;
+  many.jobs = 7;
+  const std::string a = bp::study::run_study(s, one);
+  EXPECT_EQ(a, bp::study::run_study(s, two));
+  EXPECT_EQ(a, bp::study::run_study(s, many));
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 1 + 4 * 2 * 3);
+  EXPECT_EQ(a.substr(0, a.find('\n')),
+            "case,motion,model,abutments.stiffness,abutments.restitution,abutments.equivalent_damping,"
+            "peak_abs_displacement_m,max_displacement_m,min_displacement_m,peak_time_s,closures_left,"
+            "closures_right,impacts_left,impacts_right,input_J,impact_dissipated_J,deck_impact_loss_J,"
+            "equivalent_damper_J,damping_J,balance_error_rel");
+}
+
+TEST(Study, ARowEqualsTheSingleRun) {
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [2]
+duration = 5.0
+[vary]
+"abutments.stiffness" = [4e8]
+)");
+  const std::string csv = bp::study::run_study(s, {});
+  auto b = bptest::example_bridge();
+  b.left.stiffness_N_per_m = b.right.stiffness_N_per_m = 4e8;
+  b.left.tension_stiffness_N_per_m = b.right.tension_stiffness_N_per_m = 4e8;
+  b.analysis.dt_s = 0.005;
+  b.motion.source = "builtin:synthetic";
+  b.motion_duration_s = 5.0;
+  const auto a = bp::run::analyze(b, bp::model::ModelKind::kClassicalImpact, false);
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  EXPECT_NE(row.find("," + fmt::format("{}", a.result.deck_peak_abs_x_m) + ","), std::string::npos) << row;
+}
+
+}  // namespace
