@@ -42,9 +42,17 @@ add_library(bridgepound
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
   src/study/study.cpp
+  src/report/paper.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
 )
+# The example bridge is compiled in, so `bridgepound paper` needs no file beside it.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/two-span-overcrossing.toml BRIDGEPOUND_EXAMPLE_TOML)
+configure_file(cmake/example_bridge.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/two-span-overcrossing.toml)
 target_include_directories(bridgepound PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_definitions(bridgepound PRIVATE
+  BRIDGEPOUND_DEFAULT_MOTIONS="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/ground-motions")
 target_link_libraries(bridgepound
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE bridgepound_warnings tomlplusplus::tomlplusplus fmt::fmt Boost::headers)

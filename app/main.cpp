@@ -19,6 +19,7 @@
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
+#include "bridgepound/report/paper.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
@@ -90,10 +91,11 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir) {
     fmt::print("  equivalent damper energy L3 {}\n", si(e.equivalent_damper_J, "J"));
   fmt::print("  energy: input {}, damping {}, balance error {:.2e} (relative)\n", si(e.input_J, "J"),
              si(e.damping_J, "J"), r.balance_error_rel);
-  const double ratio = a.settings.dt_s / r.shortest_period_s;
-  if (ratio > 0.05)
-    fmt::print("  note: dt is {:.3f} of the shortest period ({} s) in some contact state; "
-               "above 1/20 the run is coarse\n", ratio, fmt::format("{:.4g}", r.shortest_period_s));
+  if (r.substeps_per_step > 1)
+    fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) for the stiffest contact state "
+               "(shortest period {:.4g} s, shortest damping time {:.3g} s)\n",
+               r.substeps_per_step, a.settings.dt_s / r.substeps_per_step, r.shortest_period_s,
+               r.shortest_damping_time_s);
   fmt::print("  results in {}/\n", dir.string());
 }
 
@@ -259,6 +261,26 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   return 0;
 }
 
+int cmd_paper(const std::string& out, const std::string& motions, bool force) {
+  bp::report::PaperOptions o;
+  o.motions_dir = motions.empty() ? bp::report::default_motions_dir() : fs::path(motions);
+  if (!motions.empty() && !fs::is_directory(o.motions_dir))
+    throw bp::InputError({"command line", 0, "--motions", motions, "is not a folder"});
+  const fs::path target = out.empty() ? bp::io::default_output_dir("paper", "report") : fs::path(out);
+  bp::io::OutputDir dir(target, force);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = bp::report::run_paper(o, dir.staging());
+  dir.commit();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fmt::print("the source study, end to end: {} analyses in {:.1f} s\n", r.analyses, seconds);
+  fmt::print("  El Centro 1940: {}\n  Whittier 1987:  {}\n", r.el_centro_source, r.whittier_source);
+  for (const auto& f : r.figures)
+    fmt::print("  {}/{}{}  {}\n", dir.target().string(), f.name, r.pngs ? ".png" : ".gp ", f.caption);
+  if (!r.pngs) fmt::print("  (gnuplot not found: data and plot scripts written, no PNG)\n");
+  fmt::print("  report: {}/report.md\n", dir.target().string());
+  return 0;
+}
+
 int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt) {
   if (source.empty()) {
     fmt::print("Built-in records (use as builtin:NAME):\n");
@@ -327,6 +349,16 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "Results folder (default: a new folder named after the study)");
   sweep->add_flag("--force", sweep_force, "Replace an existing results folder given with --out");
 
+  std::string paper_out, paper_motions;
+  bool paper_force = false;
+  auto* paper = app.add_subcommand("paper", "The source study end to end with the example bridge: figures 4 to 11, "
+                                            "further studies, and report.md");
+  paper->add_option("--out", paper_out, "Results folder (default: a new folder paper-report[-N])");
+  paper->add_option("--motions", paper_motions,
+                    "Folder with the El Centro 1940 and Whittier 1987 AT2 records (default: "
+                    "../shared/data/ground-motions if present, else builtin:synthetic)");
+  paper->add_flag("--force", paper_force, "Replace an existing results folder given with --out");
+
   std::string motion_source, motion_format = "auto", motion_units = "g";
   double motion_dt = 0.0;
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
@@ -351,6 +383,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
     if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force);
     if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);

@@ -419,7 +419,10 @@ bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
   const std::uint32_t stuck = mask | (1u << i);
   Kin trial = k;
   equilibrium(stuck, trial, t);
-  if (contact_force(stuck, trial, t, switches_[i].index) <= 0.0) return false;
+  // Stick unless the bodies would pull apart: a contact force of zero (to the tolerance
+  // that ends a contact) counts as pressing, so touching bodies that start to press at rest
+  // (a gap of 0 at t = 0) stick instead of colliding at zero speed again and again.
+  if (contact_force(stuck, trial, t, switches_[i].index) < -force_tol_) return false;
   mask = stuck;
   // Project onto the constraint so the separation is zero to rounding.
   const StateSystem& sys = systems_[mask];
@@ -432,8 +435,16 @@ bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
 }
 
 void Engine::impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out) {
+  // The colliding bodies are the groups of masses that move together in this state: a
+  // deck already in persistent contact with one abutment hits the other with both masses.
   const auto& p = m_.impacts[switches_[i].index];
-  const double ma = mass_[p.a], mb = mass_[p.b];
+  const StateSystem& sys = systems_[mask];
+  const int ga = sys.group[p.a], gb = sys.group[p.b];
+  const double ma = sys.mr(ga), mb = sys.mr(gb);
+  auto kick = [&](Kin& state, int group, double dv) {
+    for (int j = 0; j < n_; ++j)
+      if (sys.group[j] == group) state.v(j) += dv;
+  };
   const int abut = p.a == m_.deck ? p.b : p.a;
   const int deck = m_.deck;
   Event ev;
@@ -447,8 +458,8 @@ void Engine::impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out
   const double vd_before = k.v(deck);
   if (w > 0.0) {
     const double e = p.restitution;
-    k.v(p.a) -= (1.0 + e) * mb / (ma + mb) * w;
-    k.v(p.b) += (1.0 + e) * ma / (ma + mb) * w;
+    kick(k, ga, -(1.0 + e) * mb / (ma + mb) * w);
+    kick(k, gb, (1.0 + e) * ma / (ma + mb) * w);
     ev.dissipated_J = (1.0 - e * e) * ma * mb * w * w / (2.0 * (ma + mb));
     ev.deck_loss_J = 0.5 * mass_[deck] * (vd_before * vd_before - k.v(deck) * k.v(deck));
   }
@@ -480,8 +491,8 @@ void Engine::impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out
   // Plastic collapse of the remaining relative velocity, then stick if pressed together.
   const double wr = k.v(p.a) - k.v(p.b);
   Kin plastic = k;
-  plastic.v(p.a) -= mb / (ma + mb) * wr;
-  plastic.v(p.b) += ma / (ma + mb) * wr;
+  kick(plastic, ga, -mb / (ma + mb) * wr);
+  kick(plastic, gb, ma / (ma + mb) * wr);
   if (!try_stick(m2, i, plastic, t)) return;
   Event c;
   c.t_s = t;
@@ -775,33 +786,73 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
 
 namespace bridgepound::integrate {
 
-RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
-                   const SolverSettings& settings) {
-  if (!(settings.dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
-  if (motion.points() < 2) throw NumericalError("the ground motion has fewer than two samples", 0.0);
-  Engine engine(model, motion, settings);
-  RunResult r = engine.run();
-  r.shortest_period_s = shortest_period(model);
-  return r;
+namespace {
+
+/// Largest eigenvalue of a small symmetric matrix.
+double largest_eigenvalue(const Mat& a) {
+  const Eigen::MatrixXd m = a;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m, Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().maxCoeff();
 }
 
-double shortest_period(const model::Model& model) {
+/// The fastest time scales over every contact state: the shortest period 2 pi / omega_max
+/// and the shortest damping time 1 / lambda_max of Mr^-1/2 Cr Mr^-1/2.
+std::pair<double, double> time_scales(const model::Model& model) {
   motion::GroundMotion quiet;
   quiet.dt_s = 1.0;
   quiet.accel_m_s2 = {0.0, 0.0};
   SolverSettings s;
   s.dt_s = 1.0;
   Engine engine(model, quiet, s);
-  double omega2_max = 0.0;
+  double omega2_max = 0.0, rate_max = 0.0;
   for (std::uint32_t mask = 0; mask < engine.system_count(); ++mask) {
     const auto& sys = engine.system(mask);
-    Mat a = sys.Kr;
+    Mat k = sys.Kr, c = sys.Cr;
     for (int i = 0; i < sys.r; ++i)
-      for (int j = 0; j < sys.r; ++j) a(i, j) /= std::sqrt(sys.mr(i) * sys.mr(j));
-    Eigen::SelfAdjointEigenSolver<Mat> eig(a, Eigen::EigenvaluesOnly);
-    omega2_max = std::max(omega2_max, eig.eigenvalues().maxCoeff());
+      for (int j = 0; j < sys.r; ++j) {
+        const double w = std::sqrt(sys.mr(i) * sys.mr(j));
+        k(i, j) /= w;
+        c(i, j) /= w;
+      }
+    omega2_max = std::max(omega2_max, largest_eigenvalue(k));
+    rate_max = std::max(rate_max, largest_eigenvalue(c));
   }
-  return omega2_max > 0.0 ? 2.0 * std::numbers::pi / std::sqrt(omega2_max) : std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
+  return {omega2_max > 0.0 ? 2.0 * std::numbers::pi / std::sqrt(omega2_max) : inf,
+          rate_max > 0.0 ? 1.0 / rate_max : inf};
 }
+
+}  // namespace
+
+int substeps_needed(const model::Model& model, double dt_s) {
+  const auto [period, damping_time] = time_scales(model);
+  const double h_max = std::min(kMaxStepOverPeriod * period, kMaxStepOverDampingTime * damping_time);
+  if (!(dt_s > h_max)) return 1;
+  const double n = std::ceil(dt_s / h_max * (1.0 - 1e-12));
+  if (n > 1e6) throw NumericalError("the step would need more than a million sub-steps", 0.0);
+  return static_cast<int>(n);
+}
+
+RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
+                   const SolverSettings& settings) {
+  if (!(settings.dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
+  if (motion.points() < 2) throw NumericalError("the ground motion has fewer than two samples", 0.0);
+  // Steps too long for the fastest contact state are split into equal sub-steps; the
+  // history is still written at the requested dt.
+  const int n = settings.auto_substep ? substeps_needed(model, settings.dt_s) : 1;
+  SolverSettings inner = settings;
+  inner.dt_s = settings.dt_s / n;
+  inner.output_stride = settings.output_stride * n;
+  Engine engine(model, motion, inner);
+  RunResult r = engine.run();
+  const auto [period, damping_time] = time_scales(model);
+  r.shortest_period_s = period;
+  r.shortest_damping_time_s = damping_time;
+  r.substeps_per_step = n;
+  r.steps = (r.steps + n - 1) / n;
+  return r;
+}
+
+double shortest_period(const model::Model& model) { return time_scales(model).first; }
 
 }  // namespace bridgepound::integrate

@@ -210,11 +210,19 @@ nlohmann::json summary_json(const run::Analysis& a) {
         {"left_N_s_m", a.model.gaps[1].damping_N_s_per_m},
         {"right_N_s_m", a.model.gaps[0].damping_N_s_per_m}};
   }
-  const double ratio = a.settings.dt_s / r.shortest_period_s;
-  j["steps"] = {{"count", r.steps}, {"split_at_events", r.substeps}};
+  const double h = a.settings.dt_s / r.substeps_per_step;
+  j["steps"] = {{"count", r.steps},
+                {"substeps_per_step", r.substeps_per_step},
+                {"internal_dt_s", h},
+                {"split_at_events", r.substeps}};
   j["shortest_period_s"] = r.shortest_period_s;
-  j["dt_over_shortest_period"] = ratio;
-  j["coarse"] = ratio > 0.05;
+  j["shortest_damping_time_s"] = r.shortest_damping_time_s;
+  j["dt_over_shortest_period"] = a.settings.dt_s / r.shortest_period_s;
+  j["substepping"] = r.substeps_per_step > 1
+                         ? fmt::format("each step split into {} to keep h <= T_min/20 and h <= m/c", r.substeps_per_step)
+                         : std::string("none needed");
+  j["coarse"] = h > integrate::kMaxStepOverPeriod * r.shortest_period_s * (1 + 1e-9) ||
+                h > integrate::kMaxStepOverDampingTime * r.shortest_damping_time_s * (1 + 1e-9);
   return j;
 }
 

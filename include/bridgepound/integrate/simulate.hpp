@@ -24,7 +24,15 @@ struct SolverSettings {
   int output_stride = 1;        ///< history every n-th step (and the last)
   bool record_history = true;
   bool locate_events = true;    ///< false: switch at step ends only (for the proof that location matters)
+  /// Split each step into equal sub-steps where dt exceeds kMaxStepOverPeriod of the
+  /// shortest period or kMaxStepOverDampingTime of the shortest damping time m/c over
+  /// every contact state; false: run as asked (the summary then flags a coarse step).
+  bool auto_substep = true;
 };
+
+/// Sub-steps keep h <= T_min / 20 and h <= m/c of the stiffest state.
+inline constexpr double kMaxStepOverPeriod = 0.05;
+inline constexpr double kMaxStepOverDampingTime = 0.1;
 
 enum class EventKind {
   kClose,         ///< a gap spring engages
@@ -88,10 +96,12 @@ struct RunResult {
   int closures_right = 0;
   int impacts_left = 0;
   int impacts_right = 0;
-  long steps = 0;
-  long substeps = 0;                ///< steps split at events add one each
+  long steps = 0;                   ///< steps of the requested dt
+  long substeps = 0;                ///< extra steps from splitting at events
   double duration_s = 0.0;
   double shortest_period_s = 0.0;   ///< over every contact state
+  double shortest_damping_time_s = 0.0;  ///< 1 / largest eigenvalue of M^-1 C, every state
+  int substeps_per_step = 1;        ///< equal sub-steps each step of dt was split into
 };
 
 /// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).
@@ -102,5 +112,8 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
 
 /// Shortest natural period over every contact state of the model, s.
 double shortest_period(const model::Model& model);
+
+/// How many equal sub-steps a step of dt_s needs (1 if none).
+int substeps_needed(const model::Model& model, double dt_s);
 
 }  // namespace bridgepound::integrate
