@@ -142,12 +142,13 @@ class Paper {
     f.width_px = 1200;
     const auto& t = m1.result.history.t_s;
     const auto x1 = deck_x(m1), x2 = deck_x(m2);
-    f.series = {{"model 1 (gap spring)", t, x1, "lines", ""},
-                {"model 2 (impact, e = 0.6)", t, x2, "lines", ""},
-                {"model 1 envelope", t, envelope(x1, 1.0), "lines", "2"},
-                {"", t, envelope(x1, -1.0), "lines", "2"},
-                {"model 2 envelope", t, envelope(x2, 1.0), "lines", "3"},
-                {"", t, envelope(x2, -1.0), "lines", "3"}};
+    const std::string c1 = "#7b2cbf", c2 = "#009e73";
+    f.series = {{"model 1 (gap spring)", t, x1, "lines", "", c1},
+                {"model 2 (impact, e = 0.6)", t, x2, "lines", "", c2},
+                {"model 1 envelope (largest |x_d| so far)", t, envelope(x1, 1.0), "lines", "2", c1},
+                {"", t, envelope(x1, -1.0), "lines", "2", c1},
+                {"model 2 envelope", t, envelope(x2, 1.0), "lines", "2", c2},
+                {"", t, envelope(x2, -1.0), "lines", "2", c2}};
     const double p1 = m1.result.deck_peak_abs_x_m, p2 = m2.result.deck_peak_abs_x_m;
     const std::string sentence = fmt::format(
         "With abutment springs of {:.3g} N/m the impacts of model 2 change the deck's peak displacement from "
@@ -179,8 +180,8 @@ class Paper {
     f.xlabel = "abutment stiffness k (N/m)";
     f.ylabel = "maximum deck displacement (mm)";
     f.logx = true;
-    f.series = {{"model 1 (gap spring)", ks, scaled(p1, 1000), "linespoints", ""},
-                {"model 2 (impact, e = 0.6)", ks, scaled(p2, 1000), "linespoints", ""}};
+    f.series = {{"model 1 (gap spring)", ks, scaled(p1, 1000), "linespoints", "", ""},
+                {"model 2 (impact, e = 0.6)", ks, scaled(p2, 1000), "linespoints", "", ""}};
     // Where do the two models differ most, in the soft or the stiff half?
     double soft = 0, stiff = 0;
     for (std::size_t i = 0; i < ks.size(); ++i)
@@ -223,8 +224,8 @@ class Paper {
     fe.xlabel = "time t (s)";
     fe.ylabel = "deck energy E_{deck} (J)";
     fe.key = "top left";
-    fe.series = {{"model 2 (impact)", h2.t_s, h2.deck_energy_J, "lines", ""},
-                 {fmt::format("model 3 (c_{{eq}} = {:.3g} N s/m)", c.c_eq_N_s_per_m), h3.t_s, h3.deck_energy_J, "lines", "2"}};
+    fe.series = {{"model 2 (impact)", h2.t_s, h2.deck_energy_J, "lines", "", ""},
+                 {fmt::format("model 3 (c_{{eq}} = {:.3g} N s/m)", c.c_eq_N_s_per_m), h3.t_s, h3.deck_energy_J, "lines", "2", ""}};
     figure(fe, label + fmt::format(" (energy): deck energy histories, e = {}", e),
            what + fmt::format("; the deck-energy histories correlate at {:.3f} (rms difference {:.0f} %).",
                               g.energy_correlation, 100 * g.energy_rms_error_rel),
@@ -264,8 +265,8 @@ class Paper {
       table += fmt::format("| {:.1f} | {:.1f} | {} | {:.1f} | {} |\n", es[i], 100 * a.zeta_deck_on_abutment,
                            a.reached ? "yes" : "no", 100 * w.zeta_deck_on_abutment, w.reached ? "yes" : "no");
     }
-    f.series = {{"El Centro 1940 (first 10 s)", e_ec, z_ec, "linespoints", ""},
-                {"Whittier 1987", e_wh, z_wh, "linespoints", ""}};
+    f.series = {{"El Centro 1940 (first 10 s)", e_ec, z_ec, "linespoints", "", ""},
+                {"Whittier 1987", e_wh, z_wh, "linespoints", "", ""}};
     auto trend = [](const std::vector<double>& z) {
       int falls = 0;
       for (std::size_t i = 1; i < z.size(); ++i) falls += z[i] < z[i - 1];
@@ -298,7 +299,7 @@ class Paper {
       za.push_back(100 * c.zeta_deck_on_abutment);
       zp.push_back(100 * c.zeta_deck_on_pier);
     }
-    f.series = {{"deck on abutment basis", kk, za, "linespoints", ""}, {"deck on pier basis", kk, zp, "linespoints", "2"}};
+    f.series = {{"deck on abutment basis", kk, za, "linespoints", "", ""}, {"deck on pier basis", kk, zp, "linespoints", "2", ""}};
     figure(f, "Beyond the study: the equivalent damping ratio against abutment stiffness",
            fmt::format("On the deck-on-abutment basis the ratio runs from {:.1f} % to {:.1f} % over k = {:.2g} to "
                        "{:.2g} N/m; unreached calibrations are left out (see the table).",
@@ -326,7 +327,7 @@ class Paper {
     f.xlabel = xlabel;
     f.ylabel = "maximum deck displacement (mm)";
     f.logx = logx;
-    f.series = {{"model 1 (gap spring)", xs, p1, "linespoints", ""}, {"model 2 (impact, e = 0.6)", xs, p2, "linespoints", ""}};
+    f.series = {{"model 1 (gap spring)", xs, p1, "linespoints", "", ""}, {"model 2 (impact, e = 0.6)", xs, p2, "linespoints", "", ""}};
     const auto [lo, hi] = std::minmax_element(p2.begin(), p2.end());
     figure(f, caption,
            fmt::format("Model 2's peak ranges from {:.1f} mm (at {} = {:.3g}) to {:.1f} mm (at {:.3g}); model 1 "

@@ -100,6 +100,7 @@ void validate(const Figure& figure) {
     }
     check_fragment("style", s.style);
     check_fragment("dash", s.dash);
+    check_fragment("color", s.color);
   }
 }
 
@@ -167,7 +168,8 @@ std::string gp_text(const Figure& figure) {
     out += fmt::format("{} index {} using 1:2 with {} lw 2", dat, i,
                        s.style.empty() ? std::string("lines") : s.style);
     if (!s.dash.empty()) out += fmt::format(" dt {}", s.dash);
-    out += fmt::format(" title {}", gp_string(s.title));
+    if (!s.color.empty()) out += fmt::format(" lc rgb {}", gp_string(s.color));
+    out += s.title.empty() ? std::string(" notitle") : fmt::format(" title {}", gp_string(s.title));
   }
   out += '\n';
   line("unset output");

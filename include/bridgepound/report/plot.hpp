@@ -16,6 +16,7 @@ struct Series {
   std::vector<double> y;
   std::string style = "lines";      ///< gnuplot style: "lines", "linespoints", "points"
   std::string dash;                 ///< optional gnuplot dashtype, e.g. "2" or "(10,5)"
+  std::string color;                ///< optional, e.g. "#1f77b4"; empty: gnuplot's next colour
 };
 
 struct Figure {
