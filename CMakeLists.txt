@@ -1,6 +1,14 @@
 cmake_minimum_required(VERSION 3.22)
 project(bridgepound VERSION 0.1.0 LANGUAGES CXX)
 
+# Sanitizer build of everything (the test suite under ASan and UBSan; see .ci/run). Before
+# any target, so every target is compiled and linked with it.
+option(BRIDGEPOUND_SANITIZE "Build with ASan and UBSan" OFF)
+if(BRIDGEPOUND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -43,6 +51,7 @@ add_library(bridgepound
   src/report/plot.cpp
   src/study/study.cpp
   src/report/paper.cpp
+  src/report/verify.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
 )
 # The example bridge is compiled in, so `bridgepound paper` needs no file beside it.
@@ -70,4 +79,10 @@ if(BRIDGEPOUND_BUILD_TESTS)
 endif()
 if(BRIDGEPOUND_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# libFuzzer targets for the input parsers (clang++ only; fuzz/README.md).
+option(BRIDGEPOUND_FUZZ "Build the libFuzzer targets in fuzz/ (clang++)" OFF)
+if(BRIDGEPOUND_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -20,6 +20,7 @@
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/report/paper.hpp"
+#include "bridgepound/report/verify.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
@@ -33,7 +34,7 @@ constexpr const char* kVersion = "bridgepound 0.1.0";
 
 /// Options every analysis command shares; each maps to a bridge-file key.
 struct CommonOptions {
-  std::string motion, duration, scale, dt, integrator, theta, output_stride;
+  std::string motion, duration, scale, dt, integrator, theta, gamma, beta, alpha, output_stride;
   std::vector<std::string> sets;
   std::string out;
   bool no_history = false;
@@ -44,8 +45,12 @@ struct CommonOptions {
     app->add_option("--duration", duration, "Seconds of the record to apply (motion.duration)");
     app->add_option("--scale", scale, "Factor on the record's accelerations (motion.scale)");
     app->add_option("--dt", dt, "Time step, s (analysis.dt; default: the record's)");
-    app->add_option("--integrator", integrator, "Integrator: wilson-theta (analysis.integrator)");
+    app->add_option("--integrator", integrator,
+                    "Integrator: wilson-theta (default), newmark, hht or exact (analysis.integrator)");
     app->add_option("--theta", theta, "Wilson's theta, >= 1.37 (analysis.theta)");
+    app->add_option("--gamma", gamma, "Newmark's gamma, default 0.5 (analysis.gamma)");
+    app->add_option("--beta", beta, "Newmark's beta: 0.25 average, 1/6 linear acceleration (analysis.beta)");
+    app->add_option("--alpha", alpha, "HHT's alpha in [-1/3, 0], default -0.05 (analysis.alpha)");
     app->add_option("--output-stride", output_stride,
                     "Write every N-th step to history.csv (analysis.output_stride)");
     app->add_option("--set", sets, "Override any bridge-file key: KEY=VALUE (repeatable)")
@@ -66,6 +71,9 @@ struct CommonOptions {
     add(dt, "analysis.dt", "--dt");
     add(integrator, "analysis.integrator", "--integrator");
     add(theta, "analysis.theta", "--theta");
+    add(gamma, "analysis.gamma", "--gamma");
+    add(beta, "analysis.beta", "--beta");
+    add(alpha, "analysis.alpha", "--alpha");
     add(output_stride, "analysis.output_stride", "--output-stride");
     for (const auto& s : sets) o.push_back({s, "--set " + s});
     return o;
@@ -281,6 +289,32 @@ int cmd_paper(const std::string& out, const std::string& motions, bool force) {
   return 0;
 }
 
+int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int levels) {
+  const auto bridge = bridge_file.empty()
+                          ? bp::io::parse_bridge(bp::report::example_bridge_toml(), "examples/two-span-overcrossing.toml",
+                                                 opt.overrides())
+                          : bp::io::load_bridge_file(bridge_file, opt.overrides());
+  if (levels < 2 || levels > 12)
+    throw bp::InputError({"command line", 0, "--levels", std::to_string(levels), "expected 2 to 12 halvings"});
+  const auto record = bp::run::read_record(bridge);
+  bp::motion::GroundMotion motion;
+  try {
+    motion = bp::motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+  } catch (const bp::InputError& e) {
+    throw bp::run::with_origin(bridge, e);
+  }
+  const fs::path target = opt.out.empty() ? bp::io::default_output_dir("verify", "report") : fs::path(opt.out);
+  bp::io::OutputDir dir(target, opt.force);
+  const auto rows = bp::report::verify(bridge, motion, levels);
+  const std::string table = bp::report::write_verify(rows, dir.staging(), true);
+  dir.commit();
+  fmt::print("every integrator against the exact one: {} s of {}, dt = {} s / 2 ... / {}\n", motion.analysis_end_s(),
+             record.source, motion.dt_s, 1 << levels);
+  fmt::print("{}", table);
+  fmt::print("  results in {}/ (verify.csv, convergence_*.png)\n", dir.target().string());
+  return 0;
+}
+
 int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt) {
   if (source.empty()) {
     fmt::print("Built-in records (use as builtin:NAME):\n");
@@ -359,6 +393,15 @@ int main(int argc, char** argv) {
                     "../shared/data/ground-motions if present, else builtin:synthetic)");
   paper->add_flag("--force", paper_force, "Replace an existing results folder given with --out");
 
+  CommonOptions verify_opt;
+  std::string verify_bridge;
+  int verify_levels = 6;
+  auto* verify = app.add_subcommand("verify", "Every integrator against the exact one on all three models: errors "
+                                              "over a series of dt, fitted orders, convergence plots");
+  verify->add_option("BRIDGE", verify_bridge, "Bridge file (default: the example bridge)");
+  verify->add_option("--levels", verify_levels, "Halvings of the record's dt")->capture_default_str();
+  verify_opt.add_to(verify);
+
   std::string motion_source, motion_format = "auto", motion_units = "g";
   double motion_dt = 0.0;
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
@@ -383,6 +426,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (*verify) return cmd_verify(verify_bridge, verify_opt, verify_levels);
     if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
     if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force);
     if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);

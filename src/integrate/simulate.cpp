@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
@@ -64,6 +65,8 @@ struct StateSystem {
   int master[kMaxDof];   ///< a full dof standing for each reduced one
   bool has_full_step = false;
   Ldlt full_step;        ///< factorization of the effective stiffness for the nominal dt
+  Eigen::MatrixXd exact_step;  ///< exact integrator: exp of the augmented matrix for dt
+  Eigen::MatrixXd exact_nodes[3];  ///< the same for the three Gauss nodes of the energy sums
 };
 
 struct Kin {
@@ -111,7 +114,12 @@ class Engine {
   RunResult run();
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
-  void interior_peak(const Kin& k0, const Kin& k1, double t, double h, RunResult& out) const;
+  void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
+  void note_peak(double x, double t, RunResult& out) const {
+    out.deck_max_x_m = std::max(out.deck_max_x_m, x);
+    out.deck_min_x_m = std::min(out.deck_min_x_m, x);
+    if (std::abs(x) > out.deck_peak_abs_x_m) out.deck_peak_abs_x_m = std::abs(x), out.deck_peak_time_s = t;
+  }
 
  private:
   // ---- assembly -------------------------------------------------------------------
@@ -207,13 +215,115 @@ class Engine {
     }
   }
   /// Accelerations from equilibrium at (x, v, t) in state `mask`.
-  void equilibrium(std::uint32_t mask, Kin& k, double t) const {
+  void equilibrium(std::uint32_t mask, Kin& k, double t) const { equilibrium_with(mask, k, ag_(t)); }
+  void equilibrium_with(std::uint32_t mask, Kin& k, double ag) const {
     const StateSystem& sys = systems_[mask];
     const Vec q = reduce(sys, k.x), qd = reduce(sys, k.v);
-    const Vec rhs = sys.fr - sys.mr * ag_(t) - sys.Cr * qd - sys.Kr * q;
+    const Vec rhs = sys.fr - sys.mr * ag - sys.Cr * qd - sys.Kr * q;
     Vec qdd(sys.r);
     for (int j = 0; j < sys.r; ++j) qdd(j) = rhs(j) / sys.mr(j);
     expand(sys, q, qd, qdd, k);
+  }
+
+  /// One step of length h from `k0` at t in state `mask`, by the chosen integrator (a
+  /// plain switch: the choice is made once per run and predicted perfectly).
+  void step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
+    switch (s_.integrator) {
+      case model::IntegratorKind::kWilsonTheta: return wilson_step(mask, k0, t, h, k1, nominal);
+      case model::IntegratorKind::kNewmark: return hht_step(mask, k0, t, h, k1, nominal, 0.0, s_.gamma, s_.beta);
+      case model::IntegratorKind::kHht: {
+        const double a = s_.alpha;
+        return hht_step(mask, k0, t, h, k1, nominal, a, 0.5 * (1.0 - 2.0 * a), 0.25 * (1.0 - a) * (1.0 - a));
+      }
+      case model::IntegratorKind::kExact: return exact_step(mask, k0, t, h, k1, nominal);
+    }
+  }
+
+  /// Newmark (alpha = 0) and Hilber-Hughes-Taylor, solved for the increment d = q1 - q:
+  ///   M q1'' + (1+a) C q1' - a C q' + (1+a) K q1 - a K q = (1+a) R1 - a R0,
+  ///   q1 = q + h q' + h^2 ((1/2 - b) q'' + b q1''),  q1' = q' + h ((1 - g) q'' + g q1'').
+  /// (Hilber, Hughes and Taylor 1977; Newmark 1959; alpha in [-1/3, 0], g = (1 - 2a)/2,
+  /// b = (1 - a)^2 / 4 for HHT.)
+  void hht_step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal, double a, double g,
+                double b) {
+    StateSystem& sys = systems_[mask];
+    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v), qdd = reduce(sys, k0.a);
+    const double ag0 = ag_(t), ag1 = ag_(t + h);
+    const Vec u = qd / (b * h) + (0.5 / b - 1.0) * qdd;  // q1'' = d / (b h^2) - u
+    const Vec r1 = sys.fr - sys.mr * ag1, r0 = sys.fr - sys.mr * ag0;
+    Vec rhs = (1.0 + a) * r1 - a * r0 - sys.Cr * qd - sys.Kr * q;
+    rhs += (sys.mr.array() * u.array()).matrix();
+    rhs -= (1.0 + a) * (sys.Cr * (h * (1.0 - g) * qdd - g * h * u));
+    auto effective_hht = [&] {
+      Mat k = (1.0 + a) * (sys.Kr + g / (b * h) * sys.Cr);
+      for (int j = 0; j < sys.r; ++j) k(j, j) += sys.mr(j) / (b * h * h);
+      return k;
+    };
+    Vec d(sys.r);
+    if (nominal) {
+      if (!sys.has_full_step) {
+        sys.full_step.compute(effective_hht());
+        sys.has_full_step = true;
+      }
+      d = sys.full_step.solve(rhs);
+    } else {
+      Ldlt f(effective_hht());
+      d = f.solve(rhs);
+    }
+    const Vec qdd1 = d / (b * h * h) - u;
+    const Vec qd1 = qd + h * ((1.0 - g) * qdd + g * qdd1);
+    expand(sys, q + d, qd1, qdd1, k1);
+  }
+
+  /// The exact step of a linear state under a_g linear over the step (the Nigam-Jennings
+  /// idea for several dofs): with z = (q, q'), z' = A z + c0 + c1 s, and
+  ///   exp([[A, I, 0], [0, 0, I], [0, 0, 0]] h) = [[Phi, G0, G1], ...],
+  /// z(h) = Phi z0 + G0 c0 + G1 c1 (Van Loan's block exponential). Accelerations at the
+  /// end from equilibrium.
+  void exact_step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
+    StateSystem& sys = systems_[mask];
+    if (nominal && sys.exact_step.size() == 0) sys.exact_step = augmented_exp(sys, h);
+    if (nominal) return exact_apply(mask, sys.exact_step, k0, t, h, h, k1);
+    const Eigen::MatrixXd fresh = augmented_exp(sys, h);
+    exact_apply(mask, fresh, k0, t, h, h, k1);
+  }
+
+  /// The exact state at s <= h into a step of length h (a_g linear over the whole step),
+  /// with E = the augmented exponential for s.
+  void exact_apply(std::uint32_t mask, const Eigen::MatrixXd& E, const Kin& k0, double t, double h, double s,
+                   Kin& k1) {
+    const StateSystem& sys = systems_[mask];
+    const int r = sys.r, n2 = 2 * r;
+    const double ag0 = ag_(t), ag1 = ag_(t + h);
+    double z0[2 * kMaxDof], c0[2 * kMaxDof], c1[2 * kMaxDof];
+    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v);
+    for (int j = 0; j < r; ++j) {
+      z0[j] = q(j), z0[r + j] = qd(j);
+      c0[j] = 0.0, c0[r + j] = sys.fr(j) / sys.mr(j) - ag0;
+      c1[j] = 0.0, c1[r + j] = -(ag1 - ag0) / h;
+    }
+    Vec q1(r), qd1(r);
+    for (int i = 0; i < n2; ++i) {
+      double zi = 0.0;
+      for (int j = 0; j < n2; ++j) zi += E(i, j) * z0[j] + E(i, n2 + j) * c0[j] + E(i, 2 * n2 + j) * c1[j];
+      (i < r ? q1(i) : qd1(i - r)) = zi;
+    }
+    expand(sys, q1, qd1, Vec::Zero(r), k1);
+    equilibrium_with(mask, k1, ag0 + (ag1 - ag0) * (s / h));
+  }
+
+  static Eigen::MatrixXd augmented_exp(const StateSystem& sys, double h) {
+    const int r = sys.r, n2 = 2 * r;
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * n2, 3 * n2);
+    for (int i = 0; i < r; ++i) {
+      B(i, r + i) = 1.0;
+      for (int j = 0; j < r; ++j) {
+        B(r + i, j) = -sys.Kr(i, j) / sys.mr(i);
+        B(r + i, r + j) = -sys.Cr(i, j) / sys.mr(i);
+      }
+    }
+    for (int i = 0; i < n2; ++i) B(i, n2 + i) = 1.0, B(n2 + i, 2 * n2 + i) = 1.0;
+    return (B * h).exp();
   }
 
   /// One Wilson-theta step of length h from `k0` at t in state `mask` (total form).
@@ -399,7 +509,9 @@ class Engine {
   }
 
   static constexpr double kPositionTol = 1e-13;  ///< m
-  static constexpr int kMaxEventsPerStep = 200;
+  static constexpr int kMaxEventsPerStep = 2000;
+  /// Rebounds whose whole remaining chatter would last less than this become contact.
+  static constexpr double kChatterTime = 1e-7;  ///< s
 
   const model::Model& m_;
   motion::Excitation ag_;
@@ -474,7 +586,7 @@ void Engine::impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out
   // Persistent contact: e = 0, or rebounds that would die away within a tiny time
   // (chatter), become one body while the contact force is compressive.
   const double ws = -(k.v(p.a) - k.v(p.b));  // separating speed after the impact
-  bool collapse = p.restitution == 0.0 || ws <= 0.0 || impacts_this_step_ > kMaxEventsPerStep / 4;
+  bool collapse = p.restitution == 0.0 || ws <= 0.0 || impacts_this_step_ > kMaxEventsPerStep / 2;
   if (!collapse) {
     Kin free = k;
     equilibrium(mask, free, t);
@@ -482,7 +594,10 @@ void Engine::impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out
     if (dd < 0.0) {
       const double t_next = 2.0 * ws / -dd;
       const double t_chatter = t_next / (1.0 - p.restitution + 1e-300);
-      collapse = t_chatter < 1e-3 * s_.dt_s;
+      // An absolute threshold, the same at every dt: a threshold tied to dt would resolve
+      // more of each chatter at finer steps and make the impact sequence converge at first
+      // order only.
+      collapse = t_chatter < kChatterTime;
     }
   }
   if (!collapse) return;
@@ -605,7 +720,7 @@ RunResult Engine::run() {
     bool nominal = n + 1 < nsteps;  // a whole step of length dt: cached factorization
     while (true) {
       const double h = nominal ? dt : t_next - t;
-      wilson_step(mask, k, t, h, trial, nominal);
+      step(mask, k, t, h, trial, nominal);
       int first = -1;
       double tau_first = h;
       for (int i = 0; i < nsw; ++i) {
@@ -620,15 +735,27 @@ RunResult Engine::run() {
         }
         const double offset = std::min(switch_value(mask, i, k, t), 0.0);
         auto f = [&](double tau) {
-          wilson_step(mask, k, t, tau, probe, false);
+          step(mask, k, t, tau, probe, false);
           return switch_value(mask, i, probe, t + tau) - offset;
         };
-        const double f0 = switch_value(mask, i, k, t) - offset, fh = f(end);
-        double hi = 0.0;
+        double f0 = switch_value(mask, i, k, t) - offset, fh = f(end);
+        double lo = 0.0, hi = 0.0;
+        if (!(f0 > 0.0) && fh < 0.0) {
+          // Starting on the boundary (just after this element's own event): if the motion
+          // first moves into the valid side, the crossing is a later one; look for a point
+          // inside the bracket on the valid side.
+          for (double sfrac = 0.5; sfrac > 1e-9; sfrac *= 0.5) {
+            const double fs = f(sfrac * end);
+            if (fs > 0.0) {
+              lo = sfrac * end, f0 = fs;
+              break;
+            }
+          }
+        }
         if (f0 > 0.0 && fh < 0.0) {
           std::uintmax_t iters = 200;
           const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
-          const auto r = boost::math::tools::toms748_solve(f, 0.0, end, f0, fh, tol, iters);
+          const auto r = boost::math::tools::toms748_solve(f, lo, end, f0, fh, tol, iters);
           if (iters >= 200 && !tol(r.first, r.second))
             throw NumericalError("an event could not be located within its step", t);
           hi = r.second;
@@ -639,7 +766,7 @@ RunResult Engine::run() {
       }
       if (first < 0) {
         accumulate(mask, k, trial, t, h);
-        interior_peak(k, trial, t, h, out);
+        interior_peak(mask, k, trial, t, h, out);
         k = trial;
         t = t_next;
         track(k, t, mask, out);
@@ -647,9 +774,9 @@ RunResult Engine::run() {
       }
       if (!s_.locate_events) tau_first = h;
       if (tau_first > 0.0) {
-        wilson_step(mask, k, t, tau_first, located, tau_first == dt);
+        step(mask, k, t, tau_first, located, tau_first == dt);
         accumulate(mask, k, located, t, tau_first);
-        interior_peak(k, located, t, tau_first, out);
+        interior_peak(mask, k, located, t, tau_first, out);
         k = located;
         t = tau_first == h ? t_next : t + tau_first;
         ++out.substeps;
@@ -736,7 +863,25 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
   return false;
 }
 
-void Engine::interior_peak(const Kin& k0, const Kin& k1, double t, double h, RunResult& out) const {
+void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out) {
+  const int dd = m_.deck;
+  if (s_.integrator == model::IntegratorKind::kExact) {
+    // The exact trajectory's extreme: where the deck's velocity changes sign in the step,
+    // found by TOMS 748 on exact sub-steps.
+    if (!(k0.v(dd) * k1.v(dd) < 0.0)) return;
+    Kin p;
+    auto f = [&](double tau) {
+      step(mask, k0, t, tau, p, false);
+      return p.v(dd);
+    };
+    std::uintmax_t iters = 100;
+    const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
+    const auto r = boost::math::tools::toms748_solve(f, 0.0, h, k0.v(dd), k1.v(dd), tol, iters);
+    const double tau = 0.5 * (r.first + r.second);
+    step(mask, k0, t, tau, p, false);
+    note_peak(p.x(dd), t + tau, out);
+    return;
+  }
   // Within a step the method's displacement is the cubic
   //   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
   // which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
@@ -758,10 +903,7 @@ void Engine::interior_peak(const Kin& k0, const Kin& k1, double t, double h, Run
   for (int i = 0; i < nr; ++i) {
     const double s = roots[i];
     if (!(s > 0.0 && s < h)) continue;
-    const double x = x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h)));
-    out.deck_max_x_m = std::max(out.deck_max_x_m, x);
-    out.deck_min_x_m = std::min(out.deck_min_x_m, x);
-    if (std::abs(x) > out.deck_peak_abs_x_m) out.deck_peak_abs_x_m = std::abs(x), out.deck_peak_time_s = t + s;
+    note_peak(x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h))), t + s, out);
   }
 }
 
@@ -771,8 +913,28 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
   // the input power is a cubic and Simpson integrates it exactly; the dashpot powers
   // (quartics) to O(h^5). What is left in the balance is the integrator's own error.
   // The load is the one the integrator saw: a_g linear between the step's ends.
-  Vec vm = k0.v + (h / 8.0) * (3.0 * k0.a + k1.a);
   const double ag0 = ag_(t), ag1 = ag_(t + h);
+  if (s_.integrator == model::IntegratorKind::kExact) {
+    // Three-point Gauss-Legendre on the exact trajectory (error O(h^7)), so the ledger of
+    // the exact integrator is exact to about the precision of its events.
+    static constexpr double kNode[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
+    static constexpr double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    StateSystem& sys = systems_[mask];
+    const bool nominal = h == s_.dt_s;
+    if (nominal && sys.exact_nodes[0].size() == 0)
+      for (int i = 0; i < 3; ++i) sys.exact_nodes[i] = augmented_exp(sys, kNode[i] * h);
+    Kin p;
+    for (int i = 0; i < 3; ++i) {
+      if (nominal) exact_apply(mask, sys.exact_nodes[i], k0, t, h, kNode[i] * h, p);
+      else exact_apply(mask, augmented_exp(sys, kNode[i] * h), k0, t, h, kNode[i] * h, p);
+      const double ag = ag0 + (ag1 - ag0) * kNode[i];
+      energy_.input_J += kWeight[i] * h * input_power(p.v, ag);
+      energy_.damping_J += kWeight[i] * h * dashpot_power(p.v);
+      energy_.equivalent_damper_J += kWeight[i] * h * damper_power(mask, p.v);
+    }
+    return;
+  }
+  Vec vm = k0.v + (h / 8.0) * (3.0 * k0.a + k1.a);
   energy_.input_J += h / 6.0 * (input_power(k0.v, ag0) + 4.0 * input_power(vm, 0.5 * (ag0 + ag1)) +
                                 input_power(k1.v, ag1));
   energy_.damping_J += h / 6.0 * (dashpot_power(k0.v) + 4.0 * dashpot_power(vm) + dashpot_power(k1.v));
@@ -839,7 +1001,17 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
   if (motion.points() < 2) throw NumericalError("the ground motion has fewer than two samples", 0.0);
   // Steps too long for the fastest contact state are split into equal sub-steps; the
   // history is still written at the requested dt.
-  const int n = settings.auto_substep ? substeps_needed(model, settings.dt_s) : 1;
+  const bool exact = settings.integrator == model::IntegratorKind::kExact;
+  if (exact) {
+    // Exact only where every step lies between two samples of the record.
+    const double k = motion.dt_s / settings.dt_s;
+    if (std::abs(k - std::round(k)) > 1e-9 * k || std::round(k) < 1.0)
+      throw InputError({"", 0, "analysis.dt", std::to_string(settings.dt_s),
+                        "the exact integrator needs dt = the record's dt (" + std::to_string(motion.dt_s) +
+                            " s) divided by a whole number"});
+  }
+  // The exact integrator is exact at any step; the others are split where too coarse.
+  const int n = settings.auto_substep && !exact ? substeps_needed(model, settings.dt_s) : 1;
   SolverSettings inner = settings;
   inner.dt_s = settings.dt_s / n;
   inner.output_stride = settings.output_stride * n;

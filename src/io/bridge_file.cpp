@@ -398,16 +398,34 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
 
   // [analysis]
   if (const toml::table* an = table_at(r, root, "analysis", "analysis")) {
-    check_keys(r, *an, "analysis.", {"integrator", "theta", "dt", "output_stride"});
+    check_keys(r, *an, "analysis.", {"integrator", "theta", "gamma", "beta", "alpha", "dt", "output_stride"});
     if (const toml::node* n = an->get("integrator")) {
       const std::string s = r.string(*n, "analysis.integrator");
       if (s == "wilson-theta") b.analysis.integrator = model::IntegratorKind::kWilsonTheta;
-      else r.fail(n, "analysis.integrator", "expected \"wilson-theta\" (the integrators this version has)");
+      else if (s == "newmark") b.analysis.integrator = model::IntegratorKind::kNewmark;
+      else if (s == "hht") b.analysis.integrator = model::IntegratorKind::kHht;
+      else if (s == "exact") b.analysis.integrator = model::IntegratorKind::kExact;
+      else r.fail(n, "analysis.integrator", "expected \"wilson-theta\", \"newmark\", \"hht\" or \"exact\"");
     }
     if (const toml::node* n = an->get("theta")) {
       b.analysis.theta = r.number(*n, "analysis.theta", units::kDimensionless);
-      if (b.analysis.theta < 1.37)
+      if (b.analysis.theta < 1.37 && b.analysis.integrator == model::IntegratorKind::kWilsonTheta)
         r.fail(n, "analysis.theta", "expected theta >= 1.37 (Wilson's method is unconditionally stable only there)");
+    }
+    if (const toml::node* n = an->get("gamma")) {
+      b.analysis.gamma = r.number(*n, "analysis.gamma", units::kDimensionless);
+      if (!(b.analysis.gamma >= 0.5 && b.analysis.gamma <= 1.0))
+        r.fail(n, "analysis.gamma", "expected 0.5 <= gamma <= 1 (Newmark; 0.5 is second order)");
+    }
+    if (const toml::node* n = an->get("beta")) {
+      b.analysis.beta = r.number(*n, "analysis.beta", units::kDimensionless);
+      if (!(b.analysis.beta > 0.0 && b.analysis.beta <= 0.5))
+        r.fail(n, "analysis.beta", "expected 0 < beta <= 0.5 (1/4 average, 1/6 linear acceleration)");
+    }
+    if (const toml::node* n = an->get("alpha")) {
+      b.analysis.alpha = r.number(*n, "analysis.alpha", units::kDimensionless);
+      if (!(b.analysis.alpha >= -1.0 / 3.0 && b.analysis.alpha <= 0.0))
+        r.fail(n, "analysis.alpha", "expected -1/3 <= alpha <= 0 (HHT)");
     }
     if (const toml::node* n = an->get("dt")) {
       b.analysis.dt_s = r.number(*n, "analysis.dt", units::kTime);

@@ -169,8 +169,15 @@ nlohmann::json summary_json(const run::Analysis& a) {
   j["model"] = model::model_name(a.model.kind);
   j["title"] = a.bridge.title;
   j["bridge_file"] = a.bridge.file;
-  json integ = {{"name", "wilson-theta"}, {"dt_s", a.settings.dt_s}, {"theta", a.settings.theta},
+  json integ = {{"name", model::integrator_name(a.settings.integrator)},
+                {"dt_s", a.settings.dt_s},
                 {"event_location", a.settings.locate_events}};
+  switch (a.settings.integrator) {
+    case model::IntegratorKind::kWilsonTheta: integ["theta"] = a.settings.theta; break;
+    case model::IntegratorKind::kNewmark: integ["gamma"] = a.settings.gamma, integ["beta"] = a.settings.beta; break;
+    case model::IntegratorKind::kHht: integ["alpha"] = a.settings.alpha; break;
+    case model::IntegratorKind::kExact: break;
+  }
   j["integrator"] = integ;
   j["motion"] = {{"source", a.record.source},
                  {"description", a.record.description},

@@ -4,6 +4,16 @@
 
 namespace bridgepound::model {
 
+const char* integrator_name(IntegratorKind kind) {
+  switch (kind) {
+    case IntegratorKind::kWilsonTheta: return "wilson-theta";
+    case IntegratorKind::kNewmark: return "newmark";
+    case IntegratorKind::kHht: return "hht";
+    case IntegratorKind::kExact: return "exact";
+  }
+  return "?";
+}
+
 double BridgeSpec::pier_damping() const {
   if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
   if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);

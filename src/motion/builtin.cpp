@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <string_view>
@@ -218,7 +219,10 @@ void parse_parameters(std::string_view query, std::map<std::string, double>& par
 /// Number of intervals of a sine or quiet record, checking duration and dt.
 std::size_t intervals(double duration, double dt, const std::string& source) {
   if (!(duration > 0.0)) fail(source, "a positive duration, not " + format_double(duration));
-  if (!(dt > 0.0)) fail(source, "a positive dt, not " + format_double(dt));
+  // Not subnormal either: the excitation divides by dt, and 1 / 1e-310 is infinite.
+  if (!(dt >= std::numeric_limits<double>::min())) {
+    fail(source, "a positive dt (at least 2.2e-308 s), not " + format_double(dt));
+  }
   const double n = std::round(duration / dt);
   if (!(n >= 1.0)) fail(source, "a duration of at least one dt");
   if (n + 1.0 > kMaxPoints) {
@@ -264,6 +268,12 @@ GroundMotion builtin_motion(const std::string& spec) {
     for (std::size_t i = 0; i <= n; ++i) {
       const double t = static_cast<double>(i) * dt;
       m.accel_m_s2[i] = amplitude * std::sin(kTwoPi * frequency * t + phase);
+      // sin of an infinite argument is NaN: 2 pi F t + P must stay finite.
+      if (!std::isfinite(m.accel_m_s2[i])) {
+        fail(source, "a frequency, duration and phase for which 2 pi F t + P is finite, not "
+                     "frequency " + format_double(frequency) + " Hz at t = " + format_double(t) +
+                     " s with phase " + format_double(phase));
+      }
     }
     m.description = "sine amplitude " + format_double(amplitude) + " m/s2, " +
                     format_double(frequency) + " Hz";

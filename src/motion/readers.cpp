@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -139,6 +140,24 @@ double units_factor(AccelUnits units) {
   return units == AccelUnits::kG ? units::kStandardGravity_m_s2 : 1.0;
 }
 
+/// An acceleration token converted to m/s2 with `factor`: a value finite in the file's
+/// units can overflow in SI (1.7e308 g), which is refused like a non-finite one.
+double accel_value(std::string_view token, const std::string& name, long line, const char* what,
+                   double factor) {
+  const double v = data_value(token, name, line, what) * factor;
+  if (!std::isfinite(v)) {
+    fail(name, line, token, std::string("a finite number (") + what +
+                                "), not one that overflows when converted to m/s2");
+  }
+  return v;
+}
+
+/// A time step must be positive and finite, and so must its reciprocal (the excitation
+/// divides by it): subnormal steps such as 1e-320 s are refused.
+bool usable_dt(double dt) {
+  return dt >= std::numeric_limits<double>::min() && std::isfinite(dt);
+}
+
 bool is_comment_or_blank(std::string_view line) {
   const std::string_view t = trim(line);
   return t.empty() || t.front() == '#' || t.front() == '%';
@@ -178,8 +197,8 @@ long long parse_npts(std::string_view token, const std::string& name, long line)
 
 double parse_dt(std::string_view token, const std::string& name, long line) {
   double dt = 0.0;
-  if (parse_number(token, dt) != NumberStatus::kOk || !(dt > 0.0)) {
-    fail(name, line, token, "DT as a positive, finite time step in seconds");
+  if (parse_number(token, dt) != NumberStatus::kOk || !usable_dt(dt)) {
+    fail(name, line, token, "DT as a positive, finite time step in seconds (not subnormal: at least 2.2e-308 s)");
   }
   return dt;
 }
@@ -313,8 +332,7 @@ GroundMotion parse_at2_with_default_units(const std::string& text, const std::st
              "no more than NPTS = " + std::to_string(header.npts) +
                  " values (line 4); this is value " + std::to_string(count + 1));
       }
-      m.accel_m_s2.push_back(data_value(token, name, lines[li].number, "an acceleration") *
-                             factor);
+      m.accel_m_s2.push_back(accel_value(token, name, lines[li].number, "an acceleration", factor));
       ++count;
     }
   }
@@ -379,7 +397,7 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
                std::to_string(tokens.size()));
     }
     times.push_back(data_value(tokens[0], name, line.number, "time"));
-    values.push_back(data_value(tokens[1], name, line.number, "acceleration") * factor);
+    values.push_back(accel_value(tokens[1], name, line.number, "acceleration", factor));
     line_numbers.push_back(line.number);
   }
   if (times.size() < 2) {
@@ -405,6 +423,11 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
                "), i.e. t = " + format_double(expected_t) + " s: non-uniform time step");
     }
   }
+  if (!usable_dt(dt)) {
+    fail(name, line_numbers[1], format_double(times[1]),
+         "a time step (second time minus first) that is finite and not subnormal (at least "
+         "2.2e-308 s); got " + format_double(dt) + " s");
+  }
   GroundMotion m;
   m.dt_s = dt;
   m.accel_m_s2 = std::move(values);
@@ -417,7 +440,7 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
 
 GroundMotion parse_single_column(const std::string& text, const std::string& name,
                                  AccelUnits units, double dt_s) {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+  if (!usable_dt(dt_s)) {
     throw InputError(InputErrorInfo{
         name, 0, "motion.dt", dt_s == 0.0 ? std::string() : format_double(dt_s),
         "a positive, finite time step in seconds: dt is required for a single-column record, "
@@ -429,7 +452,7 @@ GroundMotion parse_single_column(const std::string& text, const std::string& nam
   for (const Line& line : split_lines(text)) {
     if (is_comment_or_blank(line.text)) continue;
     for (const std::string_view token : tokens_of(line.text, true)) {
-      m.accel_m_s2.push_back(data_value(token, name, line.number, "an acceleration") * factor);
+      m.accel_m_s2.push_back(accel_value(token, name, line.number, "an acceleration", factor));
     }
   }
   if (m.accel_m_s2.empty()) fail(name, 0, "", "at least one acceleration value (the file has none)");

@@ -8,6 +8,9 @@ integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const
   integrate::SolverSettings s;
   s.integrator = bridge.analysis.integrator;
   s.theta = bridge.analysis.theta;
+  s.gamma = bridge.analysis.gamma;
+  s.beta = bridge.analysis.beta;
+  s.alpha = bridge.analysis.alpha;
   s.dt_s = bridge.analysis.dt_s > 0.0 ? bridge.analysis.dt_s : motion.dt_s;
   s.output_stride = bridge.analysis.output_stride;
   return s;

@@ -20,6 +20,9 @@ namespace bridgepound::integrate {
 struct SolverSettings {
   model::IntegratorKind integrator = model::IntegratorKind::kWilsonTheta;
   double theta = 1.4;
+  double gamma = 0.5;   ///< Newmark
+  double beta = 0.25;   ///< Newmark
+  double alpha = -0.05; ///< HHT
   double dt_s = 0.01;
   int output_stride = 1;        ///< history every n-th step (and the last)
   bool record_history = true;

@@ -11,7 +11,15 @@
 namespace bridgepound::model {
 
 /// Which integrator steps the equations of motion.
-enum class IntegratorKind { kWilsonTheta };
+enum class IntegratorKind {
+  kWilsonTheta,  ///< the source study's: Wilson's theta method, total form
+  kNewmark,      ///< Newmark's method, gamma and beta settable (average acceleration by default)
+  kHht,          ///< Hilber-Hughes-Taylor alpha method
+  kExact,        ///< state transition exp(A h), exact for a record linear between samples
+};
+
+/// "wilson-theta", "newmark", "hht", "exact".
+const char* integrator_name(IntegratorKind kind);
 
 /// How the model-3 damper acts while its gap is closed.
 enum class DamperVariant {
@@ -37,6 +45,9 @@ struct AbutmentSpec {
 struct AnalysisSpec {
   IntegratorKind integrator = IntegratorKind::kWilsonTheta;
   double theta = 1.4;
+  double gamma = 0.5;       ///< Newmark
+  double beta = 0.25;       ///< Newmark
+  double alpha = -0.05;     ///< HHT, -1/3 <= alpha <= 0
   double dt_s = 0.0;        ///< 0: the record's dt
   int output_stride = 1;    ///< write every n-th step to history.csv
 };
