@@ -395,7 +395,7 @@ int main(int argc, char** argv) {
 
   CommonOptions verify_opt;
   std::string verify_bridge;
-  int verify_levels = 6;
+  int verify_levels = 7;
   auto* verify = app.add_subcommand("verify", "Every integrator against the exact one on all three models: errors "
                                               "over a series of dt, fitted orders, convergence plots");
   verify->add_option("BRIDGE", verify_bridge, "Bridge file (default: the example bridge)");

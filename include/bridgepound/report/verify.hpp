@@ -24,7 +24,7 @@ struct VerifyRow {
 
 /// Runs the study on `bridge` under `motion` (prepared). dt series: the record's dt
 /// divided by 2, 4, ..., 2^levels. Model 3 uses the bridge's damper (or 2e6 N s/m if none).
-std::vector<VerifyRow> verify(const model::BridgeSpec& bridge, const motion::GroundMotion& motion, int levels = 6);
+std::vector<VerifyRow> verify(const model::BridgeSpec& bridge, const motion::GroundMotion& motion, int levels = 7);
 
 /// Writes verify.csv, and a convergence figure per model (PNG where gnuplot is there),
 /// into `dir`; returns the table as text for the terminal.
