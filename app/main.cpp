@@ -11,6 +11,8 @@
 #include <mutex>
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,7 @@
 #include "bridgepound/report/paper.hpp"
 #include "bridgepound/report/verify.hpp"
 #include "bridgepound/run/run.hpp"
+#include "bridgepound/study/journal.hpp"
 #include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
 
@@ -246,16 +249,40 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
-int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, bool force) {
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, bool force, bool resume) {
   if (jobs < 0) throw bp::InputError({"command line", 0, "--jobs", std::to_string(jobs), "expected a number of jobs >= 1 (0: every core)"});
   const auto study = bp::study::load_study(study_file);
   const fs::path target = out.empty() ? bp::io::default_output_dir(study_file, "sweep") : fs::path(out);
   std::vector<fs::path> inputs = {study_file, study.bridge_file};
   for (const auto& m : study.motions)
     if (m.rfind("builtin:", 0) != 0) inputs.push_back(m);
+  // Each finished case goes to a journal beside the results folder, so a crash or a kill
+  // loses nothing: --resume runs only the cases missing.
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const fs::path journal_path = parent / ("." + target.filename().string() + ".sweep-journal");
+  std::string inputs_bytes = std::string(kVersion) + "\n" + file_bytes(study_file) + "\n" + file_bytes(study.bridge_file);
+  for (const auto& o : study.set) inputs_bytes += "\n" + o.first + "=" + o.second;
+  bp::study::Journal journal(journal_path, bp::study::fingerprint(inputs_bytes), resume);
+  if (resume) {  // a killed run's half-written staging folder is of no use now
+    const std::string stale = "." + target.filename().string() + ".partial-";
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(parent, ec))
+      if (e.path().filename().string().rfind(stale, 0) == 0) fs::remove_all(e.path(), ec);
+  }
   bp::io::OutputDir dir(target, force, inputs);
   bp::study::Options opt;
   opt.jobs = jobs;
+  opt.done = &journal.done();
+  opt.on_row = [&journal](std::size_t i, const std::string& row) { journal.append(i, row); };
+  if (resume && !journal.done().empty())
+    fmt::print("resuming {}: {} cases already finished\n", study_file, journal.done().size());
   ProgressBar bar;
   if (isatty(STDERR_FILENO)) opt.progress = [&bar](std::size_t d, std::size_t t) { bar(d, t); };
   const auto t0 = std::chrono::steady_clock::now();
@@ -263,6 +290,7 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bp::io::write_text(dir.staging() / "results.csv", csv);
   dir.commit();
+  journal.remove();
   const auto n = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
   fmt::print("sweep {}: {} analyses in {:.2f} s\n  results in {}/results.csv\n", study_file, n, seconds,
              dir.target().string());
@@ -375,13 +403,15 @@ int main(int argc, char** argv) {
 
   std::string sweep_file, sweep_out;
   int sweep_jobs = 0;
-  bool sweep_force = false;
+  bool sweep_force = false, sweep_resume = false;
   auto* sweep = app.add_subcommand("sweep", "Many analyses: the cartesian product of a study file's models, motions "
                                             "and varied bridge keys, in parallel; one results.csv");
   sweep->add_option("STUDY", sweep_file, "Study file (TOML)")->required();
   sweep->add_option("--jobs,-j", sweep_jobs, "Parallel jobs (default: every core)");
   sweep->add_option("--out", sweep_out, "Results folder (default: a new folder named after the study)");
   sweep->add_flag("--force", sweep_force, "Replace an existing results folder given with --out");
+  sweep->add_flag("--resume", sweep_resume,
+                  "Continue a sweep that was interrupted (crash, kill): run only the cases its journal lacks");
 
   std::string paper_out, paper_motions;
   bool paper_force = false;
@@ -428,7 +458,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
     if (*verify) return cmd_verify(verify_bridge, verify_opt, verify_levels);
     if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
-    if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force);
+    if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force, sweep_resume);
     if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
   } catch (const bp::InputError& e) {

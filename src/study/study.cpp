@@ -285,6 +285,15 @@ std::string run_study(const StudySpec& s, const Options& options) {
   std::atomic<std::size_t> next{0}, done{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < all.size(); i = next++) {
+      if (options.done) {
+        const auto it = options.done->find(i);
+        if (it != options.done->end()) {
+          rows[i] = it->second;
+          const std::size_t d = ++done;
+          if (options.progress) options.progress(d, all.size());
+          continue;
+        }
+      }
       try {
         const Case& c = all[i];
         const Prepared& pc = prepared[i];
@@ -315,6 +324,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
                            r.impacts_right, e.input_J, e.impact_dissipated_J, e.deck_impact_loss_J,
                            e.equivalent_damper_J, e.damping_J, r.balance_error_rel);
         rows[i] = row + calib + "\n";
+        if (options.on_row) options.on_row(i, rows[i]);
       } catch (...) {
         errors[i] = std::current_exception();
       }

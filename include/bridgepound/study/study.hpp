@@ -62,6 +62,10 @@ struct Options {
   int jobs = 0;  ///< 0: every core
   /// Called from worker threads after each case with (done, total); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
+  /// Rows already finished (a resumed sweep), by case index: not run again.
+  const std::map<std::size_t, std::string>* done = nullptr;
+  /// Called from worker threads with each newly finished case's row (for the journal).
+  std::function<void(std::size_t, const std::string&)> on_row;
 };
 
 /// Runs the study and returns results.csv's text. Throws InputError for a bad case (the

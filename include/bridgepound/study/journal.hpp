@@ -1,0 +1,44 @@
+#pragma once
+/// The journal that lets a sweep survive a crash or a kill: every finished case's row is
+/// appended (one write per line) as it finishes; `sweep --resume` reads the complete lines
+/// back, runs only the cases missing and writes the same results.csv as an uninterrupted run.
+/// A line cut short by the kill is dropped and its case run again.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace bridgepound::study {
+
+class Journal {
+ public:
+  /// Opens `path` for a study with `fingerprint` (anything that changes when the study's
+  /// inputs change). resume = false: the journal must not exist (InputError naming it, with
+  /// what to do); resume = true: an existing journal is read, and must have the same
+  /// fingerprint (InputError otherwise).
+  Journal(std::filesystem::path path, const std::string& fingerprint, bool resume);
+  ~Journal();
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  /// Rows finished before, by case index (each ends with '\n').
+  const std::map<std::size_t, std::string>& done() const { return done_; }
+  /// Appends a finished row (thread-safe; one write(2) per line).
+  void append(std::size_t index, const std::string& row);
+  /// Deletes the journal file (after the results are in place).
+  void remove();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::mutex mutex_;
+  std::map<std::size_t, std::string> done_;
+};
+
+/// FNV-1a 64 of some bytes, as 16 hex digits.
+std::string fingerprint(const std::string& bytes);
+
+}  // namespace bridgepound::study

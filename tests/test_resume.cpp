@@ -1,0 +1,89 @@
+// A sweep killed with SIGKILL part-way and resumed writes the same results.csv, byte for
+// byte, as an uninterrupted run.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int lines(const fs::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+TEST(SweepResume, KilledAndResumedEqualsUninterrupted) {
+  const fs::path d = fs::temp_directory_path() / ("bridgepound-resume-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string bridge = std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-span-overcrossing.toml";
+  {
+    std::ofstream s(d / "study.toml");
+    s << "bridge = \"" << bridge << "\"\nmodels = [1, 2]\nduration = 10.0\n[vary]\n"
+      << "\"abutments.stiffness\" = { log = [1e7, 1e9], points = 40 }\n"
+      << "\"abutments.restitution\" = { linear = [0.3, 0.9], points = 25 }\n";
+  }
+  const std::string cli = BRIDGEPOUND_CLI;
+  ASSERT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "whole", "--jobs", "2"}, d)), 0);
+
+  const pid_t pid = spawn({cli, "sweep", "study.toml", "--out", "killed", "--jobs", "2"}, d);
+  const fs::path journal = d / ".killed.sweep-journal";
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!(fs::exists(journal) && lines(journal) > 200) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_for(pid), -SIGKILL);
+  ASSERT_TRUE(fs::exists(journal));
+  const int finished = lines(journal) - 1;
+  EXPECT_LT(finished, 2000) << "the sweep finished before it was killed: make it longer";
+  EXPECT_FALSE(fs::exists(d / "killed"));  // nothing half-written in place
+
+  // Without --resume the journal is not silently ignored.
+  EXPECT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "killed", "--jobs", "2"}, d)), 2);
+  ASSERT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "killed", "--jobs", "1", "--resume"}, d)), 0);
+  EXPECT_EQ(slurp(d / "killed" / "results.csv"), slurp(d / "whole" / "results.csv"));
+  EXPECT_FALSE(fs::exists(journal));
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+  std::printf("[ MEASURED ] sweep of 2000 cases killed after %d, resumed: results.csv identical\n", finished);
+  fs::remove_all(d);
+}
+
+}  // namespace
