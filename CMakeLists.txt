@@ -50,6 +50,7 @@ add_library(bridgepound
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
   src/study/study.cpp
+  src/study/journal.cpp
   src/report/paper.cpp
   src/report/verify.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
