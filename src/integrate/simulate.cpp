@@ -66,7 +66,7 @@ struct StateSystem {
   bool has_full_step = false;
   Ldlt full_step;        ///< factorization of the effective stiffness for the nominal dt
   Eigen::MatrixXd exact_step;  ///< exact integrator: exp of the augmented matrix for dt
-  Eigen::MatrixXd exact_nodes[3];  ///< the same for the three Gauss nodes of the energy sums
+  std::vector<Eigen::MatrixXd> exact_nodes;  ///< the same for the Gauss nodes of the energy sums
 };
 
 struct Kin {
@@ -106,6 +106,14 @@ class Engine {
     double w = 0.0;
     for (int i = 0; i < n_; ++i) w += mass_[i] * 9.80665;
     force_tol_ = 1e-10 * w;
+    for (const auto& sys : systems_) {
+      // Gershgorin's bound on the largest eigenvalue of Mr^-1 Kr: cheap, and an upper bound.
+      for (int i = 0; i < sys.r; ++i) {
+        double row = 0.0;
+        for (int j = 0; j < sys.r; ++j) row += std::abs(sys.Kr(i, j));
+        omega_max_ = std::max(omega_max_, std::sqrt(row / sys.mr(i)));
+      }
+    }
   }
 
   const StateSystem& system(std::uint32_t mask) const { return systems_[mask]; }
@@ -522,6 +530,7 @@ class Engine {
   std::vector<StateSystem> systems_;
   Vec mass_;
   double force_tol_ = 0.0;
+  double omega_max_ = 0.0;  ///< fastest circular frequency over the contact states, rad/s
   Energy energy_;
   double max_residual_ = 0.0;
   int impacts_this_step_ = 0;
@@ -919,18 +928,25 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
     // the exact integrator is exact to about the precision of its events.
     static constexpr double kNode[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
     static constexpr double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    // The step is cut into panels short enough for the fastest mode (omega h_panel <= 1/2).
     StateSystem& sys = systems_[mask];
     const bool nominal = h == s_.dt_s;
-    if (nominal && sys.exact_nodes[0].size() == 0)
-      for (int i = 0; i < 3; ++i) sys.exact_nodes[i] = augmented_exp(sys, kNode[i] * h);
+    const int panels = std::max(1, static_cast<int>(std::ceil(2.0 * omega_max_ * h)));
+    const int nodes = 3 * panels;
+    if (nominal && static_cast<int>(sys.exact_nodes.size()) != nodes) {
+      sys.exact_nodes.resize(nodes);
+      for (int j = 0; j < nodes; ++j) sys.exact_nodes[j] = augmented_exp(sys, (j / 3 + kNode[j % 3]) * h / panels);
+    }
     Kin p;
-    for (int i = 0; i < 3; ++i) {
-      if (nominal) exact_apply(mask, sys.exact_nodes[i], k0, t, h, kNode[i] * h, p);
-      else exact_apply(mask, augmented_exp(sys, kNode[i] * h), k0, t, h, kNode[i] * h, p);
-      const double ag = ag0 + (ag1 - ag0) * kNode[i];
-      energy_.input_J += kWeight[i] * h * input_power(p.v, ag);
-      energy_.damping_J += kWeight[i] * h * dashpot_power(p.v);
-      energy_.equivalent_damper_J += kWeight[i] * h * damper_power(mask, p.v);
+    for (int j = 0; j < nodes; ++j) {
+      const double f = (j / 3 + kNode[j % 3]) / panels;  // fraction of the step
+      if (nominal) exact_apply(mask, sys.exact_nodes[j], k0, t, h, f * h, p);
+      else exact_apply(mask, augmented_exp(sys, f * h), k0, t, h, f * h, p);
+      const double w = kWeight[j % 3] * h / panels;
+      const double ag = ag0 + (ag1 - ag0) * f;
+      energy_.input_J += w * input_power(p.v, ag);
+      energy_.damping_J += w * dashpot_power(p.v);
+      energy_.equivalent_damper_J += w * damper_power(mask, p.v);
     }
     return;
   }
