@@ -5,6 +5,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <boost/math/tools/toms748_solve.hpp>
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -1022,9 +1023,9 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
     // Exact only where every step lies between two samples of the record.
     const double k = motion.dt_s / settings.dt_s;
     if (std::abs(k - std::round(k)) > 1e-9 * k || std::round(k) < 1.0)
-      throw InputError({"", 0, "analysis.dt", std::to_string(settings.dt_s),
-                        "the exact integrator needs dt = the record's dt (" + std::to_string(motion.dt_s) +
-                            " s) divided by a whole number"});
+      throw InputError({"", 0, "analysis.dt", fmt::format("{}", settings.dt_s),
+                        fmt::format("the exact integrator needs dt = the record's dt ({} s) divided by a whole number",
+                                    motion.dt_s)});
   }
   // The exact integrator is exact at any step; the others are split where too coarse.
   const int n = settings.auto_substep && !exact ? substeps_needed(model, settings.dt_s) : 1;

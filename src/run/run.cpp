@@ -29,7 +29,11 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
   }
   a.settings = solver_settings(bridge, a.motion);
   a.settings.record_history = record_history;
-  a.result = integrate::simulate(a.model, a.motion, a.settings);
+  try {
+    a.result = integrate::simulate(a.model, a.motion, a.settings);
+  } catch (const InputError& e) {
+    throw with_origin(bridge, e);
+  }
   return a;
 }
 
