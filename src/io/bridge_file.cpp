@@ -399,6 +399,7 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
   // [analysis]
   if (const toml::table* an = table_at(r, root, "analysis", "analysis")) {
     check_keys(r, *an, "analysis.", {"integrator", "theta", "gamma", "beta", "alpha", "dt", "output_stride"});
+    for (const auto& [k, v] : *an) b.origins["analysis." + std::string(k.str())] = r.origin(v);
     if (const toml::node* n = an->get("integrator")) {
       const std::string s = r.string(*n, "analysis.integrator");
       if (s == "wilson-theta") b.analysis.integrator = model::IntegratorKind::kWilsonTheta;
