@@ -11,6 +11,7 @@
 #include "bridgepound/integrate/simulate.hpp"
 #include "bridgepound/model/model.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
+#include "bridgepound/study/study.hpp"
 
 namespace {
 
@@ -42,9 +43,11 @@ const bp::motion::GroundMotion& record() {
   return g;
 }
 
-void analysis(benchmark::State& state, bp::model::ModelKind kind) {
+void analysis(benchmark::State& state, bp::model::ModelKind kind,
+              bp::model::IntegratorKind integrator = bp::model::IntegratorKind::kWilsonTheta) {
   const auto m = bp::model::build_model(example_bridge(), kind);
   bp::integrate::SolverSettings s;
+  s.integrator = integrator;
   s.dt_s = 0.005;
   s.record_history = false;
   long steps = 0;
@@ -63,6 +66,14 @@ void BM_Model1Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::
 void BM_Model2Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kClassicalImpact); }
 void BM_Model3Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kEquivalentDamper); }
 
+/// Every model with every integrator: state.range(0) = model 1..3, range(1) = integrator.
+void BM_ModelIntegrator(benchmark::State& s) {
+  const auto kind = static_cast<bp::model::ModelKind>(s.range(0));
+  const auto integ = static_cast<bp::model::IntegratorKind>(s.range(1));
+  analysis(s, kind, integ);
+  s.SetLabel(std::string(bp::model::model_name(kind)) + ", " + bp::model::integrator_name(integ));
+}
+
 void BM_Calibration(benchmark::State& state) {
   const auto b = example_bridge();
   int runs = 0;
@@ -80,5 +91,23 @@ BENCHMARK(BM_Model1Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model2Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model3Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Calibration)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelIntegrator)->ArgsProduct({{1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
+
+/// A sweep of 200 model-2 analyses (10 s at dt = 0.005) on 1 and 2 threads.
+void BM_Sweep(benchmark::State& state) {
+  const std::string bridge = std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-span-overcrossing.toml";
+  const auto study = bp::study::parse_study(
+      "bridge = \"" + bridge + "\"\nmodels = [2]\nduration = 10.0\n[vary]\n"
+      "\"abutments.stiffness\" = { log = [1e7, 1e9], points = 20 }\n"
+      "\"abutments.restitution\" = { linear = [0.3, 0.9], points = 10 }\n[set]\n\"analysis.dt\" = 0.005\n",
+      "bench-study.toml", ".");
+  bp::study::Options o;
+  o.jobs = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(bp::study::run_study(study, o).size());
+  state.counters["analyses_per_s"] = benchmark::Counter(200.0 * static_cast<double>(state.iterations()),
+                                                        benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
+}
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
