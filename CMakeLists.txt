@@ -51,6 +51,7 @@ add_library(bridgepound
   src/report/plot.cpp
   src/study/study.cpp
   src/study/journal.cpp
+  src/export/opensees.cpp
   src/report/paper.cpp
   src/report/verify.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
@@ -70,7 +71,7 @@ target_link_libraries(bridgepound
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
-add_executable(bridgepound_cli app/main.cpp)
+add_executable(bridgepound_cli app/main.cpp app/export_command.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 

@@ -18,6 +18,7 @@
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
+#include "export_command.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
@@ -441,6 +442,8 @@ int main(int argc, char** argv) {
   motion->add_option("--units", motion_units, "Units of files that do not say: g | m/s2");
   motion->add_option("--dt", motion_dt, "Time step of a single-column file, s");
 
+  const auto export_cmd = bridgepound::cli::add_export_command(app, kVersion);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -456,6 +459,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (export_cmd) return export_cmd();
     if (*verify) return cmd_verify(verify_bridge, verify_opt, verify_levels);
     if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
     if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force, sweep_resume);

@@ -29,9 +29,11 @@ namespace bridgepound::opensees {
 enum class Language { kTcl, kPython };
 
 /// Model 2's contact stiffness, unless given: this factor times the stiffest spring of the
-/// bridge (pier, soil in compression or tension). OpenSees' advice for a penalty spring is "a
-/// few factors larger than the stiffest term"; SAP2000 practice for gap links is 10 to 100.
-inline constexpr double kContactStiffnessFactor = 100.0;
+/// bridge (pier, soil in compression or tension). Stiffer is closer to the classical impact
+/// (in tests/test_export.cpp's emulation the deck history differs from bridgepound's by
+/// 14 %, 4.4 % and 1.1 % rms at 10, 100 and 1000 times) and needs shorter steps; a 3-dof
+/// model stays well conditioned (the mass term 6 m / (theta h)^2 dominates the tangent).
+inline constexpr double kContactStiffnessFactor = 1000.0;
 /// The yield force of the abutments' ElasticPPGap materials, N: never reached, so they stay
 /// elastic (OpenSees has no elastic gap material without a yield force).
 inline constexpr double kNeverYield_N = 1.0e20;

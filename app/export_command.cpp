@@ -1,0 +1,116 @@
+#include "export_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/export/opensees.hpp"
+#include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/io/outputs.hpp"
+#include "bridgepound/model/model.hpp"
+#include "bridgepound/run/run.hpp"
+#include "bridgepound/units/units.hpp"
+
+namespace bridgepound::cli {
+
+namespace fs = std::filesystem;
+
+struct ExportCommand::State {
+  CLI::App* opensees = nullptr;
+  std::string version;
+  std::string bridge, model, calibration, out, contact_stiffness;
+  bool python = false;
+  // Options that map to bridge-file keys, as for `run`.
+  std::string motion, duration, scale, dt, integrator, theta, gamma, beta, alpha;
+  std::vector<std::string> sets;
+
+  std::vector<io::Override> overrides() const {
+    std::vector<io::Override> o;
+    auto add = [&](const std::string& value, const char* key, const char* option) {
+      if (!value.empty()) o.push_back({std::string(key) + "=" + value, std::string(option) + " " + value});
+    };
+    add(motion, "motion.source", "--motion");
+    add(duration, "motion.duration", "--duration");
+    add(scale, "motion.scale", "--scale");
+    add(dt, "analysis.dt", "--dt");
+    add(integrator, "analysis.integrator", "--integrator");
+    add(theta, "analysis.theta", "--theta");
+    add(gamma, "analysis.gamma", "--gamma");
+    add(beta, "analysis.beta", "--beta");
+    add(alpha, "analysis.alpha", "--alpha");
+    for (const auto& s : sets) o.push_back({s, "--set " + s});
+    return o;
+  }
+};
+
+ExportCommand::operator bool() const { return state_->opensees != nullptr && state_->opensees->parsed(); }
+
+int ExportCommand::operator()() const {
+  const State& s = *state_;
+  const auto kind = model::parse_model_kind(s.model);
+  if (!s.out.empty() && fs::exists(fs::symlink_status(s.out)))
+    throw InputError({"command line", 0, "--out", s.out, "expected a file that does not exist yet (it is never replaced)"});
+  const auto bridge = io::load_bridge_file(s.bridge, s.overrides());
+  opensees::Options options;
+  options.language = s.python ? opensees::Language::kPython : opensees::Language::kTcl;
+  options.generator = s.version;
+  if (!s.calibration.empty()) options.calibration = opensees::read_calibration(s.calibration);
+  if (!s.contact_stiffness.empty()) {
+    try {
+      options.contact_stiffness_N_per_m = units::parse_si(s.contact_stiffness, units::kStiffness);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"command line", 0, "--contact-stiffness", s.contact_stiffness, e.what()});
+    }
+    if (!(options.contact_stiffness_N_per_m > 0.0))
+      throw InputError({"command line", 0, "--contact-stiffness", s.contact_stiffness, "expected a stiffness > 0"});
+  }
+  const auto record = run::read_record(bridge);
+  const std::string text = opensees::script(bridge, kind, record, options);
+  if (s.out.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return std::fflush(stdout) == 0 ? 0 : 1;
+  }
+  io::write_text(s.out, text);
+  fmt::print("OpenSees{} script of model {} ({}) written to {}\n", s.python ? "Py" : " Tcl", static_cast<int>(kind),
+             model::model_name(kind), s.out);
+  return 0;
+}
+
+ExportCommand add_export_command(CLI::App& app, const std::string& version) {
+  auto st = std::make_shared<ExportCommand::State>();
+  st->version = version;
+  auto* ex = app.add_subcommand("export", "Write a model for another program: export opensees");
+  ex->require_subcommand(1);
+  auto* os = ex->add_subcommand(
+      "opensees", "A self-contained OpenSees script (Tcl, or OpenSeesPy with --python) of model 1, 2 or 3 with the "
+                  "record, the integrator and recorders for the deck (docs/opensees.md)");
+  st->opensees = os;
+  os->add_option("BRIDGE", st->bridge, "Bridge file (TOML)")->required();
+  os->add_option("--model,-m", st->model, "1|gap-spring, 2|classical-impact (approximated), 3|equivalent-damper")
+      ->required();
+  os->add_option("--calibration", st->calibration,
+                 "Model 3: take c_eq (both sides) and the damper variant from this calibration.json");
+  os->add_flag("--python", st->python, "Write OpenSeesPy (Python) instead of Tcl");
+  os->add_option("--out", st->out, "Write the script to this file, which must not exist (default: stdout)");
+  os->add_option("--contact-stiffness", st->contact_stiffness,
+                 "Model 2: the contact spring, N/m or with a unit (default: 1000 x the stiffest spring)");
+  os->add_option("--motion", st->motion, "Ground motion: a record file or builtin:NAME (motion.source)");
+  os->add_option("--duration", st->duration, "Seconds of the record to apply (motion.duration)");
+  os->add_option("--scale", st->scale, "Factor on the record's accelerations (motion.scale)");
+  os->add_option("--dt", st->dt, "Time step, s (analysis.dt; default: the record's)");
+  os->add_option("--integrator", st->integrator,
+                 "wilson-theta (OpenSees WilsonTheta), newmark, hht, or exact (exported as Newmark) "
+                 "(analysis.integrator)");
+  os->add_option("--theta", st->theta, "Wilson's theta, >= 1.37 (analysis.theta)");
+  os->add_option("--gamma", st->gamma, "Newmark's gamma (analysis.gamma)");
+  os->add_option("--beta", st->beta, "Newmark's beta (analysis.beta)");
+  os->add_option("--alpha", st->alpha, "HHT's alpha in [-1/3, 0] (analysis.alpha)");
+  os->add_option("--set", st->sets, "Override any bridge-file key: KEY=VALUE (repeatable)")->type_name("KEY=VALUE");
+  return ExportCommand(st);
+}
+
+}  // namespace bridgepound::cli
