@@ -51,8 +51,8 @@ add_library(bridgepound
   src/report/plot.cpp
   src/study/study.cpp
   src/study/journal.cpp
-  src/export/opensees.cpp
   src/report/paper.cpp
+  src/export/opensees.cpp
   src/report/verify.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
 )
@@ -66,7 +66,7 @@ target_compile_definitions(bridgepound PRIVATE
   BRIDGEPOUND_DEFAULT_MOTIONS="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/ground-motions")
 target_link_libraries(bridgepound
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE bridgepound_warnings tomlplusplus::tomlplusplus fmt::fmt Boost::headers)
+  PRIVATE $<BUILD_INTERFACE:bridgepound_warnings> tomlplusplus::tomlplusplus fmt::fmt Boost::headers)
 # The synthetic record must be identical to the last bit with every compiler: no fused
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
@@ -87,4 +87,59 @@ endif()
 option(BRIDGEPOUND_FUZZ "Build the libFuzzer targets in fuzz/ (clang++)" OFF)
 if(BRIDGEPOUND_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# ---- Install rules and the CMake package ---------------------------------------------------
+# `cmake --install build [--prefix P]` installs libbridgepound.a, the public headers, the
+# command line and bridgepound-config.cmake, so that a consumer's find_package(bridgepound)
+# and target_link_libraries(app bridgepound::bridgepound) work (tests/package/).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# Position-independent objects, so the static library can go into a shared library or a
+# Python module (python/).
+set_target_properties(bridgepound PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Consumers of the installed package compile the headers as C++20 too.
+target_compile_features(bridgepound PUBLIC cxx_std_20)
+set(BRIDGEPOUND_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/bridgepound"
+    CACHE STRING "Where bridgepound-config.cmake is installed (relative to the prefix)")
+install(TARGETS bridgepound EXPORT bridgepound-targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS bridgepound_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/bridgepound DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT bridgepound-targets NAMESPACE bridgepound:: FILE bridgepound-targets.cmake
+        DESTINATION ${BRIDGEPOUND_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/bridgepound-config.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/bridgepound-config.cmake
+                              INSTALL_DESTINATION ${BRIDGEPOUND_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bridgepound-config-version.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bridgepound-config.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/bridgepound-config-version.cmake
+        DESTINATION ${BRIDGEPOUND_INSTALL_CMAKEDIR})
+
+# ---- Python module (python/) ----------------------------------------------------------------
+# `import bridgepound` from build/python. Built when pybind11 and the Python headers are found
+# (Debian: pybind11-dev python3-dev python3-numpy), for Debian's /usr/bin/python3 unless
+# Python3_EXECUTABLE says otherwise; skipped with a message otherwise.
+option(BRIDGEPOUND_PYTHON "Build the Python module (pybind11) when pybind11 is found" ON)
+if(BRIDGEPOUND_PYTHON AND (BRIDGEPOUND_SANITIZE OR BRIDGEPOUND_FUZZ))
+  message(STATUS "bridgepound: Python module skipped in the sanitizer and fuzzing builds "
+                 "(a module built with ASan cannot be loaded by a plain python3)")
+elseif(BRIDGEPOUND_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "bridgepound: Python module for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+    add_subdirectory(python)
+  else()
+    message(STATUS "bridgepound: Python module skipped: pybind11 or the Python headers not found "
+                   "(Debian: apt-get install pybind11-dev python3-dev python3-numpy)")
+  endif()
 endif()

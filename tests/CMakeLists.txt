@@ -12,3 +12,6 @@ target_compile_definitions(bridgepound_tests PRIVATE
 add_dependencies(bridgepound_tests bridgepound_cli)
 include(GoogleTest)
 gtest_discover_tests(bridgepound_tests DISCOVERY_TIMEOUT 60)
+
+# The installed CMake package, used by a consumer outside the project (package/).
+add_subdirectory(package)
