@@ -1,5 +1,7 @@
 #include "export_command.hpp"
 
+#include "analysis_options.hpp"
+
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -24,27 +26,8 @@ struct ExportCommand::State {
   std::string version;
   std::string bridge, model, calibration, out, contact_stiffness;
   bool python = false;
-  // Options that map to bridge-file keys, as for `run`.
-  std::string motion, duration, scale, dt, integrator, theta, gamma, beta, alpha;
-  std::vector<std::string> sets;
-
-  std::vector<io::Override> overrides() const {
-    std::vector<io::Override> o;
-    auto add = [&](const std::string& value, const char* key, const char* option) {
-      if (!value.empty()) o.push_back({std::string(key) + "=" + value, std::string(option) + " " + value});
-    };
-    add(motion, "motion.source", "--motion");
-    add(duration, "motion.duration", "--duration");
-    add(scale, "motion.scale", "--scale");
-    add(dt, "analysis.dt", "--dt");
-    add(integrator, "analysis.integrator", "--integrator");
-    add(theta, "analysis.theta", "--theta");
-    add(gamma, "analysis.gamma", "--gamma");
-    add(beta, "analysis.beta", "--beta");
-    add(alpha, "analysis.alpha", "--alpha");
-    for (const auto& s : sets) o.push_back({s, "--set " + s});
-    return o;
-  }
+  AnalysisOptions analysis;  // options that map to bridge-file keys, as for `run`
+  std::vector<io::Override> overrides() const { return analysis.overrides(); }
 };
 
 ExportCommand::operator bool() const { return state_->opensees != nullptr && state_->opensees->parsed(); }
@@ -98,18 +81,7 @@ ExportCommand add_export_command(CLI::App& app, const std::string& version) {
   os->add_option("--out", st->out, "Write the script to this file, which must not exist (default: stdout)");
   os->add_option("--contact-stiffness", st->contact_stiffness,
                  "Model 2: the contact spring, N/m or with a unit (default: 1000 x the stiffest spring)");
-  os->add_option("--motion", st->motion, "Ground motion: a record file or builtin:NAME (motion.source)");
-  os->add_option("--duration", st->duration, "Seconds of the record to apply (motion.duration)");
-  os->add_option("--scale", st->scale, "Factor on the record's accelerations (motion.scale)");
-  os->add_option("--dt", st->dt, "Time step, s (analysis.dt; default: the record's)");
-  os->add_option("--integrator", st->integrator,
-                 "wilson-theta (OpenSees WilsonTheta), newmark, hht, or exact (exported as Newmark) "
-                 "(analysis.integrator)");
-  os->add_option("--theta", st->theta, "Wilson's theta, >= 1.37 (analysis.theta)");
-  os->add_option("--gamma", st->gamma, "Newmark's gamma (analysis.gamma)");
-  os->add_option("--beta", st->beta, "Newmark's beta (analysis.beta)");
-  os->add_option("--alpha", st->alpha, "HHT's alpha in [-1/3, 0] (analysis.alpha)");
-  os->add_option("--set", st->sets, "Override any bridge-file key: KEY=VALUE (repeatable)")->type_name("KEY=VALUE");
+  st->analysis.add_to(os);
   return ExportCommand(st);
 }
 

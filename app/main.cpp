@@ -18,6 +18,7 @@
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
+#include "analysis_options.hpp"
 #include "export_command.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -37,49 +38,25 @@ namespace {
 constexpr const char* kVersion = "bridgepound 0.1.0";
 
 /// Options every analysis command shares; each maps to a bridge-file key.
-struct CommonOptions {
-  std::string motion, duration, scale, dt, integrator, theta, gamma, beta, alpha, output_stride;
-  std::vector<std::string> sets;
+struct CommonOptions : bridgepound::cli::AnalysisOptions {
+  std::string output_stride;
   std::string out;
   bool no_history = false;
   bool force = false;
 
   void add_to(CLI::App* app) {
-    app->add_option("--motion", motion, "Ground motion: a record file or builtin:NAME (motion.source)");
-    app->add_option("--duration", duration, "Seconds of the record to apply (motion.duration)");
-    app->add_option("--scale", scale, "Factor on the record's accelerations (motion.scale)");
-    app->add_option("--dt", dt, "Time step, s (analysis.dt; default: the record's)");
-    app->add_option("--integrator", integrator,
-                    "Integrator: wilson-theta (default), newmark, hht or exact (analysis.integrator)");
-    app->add_option("--theta", theta, "Wilson's theta, >= 1.37 (analysis.theta)");
-    app->add_option("--gamma", gamma, "Newmark's gamma, default 0.5 (analysis.gamma)");
-    app->add_option("--beta", beta, "Newmark's beta: 0.25 average, 1/6 linear acceleration (analysis.beta)");
-    app->add_option("--alpha", alpha, "HHT's alpha in [-1/3, 0], default -0.05 (analysis.alpha)");
+    AnalysisOptions::add_to(app);
     app->add_option("--output-stride", output_stride,
                     "Write every N-th step to history.csv (analysis.output_stride)");
-    app->add_option("--set", sets, "Override any bridge-file key: KEY=VALUE (repeatable)")
-        ->type_name("KEY=VALUE");
     app->add_option("--out", out, "Results folder (default: a new folder named after the input)");
     app->add_flag("--no-history", no_history, "Write summary and events only (no history.csv)");
     app->add_flag("--force", force, "Replace an existing results folder given with --out");
   }
 
   std::vector<bp::io::Override> overrides() const {
-    std::vector<bp::io::Override> o;
-    auto add = [&](const std::string& value, const char* key, const char* option) {
-      if (!value.empty()) o.push_back({std::string(key) + "=" + value, std::string(option) + " " + value});
-    };
-    add(motion, "motion.source", "--motion");
-    add(duration, "motion.duration", "--duration");
-    add(scale, "motion.scale", "--scale");
-    add(dt, "analysis.dt", "--dt");
-    add(integrator, "analysis.integrator", "--integrator");
-    add(theta, "analysis.theta", "--theta");
-    add(gamma, "analysis.gamma", "--gamma");
-    add(beta, "analysis.beta", "--beta");
-    add(alpha, "analysis.alpha", "--alpha");
-    add(output_stride, "analysis.output_stride", "--output-stride");
-    for (const auto& s : sets) o.push_back({s, "--set " + s});
+    auto o = AnalysisOptions::overrides();
+    if (!output_stride.empty())
+      o.push_back({"analysis.output_stride=" + output_stride, "--output-stride " + output_stride});
     return o;
   }
 };

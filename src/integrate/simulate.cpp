@@ -39,6 +39,22 @@ using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 using Ldlt = Eigen::LDLT<Mat>;
 
+/// Real roots of A s^2 + B s + C = 0 on a step of length h (a linear equation where the
+/// quadratic term is negligible over the step), by the cancellation-free formula.
+int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
+  int n = 0;
+  if (std::abs(A) * h < 1e-12 * (std::abs(B) + std::abs(C) / h)) {
+    if (B != 0.0) roots[n++] = -C / B;
+    return n;
+  }
+  const double disc = B * B - 4.0 * A * C;
+  if (disc < 0.0) return 0;
+  const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+  if (q != 0.0) roots[n++] = C / q;
+  roots[n++] = q / A;
+  return n;
+}
+
 /// An element whose state can switch; bit i of the contact-state mask is its state.
 enum class SwitchKind : std::uint8_t {
   kGap,    ///< bit set: engaged
@@ -849,18 +865,8 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
   }
   const double g0 = switch_value(mask, i, k0, 0.0);
   // Stationary points: 3 g3 s^2 + 2 g2 s + g1 = 0.
-  const double A = 3.0 * g3, B = 2.0 * g2, C = g1;
   double roots[2];
-  int nr = 0;
-  if (std::abs(A) * h < 1e-12 * (std::abs(B) + std::abs(C) / h)) {
-    if (B != 0.0) roots[nr++] = -C / B;
-  } else {
-    const double disc = B * B - 4.0 * A * C;
-    if (disc < 0.0) return false;
-    const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
-    if (q != 0.0) roots[nr++] = C / q;
-    roots[nr++] = q / A;
-  }
+  const int nr = quadratic_roots(3.0 * g3, 2.0 * g2, g1, h, roots);
   const double tol = tolerance(mask, i);
   for (int r = 0; r < nr; ++r) {
     const double s = roots[r];
@@ -897,19 +903,8 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
   // which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
   const int d = m_.deck;
   const double x0 = k0.x(d), v0 = k0.v(d), a0 = k0.a(d), a1 = k1.a(d);
-  const double A = (a1 - a0) / (2.0 * h), B = a0, C = v0;
   double roots[2];
-  int nr = 0;
-  if (std::abs(A) * h < 1e-12 * (std::abs(B) + std::abs(C) / h)) {
-    if (B != 0.0) roots[nr++] = -C / B;
-  } else {
-    const double disc = B * B - 4.0 * A * C;
-    if (disc >= 0.0) {
-      const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
-      if (q != 0.0) roots[nr++] = C / q;
-      roots[nr++] = q / A;
-    }
-  }
+  const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
   for (int i = 0; i < nr; ++i) {
     const double s = roots[i];
     if (!(s > 0.0 && s < h)) continue;
