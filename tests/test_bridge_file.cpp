@@ -845,4 +845,31 @@ TEST(BridgeFile, RejectsSetIntoAValue) {
   EXPECT_TRUE(contains(r.what, "--set deck.mass.x=1")) << r.what;
 }
 
+// ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------
+
+// Finding B1: the pier damping 2 zeta sqrt(k m) was infinite for a finite (if absurd)
+// stiffness and mass, and reached the model as an infinite dashpot.
+TEST(FuzzRegression, APierDampingThatOverflowsIsRefused) {
+  const Rejection r = reject(kBase, io::set_overrides({"pier.stiffness=1e308", "deck.mass=1e308"}));
+  ASSERT_TRUE(r.thrown);
+  EXPECT_EQ(r.info.key, "pier.damping_ratio");
+  EXPECT_EQ(r.info.line, line_of(kBase, "damping_ratio"));
+  EXPECT_TRUE(contains(r.what, "2 zeta sqrt")) << r.what;
+  // Given as a coefficient, nothing is derived: accepted.
+  EXPECT_NO_THROW((void)io::parse_bridge(replace(kBase, "damping_ratio = 0.05", "damping = 1e6"), kName,
+                                         io::set_overrides({"pier.stiffness=1e308", "deck.mass=1e308"})));
+}
+
+// Finding B2: the same for model 3's damper given as a ratio.
+TEST(FuzzRegression, AnEquivalentDampingThatOverflowsIsRefused) {
+  const Rejection side = reject(kBase, io::set_overrides({"abutments.left.equivalent_damping_ratio=1e303"}));
+  ASSERT_TRUE(side.thrown);
+  EXPECT_EQ(side.info.key, "abutments.left.equivalent_damping_ratio");
+  EXPECT_EQ(side.info.file, "--set abutments.left.equivalent_damping_ratio=1e303");
+  const Rejection both = reject(kBase, io::set_overrides({"abutments.equivalent_damping_ratio=1e303"}));
+  ASSERT_TRUE(both.thrown);
+  EXPECT_EQ(both.info.key, "abutments.equivalent_damping_ratio");
+  EXPECT_NO_THROW((void)io::parse_bridge(kBase, kName, io::set_overrides({"abutments.equivalent_damping_ratio=0.2"})));
+}
+
 }  // namespace

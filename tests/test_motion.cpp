@@ -639,4 +639,90 @@ TEST(Excitation, MidpointsOfTheSyntheticRecord) {
   }
 }
 
+// ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------
+
+// Finding M1: a value finite in g overflowed to inf when converted to m/s2.
+TEST(FuzzRegression, AnAccelerationThatOverflowsInSiIsRefused) {
+  const std::string big = "1.7976931348623157e308";
+  const auto single = expect_input_error(
+      [&] { bm::parse_single_column("0.1\n" + big + "\n", "big.txt", bm::AccelUnits::kG, 0.01); });
+  EXPECT_EQ(single.info().line, 2);
+  EXPECT_EQ(single.info().value, big);
+  EXPECT_TRUE(contains(single.what(), "overflows")) << single.what();
+  const auto two = expect_input_error(
+      [&] { bm::parse_two_column("0 0\n0.01 " + big + "\n", "big.csv", bm::AccelUnits::kG); });
+  EXPECT_EQ(two.info().line, 2);
+  const auto at2 = expect_input_error([&] {
+    bm::parse_at2("title\nevent\nUNITS OF G\nNPTS= 2, DT= 0.01 SEC\n0.1 " + big + "\n", "big.at2");
+  });
+  EXPECT_EQ(at2.info().line, 5);
+  // The same value in m/s2 is representable, and accepted.
+  EXPECT_EQ(bm::parse_single_column("0.1\n" + big + "\n", "big.txt", bm::AccelUnits::kMetersPerSecond2, 0.01)
+                .points(),
+            2u);
+}
+
+// Finding M2: a two-column record whose two first times are 3.4e308 apart had dt = inf.
+TEST(FuzzRegression, ATwoColumnStepThatOverflowsIsRefused) {
+  const auto e = expect_input_error(
+      [] { bm::parse_two_column("-1.7e308 0\n1.7e308 0\n", "wide.csv", bm::AccelUnits::kG); });
+  EXPECT_EQ(e.info().line, 2);
+  EXPECT_TRUE(contains(e.what(), "time step")) << e.what();
+}
+
+// Finding M3: subnormal time steps were accepted, and 1 / dt (the excitation's) is inf.
+TEST(FuzzRegression, ASubnormalTimeStepIsRefused) {
+  const auto at2 = expect_input_error(
+      [] { bm::parse_at2("\n\n\nNPTS=2, DT=1e-320\n1 2\n", "tiny.at2"); });
+  EXPECT_EQ(at2.info().line, 4);
+  EXPECT_EQ(at2.info().value, "1E-320");
+  expect_input_error([] { bm::parse_two_column("0 0\n1e-320 0\n", "tiny.csv", bm::AccelUnits::kG); });
+  EXPECT_EQ(expect_input_error([] { bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 1e-320); })
+                .info()
+                .key,
+            "motion.dt");
+  expect_input_error([] { bm::builtin_motion("quiet?duration=1e-310&dt=1e-310"); });
+  // The smallest normal step is still a step.
+  EXPECT_EQ(bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 2.2250738585072014e-308).points(),
+            2u);
+}
+
+// Finding M4: builtin:sine with a huge frequency gave NaN samples (sin of an infinite
+// argument).
+TEST(FuzzRegression, ASineWhoseArgumentOverflowsIsRefused) {
+  const auto e = expect_input_error([] { bm::builtin_motion("sine?frequency=1e308&duration=1"); });
+  EXPECT_EQ(e.info().key, "motion.source");
+  EXPECT_TRUE(contains(e.what(), "2 pi F t + P is finite")) << e.what();
+  // A large but representable argument is fine: sin is finite there.
+  const auto m = bm::builtin_motion("sine?frequency=1e290&duration=1&dt=0.01");
+  for (const double a : m.accel_m_s2) EXPECT_TRUE(std::isfinite(a));
+}
+
+// Finding M5: a record (or its scale) with samples near the largest double: finite samples,
+// but the excitation between two of them, a_i + f (a_i+1 - a_i), overflowed to inf.
+TEST(FuzzRegression, PrepareRefusesSamplesTheExcitationCannotInterpolate) {
+  const auto sine = bm::builtin_motion("sine?amplitude=1.7976931348623157e308&dt=0.8");
+  const auto e = expect_input_error([&] { bm::prepare(sine, 1.0, 0.0); });
+  EXPECT_EQ(e.info().key, "motion.source");
+  const auto ok = bm::builtin_motion("sine?amplitude=1e300&dt=0.8");
+  const auto p = bm::prepare(ok, 1.0, 0.0);
+  const bm::Excitation a(p);
+  for (int i = 0; i <= 100; ++i) EXPECT_TRUE(std::isfinite(a(0.1 * i)));
+  const auto scaled = expect_input_error([&] { bm::prepare(ok, 1e10, 0.0); });
+  EXPECT_EQ(scaled.info().key, "motion.scale");
+  EXPECT_EQ(scaled.info().value, "1e+10");
+  EXPECT_TRUE(contains(scaled.what(), "before scaling")) << scaled.what();
+}
+
+// Finding M6: a record's duration, (points - 1) dt, overflowed to inf (dt = 1.8e308 s).
+TEST(FuzzRegression, ARecordWhoseDurationOverflowsIsRefused) {
+  const auto e = expect_input_error(
+      [] { bm::parse_at2("\n\n\nNPTS=5, DT=1.7976931348623157e308\n1 2 3 4 5\n", "long.at2"); });
+  EXPECT_EQ(e.info().line, 4);
+  EXPECT_TRUE(contains(e.what(), "duration")) << e.what();
+  expect_input_error([] { bm::parse_two_column("-1e308 0\n0 0\n1e308 0\n", "long.csv", bm::AccelUnits::kG); });
+  expect_input_error([] { bm::parse_single_column("1 2 3\n", "long.txt", bm::AccelUnits::kG, 1e308); });
+  expect_input_error([] { bm::builtin_motion("quiet?duration=1.7976931348623157e308&dt=7e307"); });
+}
+
 }  // namespace

@@ -133,4 +133,42 @@ duration = 5.0
   EXPECT_NE(row.find("," + fmt::format("{}", a.result.deck_peak_abs_x_m) + ","), std::string::npos) << row;
 }
 
+// ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------
+
+// Finding S1: a linear range whose ends are 3.4e308 apart gave nan values, a log range
+// whose ratio overflows gave inf.
+TEST(FuzzRegression, RangesWhoseArithmeticOverflowsAreRefused) {
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { linear = [-1.7e308, 1.7e308], points = 3 }\n",
+               "vary.abutments.gap", 4);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { log = [1e-300, 1e300], points = 3 }\n",
+               "vary.abutments.gap", 4);
+  const auto s = study("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { linear = [-1e307, 1e307], points = 3 }\n");
+  ASSERT_EQ(s.vary.at(0).values.size(), 3u);
+  EXPECT_EQ(std::stod(s.vary[0].values[1]), 0.0);
+}
+
+// Finding S2: a study of 1e10 cases was accepted, and sweep ran out of memory listing them.
+TEST(FuzzRegression, AStudyOfTooManyCasesIsRefused) {
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n"
+               "\"abutments.gap\" = { linear = [0, 1], points = 100000 }\n"
+               "\"abutments.stiffness\" = { log = [1e7, 1e9], points = 100000 }\n",
+               "vary", 3);
+  const auto s = study("bridge = \"b.toml\"\nmodels = [1, 2]\n[vary]\n"
+                       "\"abutments.gap\" = { linear = [0, 1], points = 1000 }\n"
+                       "\"abutments.stiffness\" = { log = [1e7, 1e9], points = 500 }\n");
+  ASSERT_EQ(s.vary.size(), 2u);  // 2 x 1000 x 500: the most cases a study may have
+  EXPECT_EQ(s.models.size() * s.vary[0].values.size() * s.vary[1].values.size(), 1000000u);
+}
+
+// Finding S3: a key varied twice ("a.b" and [vary.a] b) or both set and varied: only the
+// last override counted, and results.csv showed values that were not run.
+TEST(FuzzRegression, AKeyVariedTwiceOrSetAndVariedIsRefused) {
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = [0.01, 0.02]\n"
+               "abutments.gap = [0.03]\n",
+               "vary.abutments.gap", 5);
+  expect_error("bridge = \"b.toml\"\nmodels = [1]\n[vary]\n\"analysis.dt\" = [0.01, 0.02]\n"
+               "[set]\n\"analysis.dt\" = 0.005\n",
+               "set.analysis.dt", 6);
+}
+
 }  // namespace

@@ -340,6 +340,25 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
     if (!given.count("tension_stiffness")) a.tension_stiffness_N_per_m = a.stiffness_N_per_m;
   }
 
+  // Damping derived from a ratio, 2 zeta sqrt(k m), must be finite too: k m overflows past
+  // 1.8e308 although k and m are finite.
+  if (pz && !std::isfinite(b.pier_damping()))
+    r.fail(pz, "pier.damping_ratio",
+           "a damping ratio for which 2 zeta sqrt(pier.stiffness x deck.mass) is finite "
+           "(the stiffness and mass are too large)");
+  for (const char* side : {"left", "right"}) {
+    const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
+    if (!a.equivalent_damping_ratio) continue;
+    const double c = *a.equivalent_damping_ratio * 2.0 * std::sqrt(a.stiffness_N_per_m * b.deck_mass_kg);
+    if (std::isfinite(c)) continue;
+    const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+    const bool own = st && st->get("equivalent_damping_ratio");
+    r.fail(own ? st->get("equivalent_damping_ratio") : ab->get("equivalent_damping_ratio"),
+           own ? "abutments." + std::string(side) + ".equivalent_damping_ratio" : "abutments.equivalent_damping_ratio",
+           "a damping ratio for which 2 zeta sqrt(abutment stiffness x deck.mass) is finite "
+           "(the stiffness and mass are too large)");
+  }
+
   // [motion]
   std::string source_dir = base_dir;
   if (const toml::table* mo = table_at(r, root, "motion", "motion")) {

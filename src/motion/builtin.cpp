@@ -225,6 +225,7 @@ std::size_t intervals(double duration, double dt, const std::string& source) {
   }
   const double n = std::round(duration / dt);
   if (!(n >= 1.0)) fail(source, "a duration of at least one dt");
+  if (!std::isfinite(n * dt)) fail(source, "a duration that stays finite once rounded to whole steps of dt");
   if (n + 1.0 > kMaxPoints) {
     fail(source, "at most " + format_double(kMaxPoints) + " samples (duration / dt = " +
                      format_double(n) + ")");

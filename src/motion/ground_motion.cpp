@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -157,7 +158,24 @@ GroundMotion prepare(const GroundMotion& record, double scale, double duration_s
                                     duration_s > 0.0 ? format_double(duration_s) : record.source,
                                     "a record of at least two samples to analyse (one step)"});
   if (duration_s > 0.0) out.end_s = duration_s;
-  for (double& a : out.accel_m_s2) a *= scale;
+  // Every scaled sample finite, and small enough that the excitation between two samples,
+  // a_i + f (a_i+1 - a_i), cannot overflow: |a| <= DBL_MAX / 2.
+  constexpr double kMaxAccel = std::numeric_limits<double>::max() / 2.0;
+  for (std::size_t i = 0; i < out.accel_m_s2.size(); ++i) {
+    double& a = out.accel_m_s2[i];
+    const double unscaled = a;
+    a *= scale;
+    if (!(std::fabs(a) <= kMaxAccel)) {
+      const bool scaled = scale != 1.0;
+      throw InputError(InputErrorInfo{
+          "", 0, scaled ? "motion.scale" : "motion.source",
+          scaled ? format_double(scale) : record.source,
+          "a record whose every scaled sample is finite and at most " + format_double(kMaxAccel) +
+              " m/s2 in magnitude; sample " + std::to_string(i) + " at t = " +
+              format_double(static_cast<double>(i) * record.dt_s) + " s is " +
+              format_double(unscaled) + " m/s2" + (scaled ? " before scaling" : "")});
+    }
+  }
   return out;
 }
 

@@ -158,6 +158,15 @@ bool usable_dt(double dt) {
   return dt >= std::numeric_limits<double>::min() && std::isfinite(dt);
 }
 
+/// The record's duration, (points - 1) dt, must be finite too (dt = 1e308 s, 5 points).
+void check_duration(const GroundMotion& m, const std::string& name, long line) {
+  if (!std::isfinite(m.duration_s())) {
+    fail(name, line, format_double(m.dt_s),
+         "a time step for which the record's duration, (" + std::to_string(m.points()) +
+             " points - 1) x dt, is finite");
+  }
+}
+
 bool is_comment_or_blank(std::string_view line) {
   const std::string_view t = trim(line);
   return t.empty() || t.front() == '#' || t.front() == '%';
@@ -341,6 +350,7 @@ GroundMotion parse_at2_with_default_units(const std::string& text, const std::st
          "NPTS = " + std::to_string(header.npts) + " values (line 4), found only " +
              std::to_string(count) + " before the end of the file");
   }
+  check_duration(m, name, lines[3].number);
   return m;
 }
 
@@ -431,6 +441,7 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
   GroundMotion m;
   m.dt_s = dt;
   m.accel_m_s2 = std::move(values);
+  check_duration(m, name, line_numbers.back());
   m.description = "two-column record (time, acceleration), dt " + format_double(dt) + " s";
   if (t0 != 0.0) {
     m.description += "; times re-based: the first time, " + format_double(t0) + " s, is t = 0";
@@ -456,6 +467,7 @@ GroundMotion parse_single_column(const std::string& text, const std::string& nam
     }
   }
   if (m.accel_m_s2.empty()) fail(name, 0, "", "at least one acceleration value (the file has none)");
+  check_duration(m, name, 0);
   m.description = "single-column record, dt " + format_double(dt_s) + " s";
   return m;
 }

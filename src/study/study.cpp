@@ -25,6 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The most cases a study may have (each case's bridge is built before any runs).
+constexpr std::size_t kMaxCases = 1000000;
+
 long line_of(const toml::node& n) { return static_cast<long>(n.source().begin.line); }
 
 [[noreturn]] void fail(const std::string& file, const toml::node* n, const std::string& key,
@@ -78,6 +81,13 @@ void read_range(const std::string& file, const std::string& key, const toml::tab
     fail(file, ends, "vary." + key, value_text(*ends), "a logarithmic range needs both ends > 0");
   if (!std::isfinite(a) || !std::isfinite(b))
     fail(file, ends, "vary." + key, value_text(*ends), "expected finite ends");
+  // The values between the ends are computed from b - a (linear) or b / a (log): those must
+  // not overflow or underflow, or the range would hold inf, nan or zeros.
+  if (li && !std::isfinite(b - a))
+    fail(file, ends, "vary." + key, value_text(*ends), "ends whose difference b - a is a finite number");
+  if (lg && !std::isnormal(b / a))
+    fail(file, ends, "vary." + key, value_text(*ends),
+         "ends whose ratio b / a is a finite, non-zero number (at most about 1e308)");
   for (long i = 0; i < n; ++i) {
     const double f = static_cast<double>(i) / static_cast<double>(n - 1);
     const double v = i == n - 1 ? b : lg ? a * std::pow(b / a, f) : a + (b - a) * f;
@@ -183,9 +193,19 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
     if (s.calibrate && std::find(s.models.begin(), s.models.end(), model::ModelKind::kEquivalentDamper) == s.models.end())
       fail(name, c, "calibrate", "true", "a calibration per case gives model 3's damper: add 3 to models");
   }
+  // A key varied twice ("a.b" and [vary.a] b) or both set and varied: only the last override
+  // would count, and results.csv would show values that were not run.
+  std::map<std::string, std::string> seen;  // key -> "vary" or "set"
+  auto once = [&](const std::string& key, const char* where, const toml::node* node) {
+    const auto [it, fresh] = seen.emplace(key, where);
+    if (!fresh)
+      fail(name, node, std::string(where) + "." + key, value_text(*node),
+           "each bridge key once in [vary] and [set]; it is already in [" + it->second + "]");
+  };
   if (const toml::node* v = root.get("vary")) {
     if (!v->as_table()) fail(name, v, "vary", value_text(*v), "expected a table [vary]");
     for (const auto& [key, node] : flatten(*v->as_table())) {
+      once(key, "vary", node);
       Parameter p;
       p.key = key;
       if (const auto* arr = node->as_array()) {
@@ -202,8 +222,18 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
   }
   if (const toml::node* st = root.get("set")) {
     if (!st->as_table()) fail(name, st, "set", value_text(*st), "expected a table [set]");
-    for (const auto& [key, node] : flatten(*st->as_table())) s.set.emplace_back(key, as_toml(*node));
+    for (const auto& [key, node] : flatten(*st->as_table())) {
+      once(key, "set", node);
+      s.set.emplace_back(key, as_toml(*node));
+    }
   }
+  // sweep builds every case before it runs one: the product must be of a size it can hold.
+  double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size()));
+  for (const auto& p : s.vary) product *= static_cast<double>(p.values.size());
+  if (product > kMaxCases)
+    fail(name, root.get("vary"), "vary", "",
+         fmt::format("at most {} cases (motions x the values of each varied key x models); this study has {:.0f}",
+                     kMaxCases, product));
   return s;
 }
 
