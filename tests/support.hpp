@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <sstream>
@@ -109,6 +110,24 @@ inline bp::motion::GroundMotion sine(double amplitude, double frequency, double 
     std::printf(__VA_ARGS__);           \
     std::printf("\n");                  \
   } while (0)
+
+/// `text` with the first occurrence of `from` replaced by `to` (which must be there).
+inline std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  if (pos == std::string::npos) {
+    ADD_FAILURE() << "'" << from << "' is not in the document";
+    return text;
+  }
+  return text.replace(pos, from.size(), to);
+}
+
+/// A file's bytes.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 /// Least-squares slope of log(err) against log(dt).
 inline double loglog_slope(const std::vector<double>& dt, const std::vector<double>& err) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bridgepound/core/error.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -55,15 +56,6 @@ theta = 1.4
 dt = 0.005
 )";
 
-/// `text` with the first occurrence of `from` replaced by `to` (which must be there).
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  if (pos == std::string::npos) {
-    ADD_FAILURE() << "'" << from << "' is not in the document";
-    return text;
-  }
-  return text.replace(pos, from.size(), to);
-}
 
 /// `text` with `line` inserted after the line that is exactly `header` ("" = at the top).
 std::string insert_after(std::string text, const std::string& header, const std::string& line) {
@@ -143,7 +135,7 @@ Rejection expect_line_rejected(const std::string& text, const std::string& key,
 Rejection expect_replacement_rejected(const std::string& from, const std::string& line,
                                       const std::string& key, const std::string& value) {
   SCOPED_TRACE(line);
-  const std::string text = replace(kBase, from, line);
+  const std::string text = bptest::replace_once(kBase, from, line);
   return expect_line_rejected(text, key, value, line);
 }
 
@@ -314,7 +306,7 @@ TEST(BridgeFile, EquivalentDampingOnOneSideGivenTheOtherWay) {
 }
 
 TEST(BridgeFile, PierDampingCoefficientInsteadOfRatio) {
-  const std::string text = replace(kBase, "damping_ratio = 0.05", "damping = \"120 kN*s/m\"");
+  const std::string text = bptest::replace_once(kBase, "damping_ratio = 0.05", "damping = \"120 kN*s/m\"");
   const auto b = io::parse_bridge(text, kName);
   ASSERT_TRUE(b.pier_damping_N_s_per_m.has_value());
   EXPECT_DOUBLE_EQ(*b.pier_damping_N_s_per_m, 120.0e3);
@@ -323,19 +315,19 @@ TEST(BridgeFile, PierDampingCoefficientInsteadOfRatio) {
 }
 
 TEST(BridgeFile, RelativeMotionSourceIsTakenFromBaseDir) {
-  const std::string text = replace(kBase, "source = \"builtin:synthetic\"", "source = \"records/elc.at2\"");
+  const std::string text = bptest::replace_once(kBase, "source = \"builtin:synthetic\"", "source = \"records/elc.at2\"");
   const auto b = io::parse_bridge(text, kName, {}, "/data/bridges");
   EXPECT_EQ(fs::path(b.motion.source), fs::path("/data/bridges/records/elc.at2"));
-  const auto up = io::parse_bridge(replace(kBase, "source = \"builtin:synthetic\"", "source = \"../elc.at2\""),
+  const auto up = io::parse_bridge(bptest::replace_once(kBase, "source = \"builtin:synthetic\"", "source = \"../elc.at2\""),
                                    kName, {}, "/data/bridges");
   EXPECT_EQ(fs::path(up.motion.source), fs::path("/data/elc.at2"));
 }
 
 TEST(BridgeFile, AbsoluteAndBuiltinMotionSourcesAreKept) {
-  const auto a = io::parse_bridge(replace(kBase, "source = \"builtin:synthetic\"", "source = \"/records/x.at2\""),
+  const auto a = io::parse_bridge(bptest::replace_once(kBase, "source = \"builtin:synthetic\"", "source = \"/records/x.at2\""),
                                   kName, {}, "/data/bridges");
   EXPECT_EQ(a.motion.source, "/records/x.at2");
-  const auto q = io::parse_bridge(replace(kBase, "source = \"builtin:synthetic\"",
+  const auto q = io::parse_bridge(bptest::replace_once(kBase, "source = \"builtin:synthetic\"",
                                           "source = \"builtin:quiet?duration=2&dt=0.01\""),
                                   kName, {}, "/data/bridges");
   EXPECT_EQ(q.motion.source, "builtin:quiet?duration=2&dt=0.01");
@@ -351,7 +343,7 @@ TEST(BridgeFile, LoadBridgeFileResolvesMotionAgainstTheFilesFolder) {
   {
     std::FILE* f = std::fopen(file.c_str(), "wb");
     ASSERT_NE(f, nullptr);
-    const std::string text = replace(kBase, "source = \"builtin:synthetic\"", "source = \"rec.at2\"");
+    const std::string text = bptest::replace_once(kBase, "source = \"builtin:synthetic\"", "source = \"rec.at2\"");
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
   }
@@ -377,10 +369,10 @@ abutment_velocity = -0.2
 }
 
 TEST(BridgeFile, BoundaryValuesAreAccepted) {
-  std::string text = replace(kBase, "restitution = 0.6", "restitution = 0");
-  text = replace(text, "theta = 1.4", "theta = 1.37");
-  text = replace(text, "gap = 0.025", "gap = 0");
-  text = replace(text, "stiffness = 49300000.0", "stiffness = 0");
+  std::string text = bptest::replace_once(kBase, "restitution = 0.6", "restitution = 0");
+  text = bptest::replace_once(text, "theta = 1.4", "theta = 1.37");
+  text = bptest::replace_once(text, "gap = 0.025", "gap = 0");
+  text = bptest::replace_once(text, "stiffness = 49300000.0", "stiffness = 0");
   text = insert_after(text, "[analysis]", "output_stride = 1");
   text += "\n[abutments.left]\nrestitution = 1\n";
   const auto b = io::parse_bridge(text, kName);
@@ -396,13 +388,13 @@ TEST(BridgeFile, BoundaryValuesAreAccepted) {
 // Numbers with units
 
 TEST(BridgeFile, NumbersWithUnitsAreConvertedToSiExactly) {
-  std::string text = replace(kBase, "stiffness = 49300000.0", "stiffness = \"850 kip/in\"");
-  text = replace(text, "mass = 800000.0", "mass = \"800 t\"");
-  text = replace(text, "gap = 0.025", "gap = \"1 in\"");
-  text = replace(text, "stiffness = 150000000.0", "stiffness = \"1.5e5 kN/m\"");
-  text = replace(text, "mass = 200000.0", "mass = \"200000 kg\"");
-  text = replace(text, "dt = 0.005", "dt = \"5 ms\"");
-  text = replace(text, "duration = 10.0", "duration = \"10 s\"");
+  std::string text = bptest::replace_once(kBase, "stiffness = 49300000.0", "stiffness = \"850 kip/in\"");
+  text = bptest::replace_once(text, "mass = 800000.0", "mass = \"800 t\"");
+  text = bptest::replace_once(text, "gap = 0.025", "gap = \"1 in\"");
+  text = bptest::replace_once(text, "stiffness = 150000000.0", "stiffness = \"1.5e5 kN/m\"");
+  text = bptest::replace_once(text, "mass = 200000.0", "mass = \"200000 kg\"");
+  text = bptest::replace_once(text, "dt = 0.005", "dt = \"5 ms\"");
+  text = bptest::replace_once(text, "duration = 10.0", "duration = \"10 s\"");
   text += "\n[abutments.right]\ngap = \"25 mm\"\ndamping = \"120 kN*s/m\"\n";
   const auto b = io::parse_bridge(text, kName);
   EXPECT_EQ(b.pier_stiffness_N_per_m, 850.0 * kKip_N / kInch_m);
@@ -511,7 +503,7 @@ TEST(BridgeFile, RejectsBooleanWhereNumber) {
 TEST(BridgeFile, RejectsTableWhereValue) {
   expect_replacement_rejected("stiffness = 49300000.0", "stiffness = { value = 4 }", "pier.stiffness",
                               "(a table)");
-  const std::string text = replace(kBase, "mass = 800000.0", "") + "\n[deck.mass]\nvalue = 1\n";
+  const std::string text = bptest::replace_once(kBase, "mass = 800000.0", "") + "\n[deck.mass]\nvalue = 1\n";
   expect_line_rejected(text, "deck.mass", "(a table)", "[deck.mass]");
 }
 
@@ -520,7 +512,7 @@ TEST(BridgeFile, RejectsArrayWhereValue) {
 }
 
 TEST(BridgeFile, RejectsValueWhereTable) {
-  const std::string text = replace(kBase, "[deck]\nmass = 800000.0\n", "");
+  const std::string text = bptest::replace_once(kBase, "[deck]\nmass = 800000.0\n", "");
   const std::string with_value = insert_after(text, "", "deck = 5");
   expect_line_rejected(with_value, "deck", "5", "deck = 5");
   expect_line_rejected(insert_after(kBase, "[abutments]", "left = 3"), "abutments.left", "3", "left = 3");
@@ -549,20 +541,20 @@ TEST(BridgeFile, RejectsUnknownChoices) {
 // Missing required values
 
 TEST(BridgeFile, RejectsMissingDeckMass) {
-  expect_missing(replace(kBase, "mass = 800000.0\n", ""), "deck.mass");
-  expect_missing(replace(kBase, "[deck]\nmass = 800000.0\n", ""), "deck.mass");
+  expect_missing(bptest::replace_once(kBase, "mass = 800000.0\n", ""), "deck.mass");
+  expect_missing(bptest::replace_once(kBase, "[deck]\nmass = 800000.0\n", ""), "deck.mass");
 }
 
 TEST(BridgeFile, RejectsMissingPierStiffness) {
-  expect_missing(replace(kBase, "stiffness = 49300000.0\n", ""), "pier.stiffness");
-  expect_missing(replace(kBase, "[pier]\nstiffness = 49300000.0\ndamping_ratio = 0.05\n", ""), "pier.stiffness");
+  expect_missing(bptest::replace_once(kBase, "stiffness = 49300000.0\n", ""), "pier.stiffness");
+  expect_missing(bptest::replace_once(kBase, "[pier]\nstiffness = 49300000.0\ndamping_ratio = 0.05\n", ""), "pier.stiffness");
 }
 
 TEST(BridgeFile, RejectsMissingAbutmentGapAndStiffness) {
   for (const std::string key : {"gap", "stiffness"}) {
     SCOPED_TRACE(key);
     const std::string line = key == "gap" ? "gap = 0.025\n" : "stiffness = 150000000.0\n";
-    const std::string text = replace(kBase, line, "");
+    const std::string text = bptest::replace_once(kBase, line, "");
     const Rejection r = reject(text);
     ASSERT_TRUE(r.thrown);
     EXPECT_EQ(r.info.file, kName);
@@ -574,27 +566,27 @@ TEST(BridgeFile, RejectsMissingAbutmentGapAndStiffness) {
     EXPECT_TRUE(contains(r.what, kName)) << r.what;
     EXPECT_TRUE(contains(r.what, "missing")) << r.what;
   }
-  expect_missing(replace(kBase, "[abutments]\ngap = 0.025\nstiffness = 150000000.0\nmass = 200000.0\nrestitution = 0.6\n", ""),
+  expect_missing(bptest::replace_once(kBase, "[abutments]\ngap = 0.025\nstiffness = 150000000.0\nmass = 200000.0\nrestitution = 0.6\n", ""),
                  "abutments.gap");
 }
 
 TEST(BridgeFile, RejectsAbutmentValueGivenForOneSideOnly) {
   {
-    const std::string text = replace(kBase, "gap = 0.025\n", "") + "\n[abutments.left]\ngap = 0.03\n";
+    const std::string text = bptest::replace_once(kBase, "gap = 0.025\n", "") + "\n[abutments.left]\ngap = 0.03\n";
     expect_missing(text, "abutments.right.gap");
   }
   {
-    const std::string text = replace(kBase, "gap = 0.025\n", "") + "\n[abutments.right]\ngap = 0.03\n";
+    const std::string text = bptest::replace_once(kBase, "gap = 0.025\n", "") + "\n[abutments.right]\ngap = 0.03\n";
     expect_missing(text, "abutments.left.gap");
   }
   {
     const std::string text =
-        replace(kBase, "stiffness = 150000000.0\n", "") + "\n[abutments.right]\nstiffness = 1e8\n";
+        bptest::replace_once(kBase, "stiffness = 150000000.0\n", "") + "\n[abutments.right]\nstiffness = 1e8\n";
     expect_missing(text, "abutments.left.stiffness");
   }
   {
     const std::string text =
-        replace(kBase, "stiffness = 150000000.0\n", "") + "\n[abutments.left]\nstiffness = 1e8\n";
+        bptest::replace_once(kBase, "stiffness = 150000000.0\n", "") + "\n[abutments.left]\nstiffness = 1e8\n";
     expect_missing(text, "abutments.right.stiffness");
   }
 }
@@ -725,7 +717,7 @@ TEST(BridgeFile, RejectsEquivalentDampingGivenBothWays) {
 // Invalid TOML
 
 TEST(BridgeFile, RejectsSyntaxErrorWithItsLine) {
-  const std::string text = replace(kBase, "stiffness = 49300000.0", "stiffness = = 4");
+  const std::string text = bptest::replace_once(kBase, "stiffness = 49300000.0", "stiffness = = 4");
   const Rejection r = reject(text);
   ASSERT_TRUE(r.thrown);
   EXPECT_EQ(r.info.file, kName);
@@ -735,7 +727,7 @@ TEST(BridgeFile, RejectsSyntaxErrorWithItsLine) {
 }
 
 TEST(BridgeFile, RejectsUnterminatedTableHeaderWithItsLine) {
-  const std::string text = replace(kBase, "[analysis]", "[analysis");
+  const std::string text = bptest::replace_once(kBase, "[analysis]", "[analysis");
   const Rejection r = reject(text);
   ASSERT_TRUE(r.thrown);
   EXPECT_EQ(r.info.file, kName);
@@ -774,7 +766,7 @@ TEST(BridgeFile, LaterSetOverridesWin) {
 }
 
 TEST(BridgeFile, SetOverrideSuppliesAMissingValue) {
-  const auto b = io::parse_bridge(replace(kBase, "gap = 0.025\n", ""), kName,
+  const auto b = io::parse_bridge(bptest::replace_once(kBase, "gap = 0.025\n", ""), kName,
                                   io::set_overrides({"abutments.gap=0.04"}));
   EXPECT_EQ(b.left.gap_m, 0.04);
   EXPECT_EQ(b.right.gap_m, 0.04);
@@ -856,7 +848,7 @@ TEST(FuzzRegression, APierDampingThatOverflowsIsRefused) {
   EXPECT_EQ(r.info.line, line_of(kBase, "damping_ratio"));
   EXPECT_TRUE(contains(r.what, "2 zeta sqrt")) << r.what;
   // Given as a coefficient, nothing is derived: accepted.
-  EXPECT_NO_THROW((void)io::parse_bridge(replace(kBase, "damping_ratio = 0.05", "damping = 1e6"), kName,
+  EXPECT_NO_THROW((void)io::parse_bridge(bptest::replace_once(kBase, "damping_ratio = 0.05", "damping = 1e6"), kName,
                                          io::set_overrides({"pier.stiffness=1e308", "deck.mass=1e308"})));
 }
 

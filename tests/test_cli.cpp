@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support.hpp"
 
 namespace {
 
@@ -49,14 +50,6 @@ theta = 1.4
 dt = 0.01
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  if (pos == std::string::npos) {
-    ADD_FAILURE() << "'" << from << "' is not in the document";
-    return text;
-  }
-  return text.replace(pos, from.size(), to);
-}
 
 /// 1-based number of the first line that starts with `needle`.
 long line_of(const std::string& text, const std::string& needle) {
@@ -204,7 +197,7 @@ TEST_F(Cli, UnknownTopLevelKeyIsRejected) {
 }
 
 TEST_F(Cli, UnknownKeyInTableIsRejected) {
-  const std::string text = replace(kBridge, "[pier]\n", "[pier]\nstifness = 4e7\n");
+  const std::string text = bptest::replace_once(kBridge, "[pier]\n", "[pier]\nstifness = 4e7\n");
   expect_bad_file(text, {at("bad.toml", text, "stifness"), "pier.stifness", "4e7"});
 }
 
@@ -214,75 +207,75 @@ TEST_F(Cli, UnknownKeyInSideTableIsRejected) {
 }
 
 TEST_F(Cli, StringWhereNumberIsRejected) {
-  const std::string text = replace(kBridge, "mass = 8.0e5", "mass = \"heavy\"");
+  const std::string text = bptest::replace_once(kBridge, "mass = 8.0e5", "mass = \"heavy\"");
   expect_bad_file(text, {at("bad.toml", text, "mass = \"heavy\""), "deck.mass", "heavy"});
 }
 
 TEST_F(Cli, TableWhereValueIsRejected) {
-  const std::string text = replace(kBridge, "stiffness = 4.93e7", "stiffness = { value = 4.93e7 }");
+  const std::string text = bptest::replace_once(kBridge, "stiffness = 4.93e7", "stiffness = { value = 4.93e7 }");
   expect_bad_file(text, {at("bad.toml", text, "stiffness = {"), "pier.stiffness"});
 }
 
 TEST_F(Cli, NumberWhereStringIsRejected) {
-  const std::string text = replace(kBridge, "title = \"CLI test bridge\"", "title = 42");
+  const std::string text = bptest::replace_once(kBridge, "title = \"CLI test bridge\"", "title = 42");
   expect_bad_file(text, {at("bad.toml", text, "title"), "title", "42"});
 }
 
 TEST_F(Cli, MissingDeckMassIsRejected) {
-  expect_bad_file(replace(kBridge, "mass = 8.0e5\n", ""), {"bad.toml", "deck.mass", "missing"});
+  expect_bad_file(bptest::replace_once(kBridge, "mass = 8.0e5\n", ""), {"bad.toml", "deck.mass", "missing"});
 }
 
 TEST_F(Cli, MissingPierStiffnessIsRejected) {
-  expect_bad_file(replace(kBridge, "stiffness = 4.93e7\n", ""), {"bad.toml", "pier.stiffness", "missing"});
+  expect_bad_file(bptest::replace_once(kBridge, "stiffness = 4.93e7\n", ""), {"bad.toml", "pier.stiffness", "missing"});
 }
 
 TEST_F(Cli, AbutmentGapForOneSideOnlyIsRejected) {
-  const std::string text = replace(kBridge, "gap = 0.025\n", "") + "\n[abutments.left]\ngap = 0.03\n";
+  const std::string text = bptest::replace_once(kBridge, "gap = 0.025\n", "") + "\n[abutments.left]\ngap = 0.03\n";
   expect_bad_file(text, {"bad.toml", "abutments.right.gap", "missing"});
 }
 
 TEST_F(Cli, MissingAbutmentStiffnessIsRejected) {
-  expect_bad_file(replace(kBridge, "stiffness = 1.5e8\n", ""), {"bad.toml", "stiffness", "abutments.stiffness"});
+  expect_bad_file(bptest::replace_once(kBridge, "stiffness = 1.5e8\n", ""), {"bad.toml", "stiffness", "abutments.stiffness"});
 }
 
 TEST_F(Cli, NonPositiveMassIsRejected) {
-  const std::string text = replace(kBridge, "mass = 8.0e5", "mass = -8.0e5");
+  const std::string text = bptest::replace_once(kBridge, "mass = 8.0e5", "mass = -8.0e5");
   expect_bad_file(text, {at("bad.toml", text, "mass = -8.0e5"), "deck.mass", "-8.0e5"});
 }
 
 TEST_F(Cli, NegativeGapIsRejected) {
-  const std::string text = replace(kBridge, "gap = 0.025", "gap = -0.025");
+  const std::string text = bptest::replace_once(kBridge, "gap = 0.025", "gap = -0.025");
   expect_bad_file(text, {at("bad.toml", text, "gap = -0.025"), "abutments.gap", "-0.025"});
 }
 
 TEST_F(Cli, RestitutionAboveOneIsRejected) {
-  const std::string text = replace(kBridge, "restitution = 0.6", "restitution = 1.2");
+  const std::string text = bptest::replace_once(kBridge, "restitution = 0.6", "restitution = 1.2");
   expect_bad_file(text, {at("bad.toml", text, "restitution"), "abutments.restitution", "1.2"});
 }
 
 TEST_F(Cli, ThetaBelowLimitInFileIsRejected) {
-  const std::string text = replace(kBridge, "theta = 1.4", "theta = 1.3");
+  const std::string text = bptest::replace_once(kBridge, "theta = 1.4", "theta = 1.3");
   expect_bad_file(text, {at("bad.toml", text, "theta"), "analysis.theta", "1.3"});
 }
 
 TEST_F(Cli, DampingGivenBothWaysIsRejected) {
-  const std::string text = replace(kBridge, "damping_ratio = 0.05", "damping_ratio = 0.05\ndamping = 1e5");
+  const std::string text = bptest::replace_once(kBridge, "damping_ratio = 0.05", "damping_ratio = 0.05\ndamping = 1e5");
   expect_bad_file(text, {"bad.toml:", "pier.damping", "damping_ratio"});
 }
 
 TEST_F(Cli, UnknownUnitIsRejected) {
-  const std::string text = replace(kBridge, "gap = 0.025", "gap = \"3 furlongs\"");
+  const std::string text = bptest::replace_once(kBridge, "gap = 0.025", "gap = \"3 furlongs\"");
   expect_bad_file(text, {at("bad.toml", text, "gap ="), "abutments.gap", "3 furlongs"});
 }
 
 TEST_F(Cli, DimensionallyWrongUnitIsRejected) {
-  const std::string text = replace(kBridge, "gap = 0.025", "gap = \"25 kg\"");
+  const std::string text = bptest::replace_once(kBridge, "gap = 0.025", "gap = \"25 kg\"");
   expect_bad_file(text, {at("bad.toml", text, "gap ="), "abutments.gap", "25 kg"});
 }
 
 TEST_F(Cli, UnitsInTheFileAreAccepted) {
-  std::string text = replace(kBridge, "stiffness = 4.93e7", "stiffness = \"280 kip/in\"");
-  text = replace(text, "gap = 0.025", "gap = \"1 in\"");
+  std::string text = bptest::replace_once(kBridge, "stiffness = 4.93e7", "stiffness = \"280 kip/in\"");
+  text = bptest::replace_once(text, "gap = 0.025", "gap = \"1 in\"");
   input("units.toml", text);
   const auto before = entries();
   const auto r = run({"run", "units.toml", "--model", "1", "--no-history"});
@@ -291,7 +284,7 @@ TEST_F(Cli, UnitsInTheFileAreAccepted) {
 }
 
 TEST_F(Cli, TomlSyntaxErrorIsRejectedWithItsLine) {
-  const std::string text = replace(kBridge, "dt = 0.01", "dt = = 0.01");
+  const std::string text = bptest::replace_once(kBridge, "dt = 0.01", "dt = = 0.01");
   expect_bad_file(text, {at("bad.toml", text, "dt = = 0.01")});
 }
 
@@ -369,7 +362,7 @@ TEST_F(Cli, MissingBridgeFileIsRejected) {
 
 TEST_F(Cli, MissingRecordFileIsRejected) {
   const std::string text =
-      replace(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"records/missing.at2\"");
+      bptest::replace_once(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"records/missing.at2\"");
   expect_bad_file(text, {"missing.at2", "motion.source"});
 }
 
@@ -393,26 +386,26 @@ TEST_F(Cli, DurationLongerThanRecordIsRejected) {
 }
 
 TEST_F(Cli, DurationLongerThanRecordInTheFileIsRejected) {
-  const std::string text = replace(kBridge, "[motion]\n", "[motion]\nduration = 5\n");
+  const std::string text = bptest::replace_once(kBridge, "[motion]\n", "[motion]\nduration = 5\n");
   expect_bad_file(text, {"bad.toml", "motion.duration", "'5'"});
 }
 
 TEST_F(Cli, Model2WithoutAbutmentMassIsRejected) {
-  expect_bad_file(replace(kBridge, "mass = 2.0e5\n", ""), {"bad.toml", "abutments.left.mass"}, {}, "2");
+  expect_bad_file(bptest::replace_once(kBridge, "mass = 2.0e5\n", ""), {"bad.toml", "abutments.left.mass"}, {}, "2");
 }
 
 TEST_F(Cli, Model2WithoutRightAbutmentMassIsRejected) {
-  const std::string text = replace(kBridge, "mass = 2.0e5\n", "") + "\n[abutments.left]\nmass = 2.0e5\n";
+  const std::string text = bptest::replace_once(kBridge, "mass = 2.0e5\n", "") + "\n[abutments.left]\nmass = 2.0e5\n";
   expect_bad_file(text, {"bad.toml", "abutments.right.mass"}, {}, "classical-impact");
 }
 
 TEST_F(Cli, Model2WithoutRestitutionIsRejected) {
-  expect_bad_file(replace(kBridge, "restitution = 0.6\n", ""), {"bad.toml", "restitution"}, {}, "2");
+  expect_bad_file(bptest::replace_once(kBridge, "restitution = 0.6\n", ""), {"bad.toml", "restitution"}, {}, "2");
 }
 
 TEST_F(Cli, Model1DoesNotNeedAbutmentMass) {
-  std::string text = replace(kBridge, "mass = 2.0e5\n", "");
-  text = replace(text, "restitution = 0.6\n", "");
+  std::string text = bptest::replace_once(kBridge, "mass = 2.0e5\n", "");
+  text = bptest::replace_once(text, "restitution = 0.6\n", "");
   input("b.toml", text);
   const auto r = run({"run", "b.toml", "--model", "gap-spring", "--out", "res"});
   EXPECT_EQ(r.status, 0) << r.err;
@@ -521,7 +514,7 @@ TEST_F(Cli, RelativeRecordIsTakenFromTheBridgeFilesFolder) {
   for (int i = 0; i <= 100; ++i) record += std::to_string(i * 0.01) + " " + std::to_string(0.1 * std::sin(i * 0.3)) + "\n";
   write(work_ / "bridges" / "rec.txt", record);
   write(work_ / "bridges" / "b.toml",
-        replace(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"rec.txt\""));
+        bptest::replace_once(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"rec.txt\""));
   const auto r = run({"run", "bridges/b.toml", "--model", "1", "--out", "res"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));

@@ -23,12 +23,6 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(Paper, EmbeddedExampleIsTheExampleFile) {
   const auto a = bp::io::parse_bridge(bp::report::example_bridge_toml(), "embedded");
@@ -45,7 +39,7 @@ TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
   o.figures = false;  // data and scripts only: the PNG path is tested in Plot.*
   const auto r = bp::report::run_paper(o, d);
   EXPECT_EQ(r.el_centro_source.rfind("builtin:synthetic", 0), 0u);
-  const std::string md = slurp(d / "report.md");
+  const std::string md = bptest::slurp(d / "report.md");
   EXPECT_NE(md.find("The real records were not found"), std::string::npos);
   ASSERT_GE(r.figures.size(), 12u);
   for (const char* fig : {"fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
@@ -75,7 +69,7 @@ TEST(Paper, WithTheSharedRecordsNamesThem) {
   const auto r = bp::report::run_paper(o, d);
   EXPECT_NE(r.el_centro_source.find("elcentro-1940"), std::string::npos);
   EXPECT_NE(r.whittier_source.find("whittier-1987"), std::string::npos);
-  const std::string md = slurp(d / "report.md");
+  const std::string md = bptest::slurp(d / "report.md");
   EXPECT_EQ(md.find("The real records were not found"), std::string::npos);
   if (o.figures) {
     for (const auto& f : r.figures) EXPECT_GT(fs::file_size(d / (f.name + ".png")), 1000u) << f.name;

@@ -17,15 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 int lines(const fs::path& p) {
-  const std::string s = slurp(p);
+  const std::string s = bptest::slurp(p);
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
@@ -78,7 +72,7 @@ TEST(SweepResume, KilledAndResumedEqualsUninterrupted) {
   // Without --resume the journal is not silently ignored.
   EXPECT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "killed", "--jobs", "2"}, d)), 2);
   ASSERT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "killed", "--jobs", "1", "--resume"}, d)), 0);
-  EXPECT_EQ(slurp(d / "killed" / "results.csv"), slurp(d / "whole" / "results.csv"));
+  EXPECT_EQ(bptest::slurp(d / "killed" / "results.csv"), bptest::slurp(d / "whole" / "results.csv"));
   EXPECT_FALSE(fs::exists(journal));
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
