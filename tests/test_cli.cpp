@@ -61,13 +61,6 @@ long line_of(const std::string& text, const std::string& needle) {
   return 0;
 }
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
   out << text;
@@ -127,8 +120,8 @@ class Cli : public ::testing::Test {
     Result r;
     const int raw = std::system(cmd.c_str());
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = read(capture_ / "stdout");
-    r.err = read(capture_ / "stderr");
+    r.out = bptest::slurp(capture_ / "stdout");
+    r.err = bptest::slurp(capture_ / "stderr");
     return r;
   }
 
@@ -296,7 +289,7 @@ TEST_F(Cli, SetOverridesAreApplied) {
   const auto r = run({"run", "b.toml", "--model", "1", "--out", "res", "--set", "analysis.dt=0.005", "--set",
                       "motion.source=builtin:quiet?duration=0.5&dt=0.005"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
   EXPECT_DOUBLE_EQ(j["integrator"]["dt_s"].get<double>(), 0.005);
   EXPECT_EQ(j["motion"]["source"], "builtin:quiet?duration=0.5&dt=0.005");
   EXPECT_NEAR(j["duration_s"].get<double>(), 0.5, 1e-9);
@@ -307,7 +300,7 @@ TEST_F(Cli, SetValueThatIsNotTomlIsTakenAsAString) {
   const auto r = run({"run", "b.toml", "--model", "1", "--out", "res", "--no-history", "--duration", "1", "--set",
                       "motion.source=builtin:sine?amplitude=1"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
   EXPECT_EQ(j["motion"]["source"], "builtin:sine?amplitude=1");
   EXPECT_FALSE(fs::exists(work_ / "res" / "history.csv")) << "--no-history";
   EXPECT_TRUE(fs::exists(work_ / "res" / "events.csv"));
@@ -428,7 +421,7 @@ TEST_F(Cli, ExampleRunWritesResultsIntoANewFolder) {
   EXPECT_EQ(entries(dir), (std::set<std::string>{"summary.json", "history.csv", "events.csv"}));
   EXPECT_TRUE(staging_left().empty());
 
-  const auto j = nlohmann::json::parse(read(dir / "summary.json"));
+  const auto j = nlohmann::json::parse(bptest::slurp(dir / "summary.json"));
   EXPECT_EQ(j["model"], "gap-spring");
   EXPECT_NEAR(j["duration_s"].get<double>(), 2.0, 1e-9);
   EXPECT_EQ(j["motion"]["source"], "builtin:synthetic");
@@ -437,7 +430,7 @@ TEST_F(Cli, ExampleRunWritesResultsIntoANewFolder) {
   EXPECT_TRUE(j.contains("closures"));
   EXPECT_TRUE(j["energy"].contains("balance_error_rel"));
 
-  std::istringstream history(read(dir / "history.csv"));
+  std::istringstream history(bptest::slurp(dir / "history.csv"));
   std::string header, row, last;
   std::getline(history, header);
   EXPECT_EQ(header.rfind("t_s,deck_x_m,deck_v_m_s,deck_energy_J", 0), 0u) << header;
@@ -452,7 +445,7 @@ TEST_F(Cli, ExampleRunWritesResultsIntoANewFolder) {
   EXPECT_GE(rows, static_cast<std::size_t>(std::llround(2.0 / dt)));
   EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), 2.0, 1e-9) << "the last row is at the end of the run";
 
-  const std::string events = read(dir / "events.csv");
+  const std::string events = bptest::slurp(dir / "events.csv");
   EXPECT_EQ(events.rfind("t_s,side,kind", 0), 0u) << events.substr(0, 80);
 }
 
@@ -461,7 +454,7 @@ TEST_F(Cli, RunningAgainCreatesASecondFolder) {
   ASSERT_EQ(run({"run", kExample, "--model", "1", "--duration", "2"}).status, 0);
   const auto first = new_folders(before);
   ASSERT_EQ(first.size(), 1u);
-  const std::string summary = read(first[0] / "summary.json");
+  const std::string summary = bptest::slurp(first[0] / "summary.json");
   const auto time = fs::last_write_time(first[0] / "summary.json");
 
   const auto middle = entries();
@@ -472,7 +465,7 @@ TEST_F(Cli, RunningAgainCreatesASecondFolder) {
   EXPECT_NE(second[0], first[0]);
   EXPECT_EQ(second[0].filename().string().rfind("two-span-overcrossing", 0), 0u) << second[0];
   EXPECT_TRUE(fs::exists(second[0] / "summary.json"));
-  EXPECT_EQ(read(first[0] / "summary.json"), summary) << "the first folder is never overwritten";
+  EXPECT_EQ(bptest::slurp(first[0] / "summary.json"), summary) << "the first folder is never overwritten";
   EXPECT_EQ(fs::last_write_time(first[0] / "summary.json"), time);
   EXPECT_TRUE(staging_left().empty());
 }
@@ -484,7 +477,7 @@ TEST_F(Cli, OutToAnExistingFolderIsRefused) {
   const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "results"});
   expect_rejected(r, before, {"--out", "results"});
   EXPECT_EQ(entries(work_ / "results"), std::set<std::string>{"notes.txt"});
-  EXPECT_EQ(read(work_ / "results" / "notes.txt"), "mine\n");
+  EXPECT_EQ(bptest::slurp(work_ / "results" / "notes.txt"), "mine\n");
 }
 
 TEST_F(Cli, OutToAnExistingFileIsRefused) {
@@ -492,7 +485,7 @@ TEST_F(Cli, OutToAnExistingFileIsRefused) {
   const auto before = entries();
   const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "results.txt"});
   expect_rejected(r, before, {"--out", "results.txt"});
-  EXPECT_EQ(read(work_ / "results.txt"), "mine\n");
+  EXPECT_EQ(bptest::slurp(work_ / "results.txt"), "mine\n");
 }
 
 TEST_F(Cli, OutIntoAMissingParentIsRefused) {
@@ -517,7 +510,7 @@ TEST_F(Cli, RelativeRecordIsTakenFromTheBridgeFilesFolder) {
         bptest::replace_once(kBridge, "source = \"builtin:quiet?duration=1&dt=0.01\"", "source = \"rec.txt\""));
   const auto r = run({"run", "bridges/b.toml", "--model", "1", "--out", "res"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = nlohmann::json::parse(read(work_ / "res" / "summary.json"));
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
   EXPECT_EQ(fs::path(j["motion"]["source"].get<std::string>()), fs::path("bridges/rec.txt"));
   EXPECT_EQ(j["motion"]["points"], 101);
 }

@@ -46,13 +46,6 @@ using bp::model::ModelKind;
 const std::string kGoldenDir = std::string(BRIDGEPOUND_SOURCE_DIR) + "/tests/golden";
 const char* kGoldenSine = "sine?amplitude=2&frequency=2&duration=0.2&dt=0.01";
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
@@ -101,7 +94,7 @@ void expect_golden(const std::string& name, const std::string& text) {
     return;
   }
   ASSERT_TRUE(fs::exists(file)) << file << " is missing: run the suite once with BRIDGEPOUND_REGENERATE_GOLDEN=1";
-  const std::string golden = read_file(file);
+  const std::string golden = bptest::slurp(file);
   if (text == golden) return;
   std::istringstream a(text), b(golden);
   std::string la, lb;
@@ -826,7 +819,7 @@ Shell sh(const std::string& cmd, const fs::path& dir) {
   Shell r;
   const int raw = std::system(full.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_file(dir / "out.txt");
+  r.out = bptest::slurp(dir / "out.txt");
   return r;
 }
 
@@ -974,13 +967,13 @@ TEST_F(ExportCli, WritesTheScriptToStdoutOrToANewFile) {
   EXPECT_TRUE(contains(r.out, "\nintegrator WilsonTheta 1.4\n"));
   r = cli("export opensees bridge.toml --model 2 --python --out m2.py");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_TRUE(contains(read_file(dir_ / "m2.py"), "import openseespy.opensees as ops"));
+  EXPECT_TRUE(contains(bptest::slurp(dir_ / "m2.py"), "import openseespy.opensees as ops"));
   // An existing file is never replaced: exit 2, the file untouched.
   write_file(dir_ / "keep.tcl", "mine\n");
   r = cli("export opensees bridge.toml --model 1 --out keep.tcl");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "--out")) << r.out;
-  EXPECT_EQ(read_file(dir_ / "keep.tcl"), "mine\n");
+  EXPECT_EQ(bptest::slurp(dir_ / "keep.tcl"), "mine\n");
 }
 
 TEST_F(ExportCli, CalibrationAndOverrides) {
