@@ -13,6 +13,7 @@
 
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/units/units.hpp"
+#include "toml_input.hpp"
 
 namespace bridgepound::io {
 namespace {
@@ -251,13 +252,7 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
 model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
                                const std::vector<Override>& overrides,
                                const std::string& base_dir) {
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError({name, static_cast<long>(e.source().begin.line), "", "",
-                      "not valid TOML: " + std::string(e.description())});
-  }
+  toml::table root = parse_toml(text, name);
   SourceTexts texts{{name, text}};
   for (const auto& o : overrides) apply_override(root, o, texts);
 

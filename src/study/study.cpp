@@ -18,6 +18,7 @@
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/units/units.hpp"
+#include "../io/toml_input.hpp"
 
 namespace bridgepound::study {
 
@@ -128,13 +129,7 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 StudySpec parse_study(const std::string& text, const std::string& name, const std::string& base_dir) {
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError({name, static_cast<long>(e.source().begin.line), "", "",
-                      "not valid TOML: " + std::string(e.description())});
-  }
+  toml::table root = io::parse_toml(text, name);
   StudySpec s;
   s.file = name;
   for (const auto& [k, v] : root) {
