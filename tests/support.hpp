@@ -40,6 +40,16 @@ inline bp::model::BridgeSpec example_bridge() {
   return b;
 }
 
+/// The example deck with gaps that never close (1 m): a linear oscillator on its pier.
+inline bp::model::Model linear_oscillator(double zeta, double x0 = 0.0, double v0 = 0.0) {
+  auto b = example_bridge();
+  b.pier_damping_ratio = zeta;
+  b.left.gap_m = b.right.gap_m = 1.0;
+  b.initial_deck_displacement_m = x0;
+  b.initial_deck_velocity_m_s = v0;
+  return bp::model::build_model(b, bp::model::ModelKind::kGapSpring);
+}
+
 inline std::string shared_motion(const std::string& name) {
   return std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/" + name;
 }

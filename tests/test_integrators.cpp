@@ -15,15 +15,6 @@ namespace bp = bridgepound;
 using bp::model::IntegratorKind;
 constexpr double kPi = std::numbers::pi;
 
-bp::model::Model oscillator(double zeta, double x0, double v0) {
-  auto b = example_bridge();
-  b.pier_damping_ratio = zeta;
-  b.left.gap_m = b.right.gap_m = 1.0;
-  b.initial_deck_displacement_m = x0;
-  b.initial_deck_velocity_m_s = v0;
-  return bp::model::build_model(b, bp::model::ModelKind::kGapSpring);
-}
-
 bp::integrate::RunResult run_with(const bp::model::Model& m, const bp::motion::GroundMotion& g, double dt,
                                   IntegratorKind kind, double beta = 0.25) {
   bp::integrate::SolverSettings s;
@@ -36,7 +27,7 @@ bp::integrate::RunResult run_with(const bp::model::Model& m, const bp::motion::G
 
 TEST(ExactIntegrator, FreeVibrationToRoundingAtAnyStep) {
   const double zeta = 0.05, x0 = 0.01, v0 = 0.3;
-  const auto m = oscillator(zeta, x0, v0);
+  const auto m = linear_oscillator(zeta, x0, v0);
   const double w = std::sqrt(4.93e7 / 8.0e5), wd = w * std::sqrt(1 - zeta * zeta), T = 2 * kPi / w;
   for (double dt_r : {T / 7.3, T / 40.0, T / 400.0}) {
     const auto g = quiet(3 * T, dt_r);
@@ -75,7 +66,7 @@ std::vector<double> nigam_jennings(double m, double k, double zeta, const std::v
 
 TEST(ExactIntegrator, HarmonicRecordMatchesNigamJenningsToRounding) {
   const double zeta = 0.05, m = 8.0e5, k = 4.93e7;
-  const auto osc = oscillator(zeta, 0.0, 0.0);
+  const auto osc = linear_oscillator(zeta, 0.0, 0.0);
   const double T = 2 * kPi * std::sqrt(m / k), dt_r = T / 40.0;
   const auto g = sine(2.0, 1.1, 8.0, dt_r);
   std::vector<double> p;
@@ -93,7 +84,7 @@ TEST(ExactIntegrator, HarmonicRecordMatchesNigamJenningsToRounding) {
 }
 
 TEST(ExactIntegrator, NeedsStepsThatDivideTheRecord) {
-  const auto m = oscillator(0.05, 0.0, 0.1);
+  const auto m = linear_oscillator(0.05, 0.0, 0.1);
   EXPECT_THROW(run_with(m, quiet(1.0, 0.01), 0.003, IntegratorKind::kExact), bp::InputError);
   EXPECT_THROW(run_with(m, quiet(1.0, 0.01), 0.02, IntegratorKind::kExact), bp::InputError);
 }
@@ -131,7 +122,7 @@ struct Method {
 class EveryIntegrator : public ::testing::TestWithParam<Method> {};
 
 TEST_P(EveryIntegrator, FreeVibrationAtSecondOrder) {
-  const auto m = oscillator(0.0, 0.0, 0.2);
+  const auto m = linear_oscillator(0.0, 0.0, 0.2);
   const double w = std::sqrt(4.93e7 / 8.0e5), T = 2 * kPi / w;
   auto err = [&](double dt) {
     const auto r = run_with(m, quiet(2 * T, dt), dt, GetParam().kind, GetParam().beta);

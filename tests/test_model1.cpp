@@ -14,16 +14,6 @@ using namespace bptest;
 namespace bp = bridgepound;
 constexpr double kPi = std::numbers::pi;
 
-/// A deck whose gaps never close (1 m): a linear oscillator of period T.
-bp::model::Model linear_oscillator(double zeta, double x0 = 0.0, double v0 = 0.0) {
-  auto b = example_bridge();
-  b.pier_damping_ratio = zeta;
-  b.left.gap_m = b.right.gap_m = 1.0;
-  b.initial_deck_displacement_m = x0;
-  b.initial_deck_velocity_m_s = v0;
-  return bp::model::build_model(b, bp::model::ModelKind::kGapSpring);
-}
-
 double period(const bp::model::Model& m) {
   return 2.0 * kPi * std::sqrt(m.masses[0].mass_kg / m.ground_springs[0].stiffness_pos_N_per_m);
 }
