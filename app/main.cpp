@@ -156,6 +156,9 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
     throw bp::InputError({"command line", 0, "--zeta-min/--zeta-max",
                           fmt::format("{} .. {}", settings.zeta_min, settings.zeta_max),
                           "expected 0 < zeta-min < zeta-max"});
+  if (settings.jobs < 0)
+    throw bp::InputError({"command line", 0, "--jobs", std::to_string(settings.jobs),
+                          "expected a number of threads >= 1 (0: every core)"});
   if (settings.scan_points < 3)
     throw bp::InputError({"command line", 0, "--scan-points", std::to_string(settings.scan_points), "expected >= 3"});
   const fs::path target = opt.out.empty() ? bp::io::default_output_dir(bridge_file, "calibration") : fs::path(opt.out);
@@ -376,6 +379,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cal->add_option("--zeta-max", cal_settings.zeta_max, "Upper end of the scanned range, likewise")->capture_default_str();
   cal->add_option("--scan-points", cal_settings.scan_points, "Log-spaced points of the bracketing scan")
+      ->capture_default_str();
+  cal_settings.jobs = 0;
+  cal->add_option("--jobs", cal_settings.jobs, "Threads for the scan (0: every core); the result does not depend on it")
       ->capture_default_str();
   cal_opt.add_to(cal);
 

@@ -74,11 +74,44 @@ void BM_ModelIntegrator(benchmark::State& s) {
   s.SetLabel(std::string(bp::model::model_name(kind)) + ", " + bp::model::integrator_name(integ));
 }
 
+/// The stepping rate over a long run: the whole El Centro record (or 60 s of the synthetic
+/// one) at dt = 0.0005, every model with every integrator, no history, events located and
+/// the energy ledger kept. range(0) = model 1..3, range(1) = integrator.
+void BM_Steps(benchmark::State& state) {
+  static const bp::motion::GroundMotion long_record = [] {
+    const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
+    bp::motion::MotionRequest r;
+    r.source = std::filesystem::exists(path) ? path : "builtin:synthetic";
+    return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 0.0);
+  }();
+  const auto kind = static_cast<bp::model::ModelKind>(state.range(0));
+  const auto integ = static_cast<bp::model::IntegratorKind>(state.range(1));
+  const auto m = bp::model::build_model(example_bridge(), kind);
+  bp::integrate::SolverSettings s;
+  s.integrator = integ;
+  s.dt_s = 0.0005;
+  s.record_history = false;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto r = bp::integrate::simulate(m, long_record, s);
+    benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
+    steps += r.steps;
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.SetLabel(std::string(bp::model::model_name(kind)) + ", " + bp::model::integrator_name(integ) + ", " +
+                 std::to_string(steps / std::max<long>(1, static_cast<long>(state.iterations()))) + " steps");
+}
+BENCHMARK(BM_Steps)->ArgsProduct({{1, 2, 3}, {0, 3}})->Unit(benchmark::kMillisecond);
+
+/// One calibration of the example bridge on 10 s of El Centro at dt = 0.005 (49 scan points
+/// and the refinement), the scan on range(0) threads.
 void BM_Calibration(benchmark::State& state) {
   const auto b = example_bridge();
+  bp::calibrate::Settings settings;
+  settings.jobs = static_cast<int>(state.range(0));
   int runs = 0;
   for (auto _ : state) {
-    const auto c = bp::calibrate::calibrate(b, record());
+    const auto c = bp::calibrate::calibrate(b, record(), settings);
     benchmark::DoNotOptimize(c.c_eq_N_s_per_m);
     runs = c.model3_runs;
   }
@@ -90,7 +123,7 @@ void BM_Calibration(benchmark::State& state) {
 BENCHMARK(BM_Model1Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model2Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model3Analysis)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Calibration)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Calibration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ModelIntegrator)->ArgsProduct({{1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
 
 /// A sweep of 200 model-2 analyses (10 s at dt = 0.005) on 1 and 2 threads.

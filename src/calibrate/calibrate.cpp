@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "bridgepound/core/error.hpp"
 
@@ -42,10 +46,18 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   r.c_min_N_s_per_m = s.zeta_min * c_unit;
   r.c_max_N_s_per_m = s.zeta_max * c_unit;
 
+  // Every model-3 run differs only in the dampers' coefficient: the model, the prepared
+  // motion and the solver settings are made once and the coefficient set in a copy.
+  const model::Model base = model::build_model(with_damper(bridge, 0.0), model::ModelKind::kEquivalentDamper);
+  const motion::GroundMotion& motion = r.model2.motion;
+  integrate::SolverSettings settings = r.model2.settings;
+  settings.record_history = false;
+  std::atomic<int> runs{0};
   auto loss = [&](double c) {
-    ++r.model3_runs;
-    return run::analyze(with_damper(bridge, c), model::ModelKind::kEquivalentDamper, record, false)
-        .result.energy.equivalent_damper_J;
+    ++runs;
+    model::Model m = base;
+    for (auto& g : m.gaps) g.damping_N_s_per_m = c;
+    return integrate::simulate(m, motion, settings).energy.equivalent_damper_J;
   };
 
   if (target <= 0.0) {
@@ -57,11 +69,31 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     const double s0 = std::log(r.c_min_N_s_per_m), s1 = std::log(r.c_max_N_s_per_m);
     const int n = std::max(3, s.scan_points);
     std::vector<double> sv(n), fv(n);
+    std::vector<double> l3(n);
+    for (int i = 0; i < n; ++i) sv[i] = s0 + (s1 - s0) * i / (n - 1);
+    // The scan's points are independent: spread over the threads asked for.
+    const int jobs = std::clamp(s.jobs > 0 ? s.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1, n);
+    std::atomic<int> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto worker = [&] {
+      for (int i = next++; i < n; i = next++) {
+        try {
+          l3[i] = loss(std::exp(sv[i]));
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
     for (int i = 0; i < n; ++i) {
-      sv[i] = s0 + (s1 - s0) * i / (n - 1);
-      const double l3 = loss(std::exp(sv[i]));
-      r.scan.push_back({std::exp(sv[i]), l3});
-      fv[i] = l3 - target;
+      r.scan.push_back({std::exp(sv[i]), l3[i]});
+      fv[i] = l3[i] - target;
     }
     auto f = [&](double sl) { return loss(std::exp(sl)) - target; };
     for (int i = 0; i + 1 < n; ++i) {
@@ -94,7 +126,7 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     }
   }
   r.model3 = run::analyze(with_damper(bridge, r.c_eq_N_s_per_m), model::ModelKind::kEquivalentDamper, record, true);
-  ++r.model3_runs;
+  r.model3_runs = runs + 1;
   r.achieved_deck_loss_J = r.model3.result.energy.equivalent_damper_J;
   const Ratios z = damping_ratios(bridge, r.c_eq_N_s_per_m);
   r.zeta_deck_on_abutment = z.deck_on_abutment;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numbers>
 
 #include "bridgepound/core/error.hpp"
@@ -53,6 +54,38 @@ int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
   if (q != 0.0) roots[n++] = C / q;
   roots[n++] = q / A;
   return n;
+}
+
+/// Solves the symmetric positive definite system A x = b of a small state (r <= 3) by
+/// Cholesky on the stack: the probe steps of event location have a new step length, so a
+/// new effective stiffness, each time. Returns false where A is not positive definite.
+bool solve_small_spd(const Mat& A, const Vec& b, Vec& x) {
+  const int r = static_cast<int>(A.rows());
+  double L[3][3] = {};
+  for (int j = 0; j < r; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 0.0)) return false;
+    L[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < r; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v / L[j][j];
+    }
+  }
+  double z[3];
+  for (int i = 0; i < r; ++i) {
+    double v = b(i);
+    for (int k = 0; k < i; ++k) v -= L[i][k] * z[k];
+    z[i] = v / L[i][i];
+  }
+  x.resize(r);
+  for (int i = r - 1; i >= 0; --i) {
+    double v = z[i];
+    for (int k = i + 1; k < r; ++k) v -= L[k][i] * x(k);
+    x(i) = v / L[i][i];
+  }
+  return true;
 }
 
 /// An element whose state can switch; bit i of the contact-state mask is its state.
@@ -106,6 +139,64 @@ struct WilsonCoef {
   }
 };
 
+/// Reduced dofs the fixed-size recurrence kernel handles; a larger contact state (a
+/// multi-span bridge) takes the general step, which gives the same result more slowly.
+inline constexpr int kFastMaxR = 3;
+inline constexpr int kFastMaxN = 3 * kFastMaxR;
+inline constexpr int kFastMaxTerms = 8;     ///< strain and damper terms of one state
+inline constexpr int kFastMaxSwitches = 8;
+inline constexpr int kFastMaxNodes = 12;    ///< Gauss nodes of an exact step's energy sums
+
+/// An affine function w . y + w_ag a_g + g0 of the reduced state y = (q, q', q'') of one
+/// contact state and the ground acceleration at the same instant.
+struct Form {
+  double w[kFastMaxN] = {};
+  double w_ag = 0.0;
+  double g0 = 0.0;
+};
+
+/// A switching function in the kernel: sign * a (or sign * min(a, b) for a compression-only
+/// damper, whose spring stretch and force must both stay compressive).
+struct FastSwitch {
+  enum class Combine : std::uint8_t { kNone, kMin, kMax };
+  Form a, b;               ///< with the sign folded in: the value is a, min(a, b) or max(a, b)
+  Combine combine = Combine::kNone;
+  bool dip = false;        ///< a is a displacement (weights on q only): the step's cubic may dip
+  double clear = 0.0;      ///< the step is the kernel's only while the value stays above this
+};
+
+/// One contact state's step as a linear recurrence (docs/theory.md, "The recurrence
+/// kernel"): every integrator here is affine in the start state and the two loads, so
+///   y1 = A y0 + b0 a_g(t) + b1 a_g(t + h) + c
+/// for the nominal step h, with A, b0, b1, c found once by applying the general step to unit
+/// vectors. Everything else a step needs (switching functions, energy powers, the deck's
+/// displacement) is a linear or quadratic form of y, precomputed here too.
+struct Recurrence {
+  enum class Status : std::uint8_t { kReady, kUnusable };
+  Status status = Status::kUnusable;
+  int r = 0;
+  double At[kFastMaxN][kFastMaxN] = {};  ///< A transposed: At[j] is column j (packed loads)
+  double b0[kFastMaxN] = {}, b1[kFastMaxN] = {}, c[kFastMaxN] = {};
+  int deck = 0;              ///< reduced index of the deck
+  double deck_off = 0.0;     ///< x_deck = q[deck] + deck_off
+  double mr[kFastMaxR] = {};
+  double dash[kFastMaxR] = {};  ///< ground dashpots, reduced (always diagonal)
+  int ndamp = 0;             ///< engaged gap dampers: c (w . q')^2
+  double damp_c[kFastMaxTerms] = {};
+  double damp_w[kFastMaxTerms][kFastMaxR] = {};
+  /// Kinetic + strain energy as (q, q')^T Q (q, q') + l . q + e0: every spring's
+  /// k/2 (w . q + off)^2 and every mass's m/2 q'^2, expanded once.
+  double Q[2 * kFastMaxR][2 * kFastMaxR] = {};
+  double l[kFastMaxR] = {};
+  double e0 = 0.0;
+  int nsw = 0;
+  FastSwitch sw[kFastMaxSwitches];
+  /// Exact integrator: q' at each Gauss node as a map of (y0, a_g0, a_g1, 1).
+  int nodes = 0;
+  double node_frac[kFastMaxNodes] = {}, node_weight[kFastMaxNodes] = {};
+  double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR] = {};  ///< [node][column][velocity]
+};
+
 class Engine {
  public:
   Engine(const model::Model& m, const motion::GroundMotion& motion, const SolverSettings& s)
@@ -118,6 +209,7 @@ class Engine {
     if (switches_.size() > 12) throw NumericalError("too many switching elements", 0.0);
     systems_.resize(std::size_t{1} << switches_.size());
     for (std::uint32_t mask = 0; mask < systems_.size(); ++mask) build_system(mask, systems_[mask]);
+    fast_.resize(systems_.size());
     mass_.resize(n_);
     for (int i = 0; i < n_; ++i) mass_[i] = m.masses[i].mass_kg;
     double w = 0.0;
@@ -129,6 +221,9 @@ class Engine {
         double row = 0.0;
         for (int j = 0; j < sys.r; ++j) row += std::abs(sys.Kr(i, j));
         omega_max_ = std::max(omega_max_, std::sqrt(row / sys.mr(i)));
+        double damp = 0.0;
+        for (int j = 0; j < sys.r; ++j) damp += std::abs(sys.Cr(i, j));
+        rate_max_ = std::max(rate_max_, damp / sys.mr(i));
       }
     }
   }
@@ -137,9 +232,17 @@ class Engine {
   std::size_t system_count() const { return systems_.size(); }
 
   RunResult run();
+  /// The shortest period and the shortest damping time over every contact state.
+  std::pair<double, double> time_scales() const;
+  /// Sets the step (before run): every n-th step of dt is an output step.
+  void set_step(double dt_s, int output_stride) {
+    s_.dt_s = dt_s;
+    s_.output_stride = output_stride;
+  }
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
+  void cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const;
   void note_peak(double x, double t, RunResult& out) const {
     out.deck_max_x_m = std::max(out.deck_max_x_m, x);
     out.deck_min_x_m = std::min(out.deck_min_x_m, x);
@@ -250,17 +353,38 @@ class Engine {
     expand(sys, q, qd, qdd, k);
   }
 
-  /// One step of length h from `k0` at t in state `mask`, by the chosen integrator (a
-  /// plain switch: the choice is made once per run and predicted perfectly).
+  /// One step of length h from `k0` at t in state `mask`, by the chosen integrator.
   void step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
+    const StateSystem& sys = systems_[mask];
+    Vec q1, qd1, qdd1;
+    reduced_step(mask, sys.fr, reduce(sys, k0.x), reduce(sys, k0.v), reduce(sys, k0.a), ag_(t), ag_(t + h), h,
+                 nominal, q1, qd1, qdd1);
+    expand(sys, q1, qd1, qdd1, k1);
+  }
+
+  /// The same in reduced coordinates, under the loads fr - mr a_g(s) with a_g linear from
+  /// ag0 to ag1 over the step (a plain switch: the choice is made once per run and
+  /// predicted perfectly). Affine in (q, q', q'', ag0, ag1, fr): the recurrence kernel is
+  /// built by applying it to unit vectors.
+  void reduced_step(std::uint32_t mask, const Vec& fr, const Vec& q, const Vec& qd, const Vec& qdd, double ag0,
+                    double ag1, double h, bool nominal, Vec& q1, Vec& qd1, Vec& qdd1) {
     switch (s_.integrator) {
-      case model::IntegratorKind::kWilsonTheta: return wilson_step(mask, k0, t, h, k1, nominal);
-      case model::IntegratorKind::kNewmark: return hht_step(mask, k0, t, h, k1, nominal, 0.0, s_.gamma, s_.beta);
+      case model::IntegratorKind::kWilsonTheta:
+        return wilson_step(mask, fr, q, qd, qdd, ag0, ag1, h, nominal, q1, qd1, qdd1);
+      case model::IntegratorKind::kNewmark:
+        return hht_step(mask, fr, q, qd, qdd, ag0, ag1, h, nominal, 0.0, s_.gamma, s_.beta, q1, qd1, qdd1);
       case model::IntegratorKind::kHht: {
         const double a = s_.alpha;
-        return hht_step(mask, k0, t, h, k1, nominal, a, 0.5 * (1.0 - 2.0 * a), 0.25 * (1.0 - a) * (1.0 - a));
+        return hht_step(mask, fr, q, qd, qdd, ag0, ag1, h, nominal, a, 0.5 * (1.0 - 2.0 * a),
+                        0.25 * (1.0 - a) * (1.0 - a), q1, qd1, qdd1);
       }
-      case model::IntegratorKind::kExact: return exact_step(mask, k0, t, h, k1, nominal);
+      case model::IntegratorKind::kExact: {
+        StateSystem& sys = systems_[mask];
+        if (nominal && sys.exact_step.size() == 0) sys.exact_step = augmented_exp(sys, h);
+        if (nominal) return exact_apply(sys, sys.exact_step, fr, q, qd, ag0, ag1, h, h, q1, qd1, qdd1);
+        if ((omega_max_ + rate_max_) * h <= 1.0) return exact_series(sys, fr, q, qd, ag0, ag1, h, q1, qd1, qdd1);
+        return exact_apply(sys, augmented_exp(sys, h), fr, q, qd, ag0, ag1, h, h, q1, qd1, qdd1);
+      }
     }
   }
 
@@ -269,13 +393,11 @@ class Engine {
   ///   q1 = q + h q' + h^2 ((1/2 - b) q'' + b q1''),  q1' = q' + h ((1 - g) q'' + g q1'').
   /// (Hilber, Hughes and Taylor 1977; Newmark 1959; alpha in [-1/3, 0], g = (1 - 2a)/2,
   /// b = (1 - a)^2 / 4 for HHT.)
-  void hht_step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal, double a, double g,
-                double b) {
+  void hht_step(std::uint32_t mask, const Vec& fr, const Vec& q, const Vec& qd, const Vec& qdd, double ag0,
+                double ag1, double h, bool nominal, double a, double g, double b, Vec& q1, Vec& qd1, Vec& qdd1) {
     StateSystem& sys = systems_[mask];
-    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v), qdd = reduce(sys, k0.a);
-    const double ag0 = ag_(t), ag1 = ag_(t + h);
     const Vec u = qd / (b * h) + (0.5 / b - 1.0) * qdd;  // q1'' = d / (b h^2) - u
-    const Vec r1 = sys.fr - sys.mr * ag1, r0 = sys.fr - sys.mr * ag0;
+    const Vec r1 = fr - sys.mr * ag1, r0 = fr - sys.mr * ag0;
     Vec rhs = (1.0 + a) * r1 - a * r0 - sys.Cr * qd - sys.Kr * q;
     rhs += (sys.mr.array() * u.array()).matrix();
     rhs -= (1.0 + a) * (sys.Cr * (h * (1.0 - g) * qdd - g * h * u));
@@ -291,50 +413,86 @@ class Engine {
         sys.has_full_step = true;
       }
       d = sys.full_step.solve(rhs);
-    } else {
+    } else if (sys.r > 3 || !solve_small_spd(effective_hht(), rhs, d)) {
       Ldlt f(effective_hht());
       d = f.solve(rhs);
     }
-    const Vec qdd1 = d / (b * h * h) - u;
-    const Vec qd1 = qd + h * ((1.0 - g) * qdd + g * qdd1);
-    expand(sys, q + d, qd1, qdd1, k1);
+    qdd1 = d / (b * h * h) - u;
+    qd1 = qd + h * ((1.0 - g) * qdd + g * qdd1);
+    q1 = q + d;
   }
 
   /// The exact step of a linear state under a_g linear over the step (the Nigam-Jennings
   /// idea for several dofs): with z = (q, q'), z' = A z + c0 + c1 s, and
   ///   exp([[A, I, 0], [0, 0, I], [0, 0, 0]] h) = [[Phi, G0, G1], ...],
-  /// z(h) = Phi z0 + G0 c0 + G1 c1 (Van Loan's block exponential). Accelerations at the
-  /// end from equilibrium.
-  void exact_step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
-    StateSystem& sys = systems_[mask];
-    if (nominal && sys.exact_step.size() == 0) sys.exact_step = augmented_exp(sys, h);
-    if (nominal) return exact_apply(mask, sys.exact_step, k0, t, h, h, k1);
-    const Eigen::MatrixXd fresh = augmented_exp(sys, h);
-    exact_apply(mask, fresh, k0, t, h, h, k1);
-  }
-
-  /// The exact state at s <= h into a step of length h (a_g linear over the whole step),
-  /// with E = the augmented exponential for s.
-  void exact_apply(std::uint32_t mask, const Eigen::MatrixXd& E, const Kin& k0, double t, double h, double s,
-                   Kin& k1) {
-    const StateSystem& sys = systems_[mask];
+  /// z(h) = Phi z0 + G0 c0 + G1 c1 (Van Loan's block exponential). This is the state at
+  /// s <= h into a step of length h (E = the augmented exponential for s); accelerations
+  /// at s from equilibrium.
+  static void exact_apply(const StateSystem& sys, const Eigen::MatrixXd& E, const Vec& fr, const Vec& q,
+                          const Vec& qd, double ag0, double ag1, double h, double s, Vec& q1, Vec& qd1, Vec& qdd1) {
     const int r = sys.r, n2 = 2 * r;
-    const double ag0 = ag_(t), ag1 = ag_(t + h);
     double z0[2 * kMaxDof], c0[2 * kMaxDof], c1[2 * kMaxDof];
-    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v);
     for (int j = 0; j < r; ++j) {
       z0[j] = q(j), z0[r + j] = qd(j);
-      c0[j] = 0.0, c0[r + j] = sys.fr(j) / sys.mr(j) - ag0;
+      c0[j] = 0.0, c0[r + j] = fr(j) / sys.mr(j) - ag0;
       c1[j] = 0.0, c1[r + j] = -(ag1 - ag0) / h;
     }
-    Vec q1(r), qd1(r);
+    q1.resize(r), qd1.resize(r);
     for (int i = 0; i < n2; ++i) {
       double zi = 0.0;
       for (int j = 0; j < n2; ++j) zi += E(i, j) * z0[j] + E(i, n2 + j) * c0[j] + E(i, 2 * n2 + j) * c1[j];
       (i < r ? q1(i) : qd1(i - r)) = zi;
     }
-    expand(sys, q1, qd1, Vec::Zero(r), k1);
-    equilibrium_with(mask, k1, ag0 + (ag1 - ag0) * (s / h));
+    const double ag = ag0 + (ag1 - ag0) * (s / h);
+    const Vec rhs = fr - sys.mr * ag - sys.Cr * qd1 - sys.Kr * q1;
+    qdd1.resize(r);
+    for (int j = 0; j < r; ++j) qdd1(j) = rhs(j) / sys.mr(j);
+  }
+
+  /// Gauss-Legendre nodes and weights of the exact integrator's energy sums, per panel.
+  static constexpr double kNode[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
+  static constexpr double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  /// The step is cut into panels short enough for the fastest mode (omega h_panel <= 1/2).
+  int exact_panels(double h) const { return std::max(1, static_cast<int>(std::ceil(2.0 * omega_max_ * h))); }
+  void ensure_exact_nodes(StateSystem& sys, double h) const {
+    const int panels = exact_panels(h), nodes = 3 * panels;
+    if (static_cast<int>(sys.exact_nodes.size()) == nodes) return;
+    sys.exact_nodes.resize(nodes);
+    for (int j = 0; j < nodes; ++j) sys.exact_nodes[j] = augmented_exp(sys, (j / 3 + kNode[j % 3]) * h / panels);
+  }
+
+  /// The same exact step by its Taylor series, for the short probe steps of event location
+  /// (no matrix exponential): with z' = A z + c0 + c1 s, z(h) = sum d_k h^k / k! where
+  /// d_0 = z0, d_1 = A z0 + c0, d_2 = A d_1 + c1, d_k+1 = A d_k. Used where a bound on |A|
+  /// (omega_max + the largest c/m) times h is <= 1, so the terms fall at least as 1/k!;
+  /// summed until two in a row no longer change the result.
+  static void exact_series(const StateSystem& sys, const Vec& fr, const Vec& q, const Vec& qd, double ag0,
+                           double ag1, double h, Vec& q1, Vec& qd1, Vec& qdd1) {
+    const int r = sys.r;
+    Vec dq = q, dv = qd;  // d_k, position and velocity parts
+    q1 = q, qd1 = qd;
+    double scale = 1.0;   // h^k / k!
+    int unchanged = 0;
+    for (int k = 0; k < 60; ++k) {
+      // d_k+1 = A d_k (+ c0 for k = 0, + c1 for k = 1)
+      Vec nq = dv;
+      Vec nv = -(sys.Kr * dq + sys.Cr * dv);
+      for (int j = 0; j < r; ++j) {
+        nv(j) /= sys.mr(j);
+        if (k == 0) nv(j) += fr(j) / sys.mr(j) - ag0;
+        if (k == 1) nv(j) += -(ag1 - ag0) / h;
+      }
+      scale *= h / (k + 1);
+      const Vec tq = scale * nq, tv = scale * nv;
+      const Vec oq = q1, ov = qd1;
+      q1 += tq, qd1 += tv;
+      dq = nq, dv = nv;
+      unchanged = q1 == oq && qd1 == ov ? unchanged + 1 : 0;
+      if (k >= 2 && unchanged == 2) break;
+    }
+    const Vec rhs = fr - sys.mr * ag1 - sys.Cr * qd1 - sys.Kr * q1;
+    qdd1.resize(r);
+    for (int j = 0; j < r; ++j) qdd1(j) = rhs(j) / sys.mr(j);
   }
 
   static Eigen::MatrixXd augmented_exp(const StateSystem& sys, double h) {
@@ -351,18 +509,17 @@ class Engine {
     return (B * h).exp();
   }
 
-  /// One Wilson-theta step of length h from `k0` at t in state `mask` (total form).
-  void wilson_step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
+  /// One Wilson-theta step of length h (total form).
+  void wilson_step(std::uint32_t mask, const Vec& fr, const Vec& q, const Vec& qd, const Vec& qdd, double ag0,
+                   double ag1, double h, bool nominal, Vec& q1, Vec& qd1, Vec& qdd1) {
     StateSystem& sys = systems_[mask];
     const WilsonCoef c(s_.theta, h);
-    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v), qdd = reduce(sys, k0.a);
-    const double ag0 = ag_(t), ag1 = ag_(t + h);
     const double ag_theta = ag0 + s_.theta * (ag1 - ag0);
     // The total form solved for its increment d = q(t + theta h) - q(t):
     //   Khat d = R(t + theta h) - K q + M (a2 q' + 2 q'') + C (2 q' + a3 q''),
     // which is Bathe's Khat q_theta = R_hat less Khat q, exact in arithmetic but free of
     // the cancellation of the a0 M q terms that would ruin very short sub-steps.
-    Vec rhs = sys.fr - sys.mr * ag_theta - sys.Kr * q;
+    Vec rhs = fr - sys.mr * ag_theta - sys.Kr * q;
     rhs += (sys.mr.array() * (c.a2 * qd + 2.0 * qdd).array()).matrix();
     rhs += sys.Cr * (2.0 * qd + c.a3 * qdd);
     Vec d(sys.r);
@@ -372,14 +529,13 @@ class Engine {
         sys.has_full_step = true;
       }
       d = sys.full_step.solve(rhs);
-    } else {
+    } else if (sys.r > 3 || !solve_small_spd(effective(sys, c), rhs, d)) {
       Ldlt f(effective(sys, c));
       d = f.solve(rhs);
     }
-    const Vec qdd1 = c.a4 * d + c.a5 * qd + c.a6 * qdd;
-    const Vec qd1 = qd + c.a7 * (qdd1 + qdd);
-    const Vec q1 = q + h * qd + c.a8 * (qdd1 + 2.0 * qdd);
-    expand(sys, q1, qd1, qdd1, k1);
+    qdd1 = c.a4 * d + c.a5 * qd + c.a6 * qdd;
+    qd1 = qd + c.a7 * (qdd1 + qdd);
+    q1 = q + h * qd + c.a8 * (qdd1 + 2.0 * qdd);
   }
 
   static Mat effective(const StateSystem& sys, const WilsonCoef& c) {
@@ -397,19 +553,24 @@ class Engine {
   double gap_engage(const model::GapSpring& g, const Kin& k) const {
     const double u = gap_u(g, k.x) - g.gap_m;
     if (!g.compression_only) return u;
-    const double force = g.stiffness_N_per_m * u + g.damping_N_s_per_m * gap_ud(g, k.v);
-    // In metres, so one tolerance serves; a spring of zero stiffness scales by c x 1 s.
-    const double scale = g.stiffness_N_per_m > 0.0 ? g.stiffness_N_per_m
-                         : g.damping_N_s_per_m > 0.0 ? g.damping_N_s_per_m : 1.0;
-    return std::min(u, force / scale);
+    return std::min(u, damper_force_length(g, u, gap_ud(g, k.v)));
+  }
+  /// The damper's force k u + c u' in metres (divided by k, or by c x 1 s for a damper
+  /// without a spring), so one tolerance serves; exactly u where c = 0.
+  static double damper_force_length(const model::GapSpring& g, double u, double ud) {
+    if (g.stiffness_N_per_m > 0.0) return u + (g.damping_N_s_per_m / g.stiffness_N_per_m) * ud;
+    return g.damping_N_s_per_m > 0.0 ? ud : 0.0;
   }
 
   /// Contact force of stuck pair i (> 0: compressive), from the full residual.
   double contact_force(std::uint32_t mask, const Kin& k, double t, int pair) const {
+    return contact_force_with(mask, k, ag_(t), pair);
+  }
+  double contact_force_with(std::uint32_t mask, const Kin& k, double ag, int pair) const {
     const StateSystem& sys = systems_[mask];
     // residual r = M a + C v + K x - f + M 1 a_g = G lambda, G columns e_b - e_a.
     Vec res = sys.C * k.v + sys.K * k.x - sys.f;
-    for (int i = 0; i < n_; ++i) res(i) += mass_[i] * (k.a(i) + ag_(t));
+    for (int i = 0; i < n_; ++i) res(i) += mass_[i] * (k.a(i) + ag);
     int idx[kMaxDof];
     int ns = 0;
     int self = -1;
@@ -548,9 +709,16 @@ class Engine {
   Vec mass_;
   double force_tol_ = 0.0;
   double omega_max_ = 0.0;  ///< fastest circular frequency over the contact states, rad/s
+  double rate_max_ = 0.0;   ///< Gershgorin bound on the largest c/m over the contact states, 1/s
   Energy energy_;
   double max_residual_ = 0.0;
   int impacts_this_step_ = 0;
+  std::vector<std::unique_ptr<Recurrence>> fast_;  ///< per contact state, built on first visit
+
+  void build_recurrence(std::uint32_t mask);
+  long fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
+  template <int R, int S>
+  long fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
 };
 
 bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
@@ -700,6 +868,341 @@ void Engine::apply_switch(std::uint32_t& mask, int i, Kin& k, double t, RunResul
   }
 }
 
+void Engine::build_recurrence(std::uint32_t mask) {
+  auto& slot = fast_[mask];
+  slot = std::make_unique<Recurrence>();
+  Recurrence& f = *slot;
+  StateSystem& sys = systems_[mask];
+  const int r = sys.r, N = 3 * r;
+  const double h = s_.dt_s;
+  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  if (r > kFastMaxR || static_cast<int>(switches_.size()) > kFastMaxSwitches) return;
+  if (exact && 3 * exact_panels(h) > kFastMaxNodes) return;
+  f.r = r;
+  const Vec zero = Vec::Zero(r);
+  // Unit state j (j < 0: none) as (q, q', q'').
+  auto unit = [&](int j, Vec& q, Vec& qd, Vec& qdd) {
+    q = zero, qd = zero, qdd = zero;
+    if (j >= 0) (j < r ? q(j) : j < 2 * r ? qd(j - r) : qdd(j - 2 * r)) = 1.0;
+  };
+  Vec q, qd, qdd, q1, qd1, qdd1;
+  auto store = [&](double* out) {
+    for (int i = 0; i < r; ++i) out[i] = q1(i), out[r + i] = qd1(i), out[2 * r + i] = qdd1(i);
+  };
+  double col[kFastMaxN];
+  for (int j = 0; j < N; ++j) {
+    unit(j, q, qd, qdd);
+    reduced_step(mask, zero, q, qd, qdd, 0.0, 0.0, h, true, q1, qd1, qdd1);
+    store(col);
+    for (int i = 0; i < N; ++i) f.At[j][i] = col[i];
+  }
+  unit(-1, q, qd, qdd);
+  reduced_step(mask, zero, q, qd, qdd, 1.0, 0.0, h, true, q1, qd1, qdd1);
+  store(f.b0);
+  reduced_step(mask, zero, q, qd, qdd, 0.0, 1.0, h, true, q1, qd1, qdd1);
+  store(f.b1);
+  reduced_step(mask, sys.fr, q, qd, qdd, 0.0, 0.0, h, true, q1, qd1, qdd1);
+  store(f.c);
+
+  if (exact) {
+    ensure_exact_nodes(sys, h);
+    const int panels = exact_panels(h);
+    f.nodes = 3 * panels;
+    for (int nd = 0; nd < f.nodes; ++nd) {
+      f.node_frac[nd] = (nd / 3 + kNode[nd % 3]) / panels;
+      f.node_weight[nd] = kWeight[nd % 3] * h / panels;
+      const double s = f.node_frac[nd] * h;
+      for (int j = -3; j < N; ++j) {  // -3, -2: a_g0, a_g1; -1: the constant
+        unit(j, q, qd, qdd);
+        const double ag0 = j == -3 ? 1.0 : 0.0, ag1 = j == -2 ? 1.0 : 0.0;
+        exact_apply(sys, sys.exact_nodes[nd], j == -1 ? sys.fr : zero, q, qd, ag0, ag1, h, s, q1, qd1, qdd1);
+        const int c = j >= 0 ? j : N + 3 + j;
+        for (int i = 0; i < r; ++i) f.node_v[nd][c][i] = qd1(i);
+      }
+    }
+  }
+
+  f.deck = sys.group[m_.deck];
+  f.deck_off = sys.s0(m_.deck);
+  for (int j = 0; j < r; ++j) f.mr[j] = sys.mr(j);
+  for (const auto& d : m_.ground_dashpots) f.dash[sys.group[d.dof]] += d.damping_N_s_per_m;
+  for (int j = 0; j < r; ++j) f.Q[r + j][r + j] = 0.5 * sys.mr(j);
+  auto add_strain = [&](double k, int a, int b, double off) {
+    double w[kFastMaxR] = {};
+    if (a != kGround) w[sys.group[a]] += 1.0, off += sys.s0(a);
+    if (b != kGround) w[sys.group[b]] -= 1.0, off -= sys.s0(b);
+    for (int i = 0; i < r; ++i) {
+      for (int j = 0; j < r; ++j) f.Q[i][j] += 0.5 * k * w[i] * w[j];
+      f.l[i] += k * off * w[i];
+    }
+    f.e0 += 0.5 * k * off * off;
+    return true;
+  };
+  for (int i = 0; i < static_cast<int>(m_.ground_springs.size()); ++i) {
+    const auto& g = m_.ground_springs[i];
+    const int b = switch_bit(SwitchKind::kSoil, i);
+    const double k = b >= 0 && bit(mask, b) ? g.stiffness_neg_N_per_m : g.stiffness_pos_N_per_m;
+    if (!add_strain(k, g.dof, kGround, 0.0)) return;
+  }
+  for (int i = 0; i < static_cast<int>(m_.gaps.size()); ++i) {
+    if (!bit(mask, switch_bit(SwitchKind::kGap, i))) continue;
+    const auto& g = m_.gaps[i];
+    if (!add_strain(g.stiffness_N_per_m, g.a, g.b, -g.gap_m)) return;
+    if (g.damping_N_s_per_m == 0.0) continue;
+    if (f.ndamp == kFastMaxTerms) return;
+    const int t = f.ndamp++;
+    f.damp_c[t] = g.damping_N_s_per_m;
+    if (g.a != kGround) f.damp_w[t][sys.group[g.a]] += 1.0;
+    if (g.b != kGround) f.damp_w[t][sys.group[g.b]] -= 1.0;
+  }
+
+  // Switching functions as forms, found by evaluating them on unit states.
+  Kin kin;
+  auto form = [&](const auto& value, Form& out) {
+    unit(-1, q, qd, qdd);
+    expand(sys, q, qd, qdd, kin);
+    out.g0 = value(kin, 0.0);
+    out.w_ag = value(kin, 1.0) - out.g0;
+    for (int j = 0; j < N; ++j) {
+      unit(j, q, qd, qdd);
+      expand(sys, q, qd, qdd, kin);
+      out.w[j] = value(kin, 0.0) - out.g0;
+    }
+  };
+  f.nsw = static_cast<int>(switches_.size());
+  for (int i = 0; i < f.nsw; ++i) {
+    const Switch& sw = switches_[i];
+    FastSwitch& fs = f.sw[i];
+    const bool on = bit(mask, i);
+    fs.clear = kPositionTol;
+    double sign = 1.0;
+    switch (sw.kind) {
+      case SwitchKind::kGap: {
+        const auto& g = m_.gaps[sw.index];
+        sign = on ? 1.0 : -1.0;
+        form([&](const Kin& k, double) { return gap_u(g, k.x) - g.gap_m; }, fs.a);
+        if (g.compression_only) {
+          form([&](const Kin& k, double) { return damper_force_length(g, gap_u(g, k.x) - g.gap_m, gap_ud(g, k.v)); },
+               fs.b);
+          fs.combine = FastSwitch::Combine::kMin;
+        }
+        fs.dip = true;  // on the stretch (the first form), for the damper too
+        break;
+      }
+      case SwitchKind::kSoil: {
+        const int dof = m_.ground_springs[sw.index].dof;
+        sign = on ? -1.0 : 1.0;
+        fs.dip = true;
+        form([&](const Kin& k, double) { return k.x(dof); }, fs.a);
+        break;
+      }
+      case SwitchKind::kStick: {
+        const auto& p = m_.impacts[sw.index];
+        if (on) {
+          fs.clear = force_tol_;
+          form([&](const Kin& k, double ag) { return contact_force_with(mask, k, ag, sw.index); }, fs.a);
+        } else {
+          fs.dip = true;
+          form([&](const Kin& k, double) { return p.gap_m - (k.x(p.a) - k.x(p.b)); }, fs.a);
+        }
+        break;
+      }
+    }
+    if (sign < 0.0) {  // -a, or -min(a, b) = max(-a, -b)
+      for (Form* form_ : {&fs.a, &fs.b}) {
+        for (double& w : form_->w) w = -w;
+        form_->w_ag = -form_->w_ag, form_->g0 = -form_->g0;
+      }
+      if (fs.combine == FastSwitch::Combine::kMin) fs.combine = FastSwitch::Combine::kMax;
+    }
+  }
+  f.status = Recurrence::Status::kReady;
+}
+
+long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
+  if (!fast_[mask]) build_recurrence(mask);
+  if (fast_[mask]->status != Recurrence::Status::kReady) return n;
+  // The common shapes get loops of fixed length (models 1 and 3: one dof, two gaps;
+  // model 2: up to three dofs, two or four switches); any other takes the same code with counts
+  // read at run time.
+  const int r = fast_[mask]->r, nsw = fast_[mask]->nsw;
+  switch (r * 8 + nsw) {
+    case 8 + 0: return fast_run<1, 0>(mask, k, t, n, n_end, out);
+    case 8 + 2: return fast_run<1, 2>(mask, k, t, n, n_end, out);
+    case 8 + 4: return fast_run<1, 4>(mask, k, t, n, n_end, out);
+    case 16 + 2: return fast_run<2, 2>(mask, k, t, n, n_end, out);
+    case 16 + 4: return fast_run<2, 4>(mask, k, t, n, n_end, out);
+    case 24 + 2: return fast_run<3, 2>(mask, k, t, n, n_end, out);
+    case 24 + 4: return fast_run<3, 4>(mask, k, t, n, n_end, out);
+    default: break;
+  }
+  switch (r) {
+    case 1: return fast_run<1, -1>(mask, k, t, n, n_end, out);
+    case 2: return fast_run<2, -1>(mask, k, t, n, n_end, out);
+    case 3: return fast_run<3, -1>(mask, k, t, n, n_end, out);
+    default: return n;
+  }
+}
+
+/// Nominal steps of one contact state by its recurrence, from step n while every
+/// switching function stays clear of its boundary (with a bound on the step's cubic for
+/// displacements), so no event can fall inside; returns the first step it did not take,
+/// which the general step then takes with event location. The energy ledger and the
+/// deck's extremes are those of the general step (Simpson on the step's interpolant, or
+/// the exact integrator's Gauss nodes). Fixed sizes, no allocation, no call per step.
+template <int R, int S>
+long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
+  constexpr int N = 3 * R;
+  const Recurrence& f = *fast_[mask];
+  const StateSystem& sys = systems_[mask];
+  const double h = s_.dt_s;
+  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  const bool history = s_.record_history;
+  const long stride = s_.output_stride;
+  const int nsw = S >= 0 ? S : f.nsw;
+  double y[N];
+  for (int j = 0; j < R; ++j) {
+    const int i = sys.master[j];
+    y[j] = k.x(i), y[R + j] = k.v(i), y[2 * R + j] = k.a(i);
+  }
+  auto general = [&](const Form& form, const double* z, double ag) {
+    double g = form.g0 + form.w_ag * ag;
+    for (int j = 0; j < N; ++j) g += form.w[j] * z[j];
+    return g;
+  };
+  auto value = [&](const FastSwitch& s, const double* z, double ag) {
+    double a = s.a.g0;
+    if (s.dip) {
+      for (int j = 0; j < R; ++j) a += s.a.w[j] * z[j];
+    } else {
+      a = general(s.a, z, ag);
+    }
+    if (s.combine == FastSwitch::Combine::kNone) return a;
+    const double b = general(s.b, z, ag);
+    return s.combine == FastSwitch::Combine::kMin ? std::min(a, b) : std::max(a, b);
+  };
+  double ag0 = ag_(t);
+  // Switching values and their second derivatives w . q'' at the step's start and end.
+  // (Fixed-length copies rather than swapped pointers, so they can stay in registers.)
+  constexpr int kCopy = S >= 0 ? S : kFastMaxSwitches;
+  double g0[kFastMaxSwitches] = {}, g1[kFastMaxSwitches] = {}, c0[kFastMaxSwitches] = {}, c1[kFastMaxSwitches] = {};
+  auto curvature = [&](const FastSwitch& s, const double* z) {
+    double c = 0.0;
+    for (int j = 0; j < R; ++j) c += s.a.w[j] * z[2 * R + j];
+    return std::abs(c);
+  };
+  for (int i = 0; i < nsw; ++i) g0[i] = value(f.sw[i], y, ag0), c0[i] = curvature(f.sw[i], y);
+  // Dashpot, damper and input powers at a velocity.
+  struct Power {
+    double input, dash, damp;
+  };
+  auto power = [&](const double* v, double ag) {
+    Power p{0.0, 0.0, 0.0};
+    double mv = 0.0;
+    for (int j = 0; j < R; ++j) mv += f.mr[j] * v[j], p.dash += f.dash[j] * v[j] * v[j];
+    p.input = -mv * ag;
+    for (int d = 0; d < f.ndamp; ++d) {
+      double u = 0.0;
+      for (int j = 0; j < R; ++j) u += f.damp_w[d][j] * v[j];
+      p.damp += f.damp_c[d] * u * u;
+    }
+    return p;
+  };
+  double e_in = energy_.input_J, e_dash = energy_.damping_J, e_damp = energy_.equivalent_damper_J;
+  const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
+  double max_res = max_residual_, max_in = out.max_abs_input_J;
+  Power p0 = power(y + R, ag0);
+  auto write_back = [&] {
+    energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
+    max_residual_ = max_res, out.max_abs_input_J = max_in;
+    for (int i = 0; i < n_; ++i) {
+      const int j = sys.group[i];
+      k.x(i) = y[j] + sys.s0(i), k.v(i) = y[R + j], k.a(i) = y[2 * R + j];
+    }
+    energy_.kinetic_J = kinetic(k.v);
+    energy_.strain_J = strain(mask, k.x);
+  };
+  for (; n < n_end; ++n) {
+    const double t1 = static_cast<double>(n + 1) * h;
+    const double ag1 = ag_(t1);
+    double y1[N];
+    for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) y1[i] += f.At[j][i] * y[j];
+    bool clear = true;
+    for (int i = 0; i < nsw; ++i) {
+      // Clear at the end, and for a displacement also inside: |g''| <= max(|g''(0)|,
+      // |g''(h)|) (linear acceleration), so g stays above its chord less |g''| h^2 / 8.
+      const FastSwitch& s = f.sw[i];
+      g1[i] = value(s, y1, ag1);
+      c1[i] = s.dip ? curvature(s, y1) : 0.0;
+      clear &= std::min(g0[i], g1[i]) - 0.125 * h * h * std::max(c0[i], c1[i]) > s.clear;
+    }
+    const double xd = y1[f.deck] + f.deck_off;
+    if (!clear || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
+
+    Power p1 = power(y1 + R, ag1);
+    if (!exact) {
+      double vm[R];
+      for (int j = 0; j < R; ++j) vm[j] = y[R + j] + (h / 8.0) * (3.0 * y[2 * R + j] + y1[2 * R + j]);
+      const Power pm = power(vm, 0.5 * (ag0 + ag1));
+      e_in += h / 6.0 * (p0.input + 4.0 * pm.input + p1.input);
+      e_dash += h / 6.0 * (p0.dash + 4.0 * pm.dash + p1.dash);
+      e_damp += h / 6.0 * (p0.damp + 4.0 * pm.damp + p1.damp);
+      // The deck's extremes inside the step, on the cubic: only where its velocity can vanish.
+      const double v0 = y[R + f.deck], v1 = y1[R + f.deck];
+      const double a0 = y[2 * R + f.deck], a1 = y1[2 * R + f.deck];
+      if (!(v0 * v1 > 0.0 && std::min(std::abs(v0), std::abs(v1)) > 0.125 * h * std::abs(a1 - a0)))
+        cubic_peak(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h, out);
+    } else {
+      for (int nd = 0; nd < f.nodes; ++nd) {
+        const auto& m = f.node_v[nd];
+        double v[R];
+        for (int j = 0; j < R; ++j) v[j] = m[N][j] * ag0 + m[N + 1][j] * ag1 + m[N + 2][j];
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < R; ++j) v[j] += m[i][j] * y[i];
+        const Power pn = power(v, ag0 + (ag1 - ag0) * f.node_frac[nd]);
+        e_in += f.node_weight[nd] * pn.input;
+        e_dash += f.node_weight[nd] * pn.dash;
+        e_damp += f.node_weight[nd] * pn.damp;
+      }
+      if (y[R + f.deck] * y1[R + f.deck] < 0.0) {
+        // Rare (twice a period): the exact extreme by root finding, through the general path.
+        Kin k0, k1;
+        k0.x.resize(n_), k0.v.resize(n_), k0.a.resize(n_);
+        k1 = k0;
+        for (int i = 0; i < n_; ++i) {
+          const int j = sys.group[i];
+          k0.x(i) = y[j] + sys.s0(i), k0.v(i) = y[R + j], k0.a(i) = y[2 * R + j];
+          k1.x(i) = y1[j] + sys.s0(i), k1.v(i) = y1[R + j], k1.a(i) = y1[2 * R + j];
+        }
+        interior_peak(mask, k0, k1, t1 - h, h, out);
+      }
+    }
+    note_peak(xd, t1, out);
+    double stored = f.e0;
+    for (int i = 0; i < 2 * R; ++i) {
+      double row = i < R ? f.l[i] : 0.0;
+      for (int j = 0; j < 2 * R; ++j) row += f.Q[i][j] * y1[j];
+      stored += row * y1[i];
+    }
+    const double residual = fixed + e_in - (stored + e_dash + e_damp);
+    max_in = std::max(max_in, std::abs(e_in));
+    max_res = std::max(max_res, std::abs(residual));
+    for (int i = 0; i < N; ++i) y[i] = y1[i];
+    for (int i = 0; i < kCopy; ++i) g0[i] = g1[i], c0[i] = c1[i];
+    ag0 = ag1;
+    p0 = p1;
+    t = t1;
+    if (history && (n + 1) % stride == 0) {
+      write_back();
+      record(k, t, mask, out);
+    }
+  }
+  write_back();
+  return n;
+}
+
 RunResult Engine::run() {
   RunResult out;
   out.history.dof = n_;
@@ -739,7 +1242,11 @@ RunResult Engine::run() {
   double t = 0.0;
   Kin trial, located, probe;
   const int nsw = static_cast<int>(switches_.size());
+  const bool fast = s_.locate_events;
   for (long n = 0; n < nsteps; ++n) {
+    // Whole steps clear of every event by the state's recurrence; the general step below
+    // takes the step it stops at (an event, a close call, or the last step).
+    if (fast && n + 1 < nsteps) n = fast_steps(mask, k, t, n, nsteps - 1, out);
     const double t_next = n + 1 == nsteps ? T : static_cast<double>(n + 1) * dt;
     impacts_this_step_ = 0;
     int events = 0;
@@ -898,11 +1405,13 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
     note_peak(p.x(dd), t + tau, out);
     return;
   }
+  cubic_peak(k0.x(m_.deck), k0.v(m_.deck), k0.a(m_.deck), k1.a(m_.deck), t, h, out);
+}
+
+void Engine::cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const {
   // Within a step the method's displacement is the cubic
   //   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
   // which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
-  const int d = m_.deck;
-  const double x0 = k0.x(d), v0 = k0.v(d), a0 = k0.a(d), a1 = k1.a(d);
   double roots[2];
   const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
   for (int i = 0; i < nr; ++i) {
@@ -922,22 +1431,19 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
   if (s_.integrator == model::IntegratorKind::kExact) {
     // Three-point Gauss-Legendre on the exact trajectory (error O(h^7)), so the ledger of
     // the exact integrator is exact to about the precision of its events.
-    static constexpr double kNode[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
-    static constexpr double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
-    // The step is cut into panels short enough for the fastest mode (omega h_panel <= 1/2).
     StateSystem& sys = systems_[mask];
     const bool nominal = h == s_.dt_s;
-    const int panels = std::max(1, static_cast<int>(std::ceil(2.0 * omega_max_ * h)));
+    const int panels = exact_panels(h);
     const int nodes = 3 * panels;
-    if (nominal && static_cast<int>(sys.exact_nodes.size()) != nodes) {
-      sys.exact_nodes.resize(nodes);
-      for (int j = 0; j < nodes; ++j) sys.exact_nodes[j] = augmented_exp(sys, (j / 3 + kNode[j % 3]) * h / panels);
-    }
+    if (nominal) ensure_exact_nodes(sys, h);
+    const Vec q = reduce(sys, k0.x), qd = reduce(sys, k0.v);
+    Vec q1, qd1, qdd1;
     Kin p;
     for (int j = 0; j < nodes; ++j) {
       const double f = (j / 3 + kNode[j % 3]) / panels;  // fraction of the step
-      if (nominal) exact_apply(mask, sys.exact_nodes[j], k0, t, h, f * h, p);
-      else exact_apply(mask, augmented_exp(sys, f * h), k0, t, h, f * h, p);
+      if (nominal) exact_apply(sys, sys.exact_nodes[j], sys.fr, q, qd, ag0, ag1, h, f * h, q1, qd1, qdd1);
+      else exact_apply(sys, augmented_exp(sys, f * h), sys.fr, q, qd, ag0, ag1, h, f * h, q1, qd1, qdd1);
+      expand(sys, q1, qd1, qdd1, p);
       const double w = kWeight[j % 3] * h / panels;
       const double ag = ag0 + (ag1 - ag0) * f;
       energy_.input_J += w * input_power(p.v, ag);
@@ -969,18 +1475,13 @@ double largest_eigenvalue(const Mat& a) {
   return eig.eigenvalues().maxCoeff();
 }
 
+}  // namespace
+
 /// The fastest time scales over every contact state: the shortest period 2 pi / omega_max
 /// and the shortest damping time 1 / lambda_max of Mr^-1/2 Cr Mr^-1/2.
-std::pair<double, double> time_scales(const model::Model& model) {
-  motion::GroundMotion quiet;
-  quiet.dt_s = 1.0;
-  quiet.accel_m_s2 = {0.0, 0.0};
-  SolverSettings s;
-  s.dt_s = 1.0;
-  Engine engine(model, quiet, s);
+std::pair<double, double> Engine::time_scales() const {
   double omega2_max = 0.0, rate_max = 0.0;
-  for (std::uint32_t mask = 0; mask < engine.system_count(); ++mask) {
-    const auto& sys = engine.system(mask);
+  for (const auto& sys : systems_) {
     Mat k = sys.Kr, c = sys.Cr;
     for (int i = 0; i < sys.r; ++i)
       for (int j = 0; j < sys.r; ++j) {
@@ -996,16 +1497,29 @@ std::pair<double, double> time_scales(const model::Model& model) {
           rate_max > 0.0 ? 1.0 / rate_max : inf};
 }
 
-}  // namespace
+namespace {
 
-int substeps_needed(const model::Model& model, double dt_s) {
-  const auto [period, damping_time] = time_scales(model);
+std::pair<double, double> time_scales(const model::Model& model) {
+  motion::GroundMotion quiet;
+  quiet.dt_s = 1.0;
+  quiet.accel_m_s2 = {0.0, 0.0};
+  SolverSettings s;
+  s.dt_s = 1.0;
+  return Engine(model, quiet, s).time_scales();
+}
+
+int substeps_for(const std::pair<double, double>& scales, double dt_s) {
+  const auto [period, damping_time] = scales;
   const double h_max = std::min(kMaxStepOverPeriod * period, kMaxStepOverDampingTime * damping_time);
   if (!(dt_s > h_max)) return 1;
   const double n = std::ceil(dt_s / h_max * (1.0 - 1e-12));
   if (n > 1e6) throw NumericalError("the step would need more than a million sub-steps", 0.0);
   return static_cast<int>(n);
 }
+
+}  // namespace
+
+int substeps_needed(const model::Model& model, double dt_s) { return substeps_for(time_scales(model), dt_s); }
 
 RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
                    const SolverSettings& settings) {
@@ -1023,15 +1537,13 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
                                     motion.dt_s)});
   }
   // The exact integrator is exact at any step; the others are split where too coarse.
-  const int n = settings.auto_substep && !exact ? substeps_needed(model, settings.dt_s) : 1;
-  SolverSettings inner = settings;
-  inner.dt_s = settings.dt_s / n;
-  inner.output_stride = settings.output_stride * n;
-  Engine engine(model, motion, inner);
+  Engine engine(model, motion, settings);
+  const auto scales = engine.time_scales();
+  const int n = settings.auto_substep && !exact ? substeps_for(scales, settings.dt_s) : 1;
+  engine.set_step(settings.dt_s / n, settings.output_stride * n);
   RunResult r = engine.run();
-  const auto [period, damping_time] = time_scales(model);
-  r.shortest_period_s = period;
-  r.shortest_damping_time_s = damping_time;
+  r.shortest_period_s = scales.first;
+  r.shortest_damping_time_s = scales.second;
   r.substeps_per_step = n;
   r.steps = (r.steps + n - 1) / n;
   return r;

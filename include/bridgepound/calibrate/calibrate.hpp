@@ -22,6 +22,7 @@ struct Settings {
   double zeta_max = 10.0;
   int scan_points = 49;             ///< log-spaced, ends included
   double loss_rel_tol = 1e-9;       ///< |L3 - L2| / L2 at which a root is accepted
+  int jobs = 1;                     ///< threads for the scan (0: every core); results do not depend on it
 };
 
 struct ScanPoint {
