@@ -54,6 +54,10 @@ add_library(bridgepound
   src/report/paper.cpp
   src/export/opensees.cpp
   src/report/verify.cpp
+  src/contact/contact.cpp
+  src/contact/simulate_contact.cpp
+  src/contact/analysis.cpp
+  src/contact/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
 )
 # The example bridge is compiled in, so `bridgepound paper` needs no file beside it.
@@ -71,7 +75,7 @@ target_link_libraries(bridgepound
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
-add_executable(bridgepound_cli app/main.cpp app/export_command.cpp)
+add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 

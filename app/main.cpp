@@ -17,8 +17,10 @@
 #include <vector>
 
 #include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "analysis_options.hpp"
+#include "contacts_command.hpp"
 #include "export_command.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -88,8 +90,17 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir) {
   fmt::print("  results in {}/\n", dir.string());
 }
 
-int cmd_run(const std::string& bridge_file, const std::string& model_text, const CommonOptions& opt) {
+int cmd_run(const std::string& bridge_file, const std::string& model_text, const std::string& contact,
+            const CommonOptions& opt) {
   const auto kind = bp::model::parse_model_kind(model_text);
+  if (!contact.empty()) {
+    const auto law = bp::contact::parse_contact_law(contact);
+    if (kind != bp::model::ModelKind::kClassicalImpact)
+      throw bp::InputError({"command line", 0, "--contact", contact,
+                            "contact laws belong to model 2 (classical-impact); run with --model 2, or drop --contact"});
+    if (law != bp::contact::ContactLaw::kClassical)
+      return bp::cli::run_contact_analysis(bridge_file, contact, opt.overrides(), opt.out, opt.force, opt.no_history);
+  }
   const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
   const fs::path target = opt.out.empty()
                               ? bp::io::default_output_dir(bridge_file, fmt::format("model{}", static_cast<int>(kind)))
@@ -358,10 +369,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CommonOptions run_opt;
-  std::string run_bridge, run_model;
+  std::string run_bridge, run_model, run_contact;
   auto* run = app.add_subcommand("run", "One analysis of a bridge file with model 1, 2 or 3");
   run->add_option("BRIDGE", run_bridge, "Bridge file (TOML)")->required();
   run->add_option("--model,-m", run_model, "1|gap-spring, 2|classical-impact, 3|equivalent-damper")->required();
+  run->add_option("--contact", run_contact,
+                  "Model 2's contact law: classical (Newton's law, the default), linear, kelvin-voigt, hertz, "
+                  "hertzdamp, hertzdamp-md2006 or jankowski (stiffness from abutments.impact_stiffness or "
+                  "abutments.hertz_stiffness)");
   run_opt.add_to(run);
 
   CommonOptions cal_opt;
@@ -420,6 +435,7 @@ int main(int argc, char** argv) {
   motion->add_option("--dt", motion_dt, "Time step of a single-column file, s");
 
   const auto export_cmd = bridgepound::cli::add_export_command(app, kVersion);
+  const auto contacts_cmd = bridgepound::cli::add_contacts_command(app);
 
   try {
     app.parse(argc, argv);
@@ -435,7 +451,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmd_run(run_bridge, run_model, run_opt);
+    if (*run) return cmd_run(run_bridge, run_model, run_contact, run_opt);
+    if (contacts_cmd) return contacts_cmd();
     if (export_cmd) return export_cmd();
     if (*verify) return cmd_verify(verify_bridge, verify_opt, verify_levels);
     if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);

@@ -23,7 +23,7 @@ using units::Dimension;
 
 const std::set<std::string> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
-    "equivalent_damping", "equivalent_damping_ratio"};
+    "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness"};
 const std::set<std::string> kInitialSideKeys = {"abutment_velocity", "abutment_displacement"};
 
 std::string join(const std::set<std::string>& keys) {
@@ -214,6 +214,38 @@ motion::Format parse_format(const Reader& r, const toml::node& n) {
   r.fail(&n, "motion.format", "expected one of: auto, at2, two-column, single-column");
 }
 
+/// A Hertz stiffness k_h in N/m^1.5: a number (SI), or "VALUE FORCE/LENGTH^1.5" such as
+/// "25000 kip/in^1.5" or "2.7e10 N/m^1.5" (the unit parser has integer powers only, so the
+/// "^1.5" is taken off, "VALUE FORCE/LENGTH" read as N/m and divided by sqrt(LENGTH in m)).
+double hertz_stiffness(const Reader& r, const toml::node& n, const std::string& key) {
+  const char* expected = "expected a Hertz stiffness in N/m^1.5: a number, or a force over a length^1.5 such as "
+                         "\"25000 kip/in^1.5\" or \"2.7e10 N/m^1.5\"";
+  const auto* s = n.as_string();
+  if (!s) {
+    if (!n.is_number()) r.fail(&n, key, expected);
+    return r.number(n, key, units::kDimensionless);
+  }
+  std::string text = s->get();
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  const std::string pow = "^1.5";
+  const auto slash = text.rfind('/');
+  if (text.size() <= pow.size() || text.compare(text.size() - pow.size(), pow.size(), pow) != 0 ||
+      slash == std::string::npos)
+    r.fail(&n, key, expected);
+  const std::string base = text.substr(0, text.size() - pow.size());
+  const std::string length_unit = base.substr(slash + 1);
+  double v = 0.0;
+  try {
+    const double per_length = units::parse_si(base, units::kStiffness);
+    const double length_m = units::parse_si("1 " + length_unit, units::kLength);
+    v = per_length / std::sqrt(length_m);
+  } catch (const std::invalid_argument&) {
+    r.fail(&n, key, expected);
+  }
+  if (!std::isfinite(v)) r.fail(&n, key, "expected a finite number");
+  return v;
+}
+
 void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
                model::AbutmentSpec& a, std::set<std::string>& given) {
   auto num = [&](const char* k, Dimension d, auto&& check) -> std::optional<double> {
@@ -243,6 +275,13 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     a.equivalent_damping_N_s_per_m = *v;
   if (auto v = num("equivalent_damping_ratio", units::kDimensionless, non_negative))
     a.equivalent_damping_ratio = *v;
+  if (auto v = num("impact_stiffness", units::kStiffness, positive)) a.impact_stiffness_N_per_m = *v;
+  if (const toml::node* n = t.get("hertz_stiffness")) {
+    const double v = hertz_stiffness(r, *n, prefix + "hertz_stiffness");
+    positive(n, prefix + "hertz_stiffness", v);
+    a.hertz_stiffness_N_per_m1_5 = v;
+    given.insert("hertz_stiffness");
+  }
   if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
     r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
 }
@@ -328,6 +367,13 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
       if (own.count("equivalent_damping")) a.equivalent_damping_ratio.reset();
       if (own.count("equivalent_damping_ratio")) a.equivalent_damping_N_s_per_m = 0.0;
       given.insert(own.begin(), own.end());
+    }
+    // Where each of the side's values was written, for errors found when a model is built.
+    for (const auto& k : kSideKeys) {
+      const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+      const toml::node* n = st ? st->get(k) : nullptr;
+      if (!n) n = ab->get(k);
+      if (n) b.origins[prefix + k] = r.origin(*n);
     }
     if (!given.count("gap")) missing(prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
     if (!given.count("stiffness"))

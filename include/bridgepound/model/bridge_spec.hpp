@@ -35,6 +35,8 @@ struct AbutmentSpec {
   std::optional<double> mass_kg;           ///< model 2
   double damping_N_s_per_m = 0.0;          ///< soil dashpot, model 2
   std::optional<double> restitution;       ///< model 2, 0 <= e <= 1
+  std::optional<double> impact_stiffness_N_per_m;      ///< model 2 contact laws linear, kelvin-voigt
+  std::optional<double> hertz_stiffness_N_per_m1_5;    ///< model 2 contact laws hertz, hertzdamp, jankowski
   double equivalent_damping_N_s_per_m = 0.0;          ///< model 3
   std::optional<double> equivalent_damping_ratio;     ///< model 3, deck-on-abutment basis
   double initial_velocity_m_s = 0.0;       ///< model 2

@@ -1,0 +1,619 @@
+// Dormand-Prince 5(4) with dense output and located branch switches, for model 2 with
+// contact elements. The method and its accuracy control: simulate_contact.hpp and
+// docs/theory.md section 14.
+
+#include "bridgepound/contact/simulate_contact.hpp"
+
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "bridgepound/core/error.hpp"
+
+namespace bridgepound::contact {
+namespace {
+
+using integrate::Energy;
+using integrate::Event;
+using integrate::EventKind;
+
+constexpr int kMaxPairs = model::kMaxDof;
+constexpr int kMaxState = 2 * model::kMaxDof + 2 + kMaxPairs;
+constexpr int kMaxFns = 2 * kMaxPairs + model::kMaxDof;
+using State = std::array<double, kMaxState>;
+
+// Dormand and Prince (1980), the tableau of Hairer, Norsett and Wanner, Table II.5.2.
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784, a76 = 11.0 / 84;
+// Error coefficients: 5th-order weights minus the embedded 4th-order ones.
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+// Dense output of order 4 (Hairer's DOPRI5 code, CONTD5).
+constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                 d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                 d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+
+/// A switching function: phi >= 0 while the current branch holds.
+enum class FnKind : std::uint8_t { kPairDelta, kPairAux, kSoil };
+struct Fn {
+  FnKind kind;
+  int index;
+};
+
+class Integrator {
+ public:
+  Integrator(const ContactModel& cm, const motion::GroundMotion& motion, const ContactSettings& s)
+      : cm_(cm), m_(cm.model), ag_(motion), motion_(motion), s_(s) {
+    n_ = m_.dof();
+    np_ = static_cast<int>(cm.elements.size());
+    if (n_ < 1 || n_ > model::kMaxDof) throw std::invalid_argument("simulate_contact: 1 to 8 masses");
+    if (np_ > kMaxPairs) throw std::invalid_argument("simulate_contact: at most 8 contact elements");
+    if (!m_.gaps.empty()) throw std::invalid_argument("simulate_contact: gap springs are not contact elements");
+    if (!(s.rtol > 0.0 && s.rtol < 1e-2)) throw std::invalid_argument("simulate_contact: 0 < rtol < 1e-2");
+    N_ = 2 * n_ + 2 + np_;
+    double mtot = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      mass_[i] = m_.masses[i].mass_kg;
+      mtot += mass_[i];
+      kpos_[i] = kneg_[i] = c_[i] = 0.0;
+    }
+    for (const auto& g : m_.ground_springs) kpos_[g.dof] += g.stiffness_pos_N_per_m, kneg_[g.dof] += g.stiffness_neg_N_per_m;
+    for (const auto& d : m_.ground_dashpots) c_[d.dof] += d.damping_N_s_per_m;
+    for (int i = 0; i < N_; ++i) {
+      const double floor = i < n_ ? 1e-3 : i < 2 * n_ ? 1e-2 : 0.5 * mtot * 1e-4;
+      atol_[i] = s.rtol * floor;
+    }
+    deck_ = m_.deck;
+  }
+
+  ContactResult run();
+
+ private:
+  int iE_in() const { return 2 * n_; }
+  int iE_c() const { return 2 * n_ + 1; }
+  int iE_d(int p) const { return 2 * n_ + 2 + p; }
+
+  double delta(int p, const State& y) const {
+    const auto& el = cm_.elements[p];
+    return y[el.a] - y[el.b] - el.gap_m;
+  }
+  double delta_dot(int p, const State& y) const {
+    const auto& el = cm_.elements[p];
+    return y[n_ + el.a] - y[n_ + el.b];
+  }
+  double k_branch(int i) const { return neg_[i] ? kneg_[i] : kpos_[i]; }
+
+  void rhs(double t, const State& y, State& dy) const {
+    const double a = ag_(t);
+    double pin = 0.0, pc = 0.0;
+    std::array<double, model::kMaxDof> f{};
+    for (int i = 0; i < n_; ++i) {
+      const double x = y[i], v = y[n_ + i];
+      f[i] = -mass_[i] * a - k_branch(i) * x - c_[i] * v;
+      pin -= a * mass_[i] * v;
+      pc += c_[i] * v * v;
+    }
+    for (int p = 0; p < np_; ++p) {
+      dy[iE_d(p)] = 0.0;
+      if (phase_[p] == Phase::kOpen) continue;
+      const auto& el = cm_.elements[p];
+      const double dd = delta_dot(p, y);
+      const Force F = contact_force(el, phase_[p], delta(p, y), dd, v0_[p]);
+      f[el.a] -= F.total_N;
+      f[el.b] += F.total_N;
+      dy[iE_d(p)] = (F.total_N - F.elastic_N) * dd;
+    }
+    for (int i = 0; i < n_; ++i) {
+      dy[i] = y[n_ + i];
+      dy[n_ + i] = f[i] / mass_[i];
+    }
+    dy[iE_in()] = pin;
+    dy[iE_c()] = pc;
+  }
+
+  /// One Dormand-Prince step of length h from (t, y) with k_[0] = f(t, y); fills k_[1..6]
+  /// and y1, returns the RMS norm of the scaled error estimate.
+  double step(double t, double h, const State& y, State& y1) {
+    State w;
+    auto stage = [&](int out, double c, std::initializer_list<double> a) {
+      for (int i = 0; i < N_; ++i) {
+        double s = 0.0;
+        int j = 0;
+        for (double aj : a) s += aj * k_[j++][i];
+        w[i] = y[i] + h * s;
+      }
+      rhs(t + c * h, w, k_[out]);
+    };
+    stage(1, c2, {a21});
+    stage(2, c3, {a31, a32});
+    stage(3, c4, {a41, a42, a43});
+    stage(4, c5, {a51, a52, a53, a54});
+    stage(5, 1.0, {a61, a62, a63, a64, a65});
+    for (int i = 0; i < N_; ++i)
+      y1[i] = y[i] + h * (a71 * k_[0][i] + a73 * k_[2][i] + a74 * k_[3][i] + a75 * k_[4][i] + a76 * k_[5][i]);
+    rhs(t + h, y1, k_[6]);
+    double sum = 0.0;
+    for (int i = 0; i < N_; ++i) {
+      const double err = h * (e1 * k_[0][i] + e3 * k_[2][i] + e4 * k_[3][i] + e5 * k_[4][i] + e6 * k_[5][i] +
+                              e7 * k_[6][i]);
+      const double sc = atol_[i] + s_.rtol * std::max(std::abs(y[i]), std::abs(y1[i]));
+      sum += (err / sc) * (err / sc);
+    }
+    return std::sqrt(sum / N_);
+  }
+
+  /// Coefficients of the dense output of the last step (y0 -> y1 over h).
+  void prepare_dense(double h, const State& y0, const State& y1) {
+    for (int i = 0; i < N_; ++i) {
+      const double ydiff = y1[i] - y0[i];
+      const double bspl = h * k_[0][i] - ydiff;
+      rc_[0][i] = y0[i];
+      rc_[1][i] = ydiff;
+      rc_[2][i] = bspl;
+      rc_[3][i] = ydiff - h * k_[6][i] - bspl;
+      rc_[4][i] = h * (d1 * k_[0][i] + d3 * k_[2][i] + d4 * k_[3][i] + d5 * k_[4][i] + d6 * k_[5][i] +
+                       d7 * k_[6][i]);
+    }
+  }
+  /// Component i of the dense output at theta in [0, 1].
+  double dense(int i, double th) const {
+    const double th1 = 1.0 - th;
+    return rc_[0][i] + th * (rc_[1][i] + th1 * (rc_[2][i] + th * (rc_[3][i] + th1 * rc_[4][i])));
+  }
+  /// The positions and velocities of the dense output (energies are not needed there).
+  void dense_state(double th, State& out) const {
+    for (int i = 0; i < 2 * n_; ++i) out[i] = dense(i, th);
+  }
+
+  /// Aux switching value of pair p in its phase (0 if it has none): kelvin-voigt's
+  /// delta + (c/k) delta' (m), hertzdamp's 1 + xi_bar delta'/v0, jankowski's delta'.
+  double aux_raw(int p, const State& y) const {
+    const auto& el = cm_.elements[p];
+    const double d = delta(p, y), dd = delta_dot(p, y);
+    switch (el.law) {
+      case ContactLaw::kKelvinVoigt: return d + el.damping_N_s_per_m / el.stiffness * dd;
+      case ContactLaw::kHertzdamp:
+      case ContactLaw::kHertzdampMd2006: return 1.0 + el.xi_bar * dd / v0_[p];
+      case ContactLaw::kJankowski: return dd;
+      default: return 0.0;
+    }
+  }
+  bool has_aux(int p) const {
+    if (phase_[p] == Phase::kOpen) return false;
+    const auto& el = cm_.elements[p];
+    return el.can_clip() || el.law == ContactLaw::kJankowski;
+  }
+
+  /// The active switching functions in the current branches.
+  int active_fns(std::array<Fn, kMaxFns>& fns) const {
+    int k = 0;
+    for (int p = 0; p < np_; ++p) {
+      fns[k++] = {FnKind::kPairDelta, p};
+      if (has_aux(p)) fns[k++] = {FnKind::kPairAux, p};
+    }
+    for (int i = 0; i < n_; ++i)
+      if (kpos_[i] != kneg_[i]) fns[k++] = {FnKind::kSoil, i};
+    return k;
+  }
+  double phi(const Fn& f, const State& y) const {
+    switch (f.kind) {
+      case FnKind::kPairDelta: return phase_[f.index] == Phase::kOpen ? -delta(f.index, y) : delta(f.index, y);
+      case FnKind::kPairAux: {
+        const double r = aux_raw(f.index, y);
+        const Phase ph = phase_[f.index];
+        return (ph == Phase::kClipped || ph == Phase::kRestitution) ? -r : r;
+      }
+      case FnKind::kSoil: return neg_[f.index] ? -y[f.index] : y[f.index];
+    }
+    return 0.0;
+  }
+  /// How far below 0 a switching function must go to count as crossed: 1e-13 m, m/s or
+  /// (hertzdamp's factor) 1e-13.
+  static double tol(const Fn&) { return 1e-13; }
+
+  /// The earliest switch on the dense output of the step just taken, as theta in (0, 1],
+  /// or none (returns false). `fn` gets which.
+  bool locate(const State& y0, double& theta, Fn& which) {
+    std::array<Fn, kMaxFns> fns;
+    const int nf = active_fns(fns);
+    constexpr int kSamples = 8;
+    State ys;
+    std::array<std::array<double, kSamples + 1>, kMaxFns> fv;
+    std::array<double, kMaxFns> off;
+    for (int j = 0; j < nf; ++j) {
+      const double p0 = phi(fns[j], y0);
+      off[j] = std::min(p0, 0.0);
+      fv[j][0] = p0 - off[j];
+    }
+    for (int s = 1; s <= kSamples; ++s) {
+      dense_state(static_cast<double>(s) / kSamples, ys);
+      for (int j = 0; j < nf; ++j) fv[j][s] = phi(fns[j], ys) - off[j];
+    }
+    bool found = false;
+    for (int j = 0; j < nf; ++j) {
+      int hit = -1;
+      for (int s = 1; s <= kSamples; ++s)
+        if (fv[j][s] < -tol(fns[j])) {
+          hit = s;
+          break;
+        }
+      if (hit < 0) continue;
+      const Fn fnj = fns[j];
+      const double offj = off[j];
+      auto f = [&](double th) {
+        State q;
+        dense_state(th, q);
+        return phi(fnj, q) - offj;
+      };
+      // The last sample before the hit where f > 0.
+      int lo = -1;
+      for (int s = hit - 1; s >= 0; --s)
+        if (fv[j][s] > 0.0) {
+          lo = s;
+          break;
+        }
+      double a = 0.0, fa = 0.0, b = static_cast<double>(hit) / kSamples, fb = fv[j][hit];
+      if (lo >= 0) {
+        a = static_cast<double>(lo) / kSamples, fa = fv[j][lo];
+        b = static_cast<double>(lo + 1) / kSamples, fb = fv[j][lo + 1];
+        if (fb == 0.0) {
+          if (!found || b < theta) theta = b, which = fnj, found = true;
+          continue;
+        }
+      } else {
+        // f(0) = 0 and no positive sample: look for f > 0 closer to the start (the motion
+        // first enters the valid side); without one the switch is at theta = 0.
+        double t = b;
+        bool pos = false;
+        for (int it = 0; it < 60; ++it) {
+          t *= 0.5;
+          const double v = f(t);
+          if (v > 0.0) {
+            a = t, fa = v, pos = true;
+            break;
+          }
+          if (v < 0.0) b = t, fb = v;
+        }
+        if (!pos) {
+          if (!found || 0.0 < theta) theta = 0.0, which = fnj, found = true;
+          continue;
+        }
+      }
+      std::uintmax_t iters = 200;
+      const auto r = boost::math::tools::toms748_solve(
+          f, a, b, fa, fb, [](double x, double y) { return std::abs(y - x) <= 1e-15; }, iters);
+      if (iters >= 200) throw NumericalError("a contact switch could not be located (TOMS 748 did not converge)", t_);
+      if (!found || r.second < theta) theta = r.second, which = fnj, found = true;
+    }
+    return found;
+  }
+
+  void book_step(double h, const State& y0, const State& y1, ContactResult& out);
+  void switch_branch(const Fn& f, ContactResult& out);
+  void record(ContactResult& out);
+  double kinetic(const State& y) const {
+    double e = 0.0;
+    for (int i = 0; i < n_; ++i) e += 0.5 * mass_[i] * y[n_ + i] * y[n_ + i];
+    return e;
+  }
+  double strain(const State& y) const {
+    double e = 0.0;
+    for (int i = 0; i < n_; ++i) e += 0.5 * k_branch(i) * y[i] * y[i];
+    for (int p = 0; p < np_; ++p)
+      if (phase_[p] != Phase::kOpen) e += contact_potential_J(cm_.elements[p], delta(p, y));
+    return e;
+  }
+  Energy energy(const State& y) const {
+    Energy e;
+    e.initial_J = e0_;
+    e.input_J = y[iE_in()];
+    e.damping_J = y[iE_c()];
+    for (int p = 0; p < np_; ++p) e.impact_dissipated_J += y[iE_d(p)];
+    e.deck_impact_loss_J = deck_loss_;
+    e.kinetic_J = kinetic(y);
+    e.strain_J = strain(y);
+    return e;
+  }
+  double deck_energy(const State& y) const {
+    const int d = deck_;
+    return 0.5 * mass_[d] * y[n_ + d] * y[n_ + d] + 0.5 * k_branch(d) * y[d] * y[d];
+  }
+  void track_peak(double t, double x) {
+    run_->deck_max_x_m = std::max(run_->deck_max_x_m, x);
+    run_->deck_min_x_m = std::min(run_->deck_min_x_m, x);
+    if (std::abs(x) > run_->deck_peak_abs_x_m) run_->deck_peak_abs_x_m = std::abs(x), run_->deck_peak_time_s = t;
+  }
+  void end_episode(int p, bool complete, ContactResult& out);
+
+  const ContactModel& cm_;
+  const model::Model& m_;
+  motion::Excitation ag_;
+  const motion::GroundMotion& motion_;
+  ContactSettings s_;
+  int n_ = 0, np_ = 0, N_ = 0, deck_ = 0;
+  std::array<double, model::kMaxDof> mass_{}, kpos_{}, kneg_{}, c_{};
+  std::array<bool, model::kMaxDof> neg_{};
+  std::array<Phase, kMaxPairs> phase_{};
+  std::array<double, kMaxPairs> v0_{};
+  std::array<int, kMaxPairs> open_episode_{};
+  State atol_{}, y_{};
+  std::array<State, 7> k_{};
+  std::array<State, 5> rc_{};
+  double t_ = 0.0, e0_ = 0.0, deck_loss_ = 0.0, max_residual_ = 0.0;
+  integrate::RunResult* run_ = nullptr;
+};
+
+void Integrator::record(ContactResult& out) {
+  auto& h = out.run.history;
+  h.t_s.push_back(t_);
+  for (int i = 0; i < n_; ++i) h.x_m.push_back(y_[i]);
+  for (int i = 0; i < n_; ++i) h.v_m_s.push_back(y_[n_ + i]);
+  h.deck_energy_J.push_back(deck_energy(y_));
+  h.energy.push_back(energy(y_));
+}
+
+void Integrator::book_step(double h, const State& y0, const State& y1, ContactResult& out) {
+  // Peaks of the deck: the step end and interior zeros of its velocity on the dense output.
+  const int vd = n_ + deck_;
+  constexpr int kSamples = 8;
+  double prev = y0[vd], th_prev = 0.0;
+  for (int s = 1; s <= kSamples; ++s) {
+    const double th = static_cast<double>(s) / kSamples;
+    const double v = s == kSamples ? y1[vd] : dense(vd, th);
+    if ((prev > 0.0 && v < 0.0) || (prev < 0.0 && v > 0.0)) {
+      std::uintmax_t iters = 100;
+      const auto r = boost::math::tools::toms748_solve(
+          [&](double q) { return dense(vd, q); }, th_prev, th, prev, v,
+          [](double a, double b) { return std::abs(b - a) <= 1e-15; }, iters);
+      const double tr = 0.5 * (r.first + r.second);
+      track_peak(t_ + tr * h, dense(deck_, tr));
+    }
+    prev = v, th_prev = th;
+  }
+  t_ += h;  // the caller may set t_ exactly afterwards
+  y_ = y1;
+  for (int i = 0; i < N_; ++i)
+    if (!std::isfinite(y_[i])) throw NumericalError("the contact integration produced a non-finite state", t_);
+  track_peak(t_, y_[deck_]);
+  for (int p = 0; p < np_; ++p) {
+    if (phase_[p] == Phase::kOpen) continue;
+    auto& ep = out.episodes[static_cast<std::size_t>(open_episode_[p])];
+    const double d = delta(p, y_);
+    ep.max_penetration_m = std::max(ep.max_penetration_m, d);
+    ep.peak_force_N =
+        std::max(ep.peak_force_N, contact_force(cm_.elements[p], phase_[p], d, delta_dot(p, y_), v0_[p]).total_N);
+  }
+  const Energy e = energy(y_);
+  run_->max_abs_input_J = std::max(run_->max_abs_input_J, std::abs(e.input_J));
+  max_residual_ = std::max(max_residual_, std::abs(e.residual_J()));
+}
+
+void Integrator::end_episode(int p, bool complete, ContactResult& out) {
+  auto& ep = out.episodes[static_cast<std::size_t>(open_episode_[p])];
+  const auto& el = cm_.elements[p];
+  ep.complete = complete;
+  ep.t_end_s = t_;
+  ep.separation_speed_m_s = -delta_dot(p, y_);
+  ep.restitution = ep.closing_speed_m_s > 0.0 ? ep.separation_speed_m_s / ep.closing_speed_m_s : 0.0;
+  ep.a_v_after_m_s = y_[n_ + el.a];
+  ep.b_v_after_m_s = y_[n_ + el.b];
+  ep.dissipated_J = y_[iE_d(p)] - ep.dissipated_J;  // held the value at the start
+  const double vb = el.a == deck_ ? ep.a_v_before_m_s : ep.b_v_before_m_s;
+  const double va = el.a == deck_ ? ep.a_v_after_m_s : ep.b_v_after_m_s;
+  ep.deck_loss_J = (el.a == deck_ || el.b == deck_) ? 0.5 * mass_[deck_] * (vb * vb - va * va) : 0.0;
+  deck_loss_ += ep.deck_loss_J;
+  Event ev;
+  ev.t_s = ep.t_begin_s;
+  ev.side = ep.side;
+  ev.kind = EventKind::kImpact;
+  ev.closing_speed_m_s = ep.closing_speed_m_s;
+  const bool a_is_deck = el.a == deck_;
+  ev.deck_v_before_m_s = a_is_deck ? ep.a_v_before_m_s : ep.b_v_before_m_s;
+  ev.abut_v_before_m_s = a_is_deck ? ep.b_v_before_m_s : ep.a_v_before_m_s;
+  ev.deck_v_after_m_s = a_is_deck ? ep.a_v_after_m_s : ep.b_v_after_m_s;
+  ev.abut_v_after_m_s = a_is_deck ? ep.b_v_after_m_s : ep.a_v_after_m_s;
+  ev.dissipated_J = ep.dissipated_J;
+  ev.deck_loss_J = ep.deck_loss_J;
+  out.run.events.push_back(ev);
+}
+
+void Integrator::switch_branch(const Fn& f, ContactResult& out) {
+  ++out.events;
+  ++out.run.substeps;
+  if (f.kind == FnKind::kSoil) {
+    neg_[f.index] = !neg_[f.index];
+    return;
+  }
+  const int p = f.index;
+  const auto& el = cm_.elements[p];
+  if (f.kind == FnKind::kPairAux) {
+    if (el.law == ContactLaw::kJankowski) phase_[p] = phase_[p] == Phase::kLoaded ? Phase::kRestitution : Phase::kLoaded;
+    else phase_[p] = phase_[p] == Phase::kLoaded ? Phase::kClipped : Phase::kLoaded;
+    return;
+  }
+  if (phase_[p] != Phase::kOpen) {  // the contact ends
+    end_episode(p, true, out);
+    phase_[p] = Phase::kOpen;
+    return;
+  }
+  // The contact begins.
+  const double dd = delta_dot(p, y_);
+  v0_[p] = std::max(dd, s_.hertzdamp_min_v0_m_s);
+  if ((el.law == ContactLaw::kHertzdamp || el.law == ContactLaw::kHertzdampMd2006) && dd < s_.hertzdamp_min_v0_m_s)
+    ++out.slow_starts;
+  phase_[p] = Phase::kLoaded;
+  if (el.law == ContactLaw::kJankowski && dd <= 0.0) phase_[p] = Phase::kRestitution;
+  if (el.can_clip() && aux_raw(p, y_) < 0.0) phase_[p] = Phase::kClipped;
+  Episode ep;
+  ep.pair = p;
+  ep.side = el.side;
+  ep.t_begin_s = t_;
+  ep.closing_speed_m_s = dd;
+  ep.a_v_before_m_s = y_[n_ + el.a];
+  ep.b_v_before_m_s = y_[n_ + el.b];
+  ep.dissipated_J = y_[iE_d(p)];
+  open_episode_[p] = static_cast<int>(out.episodes.size());
+  out.episodes.push_back(ep);
+  if (el.side == model::Side::kLeft) ++out.run.impacts_left;
+  else ++out.run.impacts_right;
+}
+
+ContactResult Integrator::run() {
+  ContactResult out;
+  run_ = &out.run;
+  auto& r = out.run;
+  const double T = motion_.analysis_end_s();
+  const double dt_rec = motion_.dt_s;
+  const double dt_out = s_.output_dt_s > 0.0 ? s_.output_dt_s : dt_rec;
+  if (!(T > 0.0) || !(dt_out > 0.0)) throw std::invalid_argument("simulate_contact: empty motion or output step");
+  // Every step ends at the record's samples and at the output grid: both lists, merged.
+  const long nout = std::max(1L, static_cast<long>(std::ceil(T / dt_out - 1e-9)));
+  const long nrec = static_cast<long>(std::ceil(T / dt_rec - 1e-9));
+  if (nout > 50'000'000 || nrec > 50'000'000) throw std::invalid_argument("simulate_contact: too many steps");
+  std::vector<double> breaks;
+  std::vector<long> out_index;  // output step number at each break, -1 if none
+  breaks.reserve(static_cast<std::size_t>(nout + nrec + 1));
+  out_index.reserve(breaks.capacity());
+  {
+    long io = 1, ir = 1;
+    const double eps = 1e-9 * std::min(dt_out, dt_rec);
+    while (true) {
+      const double to = io < nout ? static_cast<double>(io) * dt_out : T;
+      const double tr = ir < nrec ? static_cast<double>(ir) * dt_rec : T;
+      if (to >= T - eps && tr >= T - eps) break;
+      if (std::abs(to - tr) <= eps) {
+        breaks.push_back(to), out_index.push_back(io), ++io, ++ir;
+      } else if (to < tr) {
+        breaks.push_back(to), out_index.push_back(io), ++io;
+      } else {
+        breaks.push_back(tr), out_index.push_back(-1), ++ir;
+      }
+    }
+    breaks.push_back(T);
+    out_index.push_back(nout);
+  }
+
+  // Initial state.
+  for (int i = 0; i < n_; ++i) {
+    y_[i] = m_.initial_x_m.at(static_cast<std::size_t>(i));
+    y_[n_ + i] = m_.initial_v_m_s.at(static_cast<std::size_t>(i));
+    neg_[i] = y_[i] < 0.0 || (y_[i] == 0.0 && y_[n_ + i] < 0.0);
+  }
+  for (int i = 2 * n_; i < N_; ++i) y_[i] = 0.0;
+  for (int p = 0; p < np_; ++p) {
+    phase_[p] = Phase::kOpen;
+    if (delta(p, y_) > 0.0)
+      throw InputError({"", 0, "initial", std::to_string(-delta(p, y_)) + " m",
+                        "the initial displacements close a gap beyond contact (separation < 0); expected >= 0"});
+  }
+  e0_ = kinetic(y_) + strain(y_);
+  r.energy.initial_J = e0_;
+  const bool history = s_.record_history;
+  if (history) {
+    const std::size_t rows = static_cast<std::size_t>(nout / s_.output_stride + 2);
+    r.history.dof = n_;
+    r.history.t_s.reserve(rows);
+    r.history.x_m.reserve(rows * static_cast<std::size_t>(n_));
+    r.history.v_m_s.reserve(rows * static_cast<std::size_t>(n_));
+    r.history.deck_energy_J.reserve(rows);
+    r.history.energy.reserve(rows);
+    record(out);
+  }
+  r.history.dof = n_;
+  track_peak(0.0, y_[deck_]);
+
+  rhs(t_, y_, k_[0]);
+  double h = std::min(1e-3, breaks.front());
+  const double h_min = 1e-14 * std::max(1.0, T);
+  long same_time_events = 0;
+  State y1;
+  for (std::size_t ib = 0; ib < breaks.size(); ++ib) {
+    const double tb = breaks[ib];
+    while (t_ < tb) {
+      if (out.accepted_steps + out.rejected_steps > s_.max_steps)
+        throw NumericalError("more than " + std::to_string(s_.max_steps) + " Runge-Kutta steps", t_);
+      bool to_break = false;
+      if (t_ + h * (1.0 + 1e-9) >= tb) h = tb - t_, to_break = true;
+      const double err = step(t_, h, y_, y1);
+      if (!(err <= 1.0)) {
+        ++out.rejected_steps;
+        const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.2;
+        h *= std::min(fac, 0.9);
+        if (h < h_min) throw NumericalError("the step size fell below " + std::to_string(h_min) + " s", t_);
+        continue;
+      }
+      const double h_next = h * std::min(5.0, std::max(0.2, 0.9 * std::pow(std::max(err, 1e-10), -0.2)));
+      prepare_dense(h, y_, y1);
+      double theta = 1.0;
+      Fn which{FnKind::kPairDelta, 0};
+      const State y0 = y_;
+      if (locate(y0, theta, which)) {
+        ++out.accepted_steps;
+        if (theta < 1.0 - 1e-14) {
+          const double he = theta * h;
+          if (he > 0.0) {
+            step(t_, he, y0, y1);  // retaken to exactly the switch
+            prepare_dense(he, y0, y1);
+            book_step(he, y0, y1, out);
+            same_time_events = 0;
+          } else if (++same_time_events > 1000) {
+            throw NumericalError("more than 1000 contact switches at one instant", t_);
+          }
+        } else {
+          book_step(h, y0, y1, out);
+          if (to_break) t_ = tb;
+          same_time_events = 0;
+        }
+        switch_branch(which, out);
+        rhs(t_, y_, k_[0]);  // the branch changed: no FSAL
+        const Energy e = energy(y_);
+        max_residual_ = std::max(max_residual_, std::abs(e.residual_J()));
+        h = std::max(h_next * 0.5, 1e-9 * std::max(1.0, T));
+        h = std::min(h, h_next);
+        continue;
+      }
+      ++out.accepted_steps;
+      book_step(h, y0, y1, out);
+      if (to_break) t_ = tb;
+      k_[0] = k_[6];
+      h = h_next;
+    }
+    const long io = out_index[ib];
+    if (history && io > 0 && (io % s_.output_stride == 0 || io == nout)) record(out);
+  }
+  // Episodes still open at the end: booked with the final velocities, marked incomplete.
+  for (int p = 0; p < np_; ++p)
+    if (phase_[p] != Phase::kOpen) end_episode(p, false, out);
+  std::stable_sort(r.events.begin(), r.events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
+  r.energy = energy(y_);
+  if (history && !r.history.energy.empty()) r.history.energy.back().deck_impact_loss_J = deck_loss_;
+  r.duration_s = T;
+  r.steps = out.accepted_steps;
+  r.final_deck_energy_J = deck_energy(y_);
+  const double scale = std::max(r.max_abs_input_J, e0_);
+  r.balance_error_rel = scale > 0.0 ? max_residual_ / scale : 0.0;
+  r.substeps_per_step = 1;
+  return out;
+}
+
+}  // namespace
+
+ContactResult simulate_contact(const ContactModel& model, const motion::GroundMotion& motion,
+                               const ContactSettings& settings) {
+  Integrator integ(model, motion, settings);
+  return integ.run();
+}
+
+}  // namespace bridgepound::contact
