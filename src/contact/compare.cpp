@@ -145,6 +145,13 @@ RestitutionRow single_collision(ContactLaw law, double m1, double m2, double e, 
 
 CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::GroundMotion& record,
                                const CompareOptions& opt) {
+  for (double e : opt.restitutions)
+    if (!(e > 0.0 && e <= 1.0))
+      throw InputError({"command line", 0, "--restitution", fmt::format("{}", e),
+                        "expected 0 < e <= 1 (hertzdamp's and jankowski's damping is infinite at e = 0)"});
+  for (double f : opt.stiffness_factors)
+    if (!(f > 0.0) || !std::isfinite(f))
+      throw InputError({"command line", 0, "--stiffness-factors", fmt::format("{}", f), "expected factors > 0"});
   CompareResult res;
   res.bridge = bridge.title.empty() ? bridge.file : bridge.title;
   res.record = record.source;
@@ -186,12 +193,7 @@ CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::Gr
       if (law == ContactLaw::kKelvinVoigt) out.push_back(collide(law, e, true));
     }
   };
-  for (double e : opt.restitutions) {
-    if (!(e > 0.0 && e <= 1.0))
-      throw InputError({"command line", 0, "--restitution", fmt::format("{}", e),
-                        "expected 0 < e <= 1 (hertzdamp's and jankowski's damping is infinite at e = 0)"});
-    rows_for(e, res.restitution);
-  }
+  for (double e : opt.restitutions) rows_for(e, res.restitution);
   for (int i = 0; i <= 16; ++i) rows_for(0.2 + 0.05 * i, res.restitution_curve);
 
   // 3. The stiffness sweep, and the classical limits it should approach.
@@ -222,6 +224,8 @@ CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::Gr
     auto classical_at = [&](double e, const std::string& label) {
       model::BridgeSpec b = bridge;
       b.left.restitution = b.right.restitution = e;
+      // Converged far below the differences the figure shows: a tenth of the run's dt.
+      b.analysis.dt_s = (bridge.analysis.dt_s > 0.0 ? bridge.analysis.dt_s : record.dt_s) / 10.0;
       const auto a = run::analyze(b, model::ModelKind::kClassicalImpact, record, false);
       res.limits.push_back({label, e, a.result.deck_peak_abs_x_m});
     };
@@ -378,7 +382,7 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
     f.ylabel = "effective restitution, separation / closing speed";
     f.key = "bottom right";
     report::Series diag;
-    diag.title = "e_eff = e";
+    diag.title = "effective e = e given";
     diag.x = {0.2, 1.0};
     diag.y = {0.2, 1.0};
     diag.color = "#000000";
@@ -447,7 +451,8 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
     sweep_fig("stiffness_convergence", "Peak deck displacement against impact stiffness: dissipative laws", true);
     figs.push_back({"stiffness_convergence",
                     "Peak deck displacement against the impact stiffness for the dissipative laws; horizontal lines: "
-                    "the classical law at the e given (solid) and at each law's own single-collision e (dashed)."});
+                    "the classical law (at a tenth of the run's dt) with the e given (solid) and with each law's own "
+                    "single-collision e (dashed)."});
     sweep_fig("stiffness_convergence_elastic", "Peak deck displacement against impact stiffness: elastic laws", false);
     figs.push_back({"stiffness_convergence_elastic",
                     "The same for the elastic laws, whose limit is the classical law with e = 1."});
