@@ -77,6 +77,8 @@ ContactsCommand add_contacts_command(CLI::App& app) {
                   "hertzdamp-md2006, jankowski) on one bridge and record: a table, the effective restitution of one "
                   "collision against e, peak deck displacement against impact stiffness, figures and report.md");
   st->app = c;
+  c->footer("--dt, --integrator, --theta, --gamma, --beta and --alpha set the classical law's integrator; the "
+            "contact laws are integrated adaptively (docs/theory.md 14) and write their history every dt.");
   c->add_option("BRIDGE", st->bridge, "Bridge file (TOML) with abutments.impact_stiffness and abutments.hertz_stiffness")
       ->required();
   c->add_option("--restitution", st->restitutions, "The restitution table's e, comma-separated, each in (0, 1]")

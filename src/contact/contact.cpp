@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "bridgepound/core/error.hpp"
 
 namespace bridgepound::contact {
@@ -79,7 +81,7 @@ ContactElement make_element(ContactLaw law, const model::ImpactPair& pair, const
   const bool needs_positive_e = law == ContactLaw::kHertzdamp || law == ContactLaw::kJankowski;
   if (needs_positive_e && !(e > 0.0))
     throw InputError({"", 0, std::string("abutments.") + model::side_name(pair.side) + ".restitution",
-                      std::to_string(e),
+                      fmt::format("{}", e),
                       std::string("e > 0 for the ") + contact_law_name(law) +
                           " contact law (its damping formula is infinite at e = 0)"});
   switch (law) {
