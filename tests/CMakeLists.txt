@@ -15,3 +15,11 @@ gtest_discover_tests(bridgepound_tests DISCOVERY_TIMEOUT 60)
 
 # The installed CMake package, used by a consumer outside the project (package/).
 add_subdirectory(package)
+
+# The no-allocation check replaces the global operator new: its own executable, and not
+# under the sanitizers, which replace it themselves.
+if(NOT BRIDGEPOUND_SANITIZE)
+  add_executable(bridgepound_alloc_tests alloc/test_no_allocation.cpp)
+  target_link_libraries(bridgepound_alloc_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main)
+  gtest_discover_tests(bridgepound_alloc_tests DISCOVERY_TIMEOUT 60)
+endif()

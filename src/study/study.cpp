@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -277,25 +278,49 @@ std::string run_study(const StudySpec& s, const Options& options) {
   const fs::path bdir = fs::path(s.bridge_file).parent_path();
   const std::string base_dir = bdir.empty() ? "." : bdir.string();
 
-  // Every case's bridge is built (and so checked) before anything runs.
+  // Every case's bridge is built (and so checked) before anything runs: in parallel, each
+  // case its own bridge, the first failing case (in case order) reported.
   const std::vector<Case> all = cases(s);
   std::vector<Prepared> prepared(all.size());
+  const int jobs = std::clamp(options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency()),
+                              1, static_cast<int>(std::max<std::size_t>(1, all.size())));
+  {
+    std::vector<std::exception_ptr> failed(all.size());
+    std::atomic<std::size_t> next_case{0};
+    auto prepare_cases = [&] {
+      for (std::size_t i = next_case++; i < all.size(); i = next_case++) {
+        const Case& c = all[i];
+        try {
+          std::vector<io::Override> o;
+          for (const auto& [k, v] : s.set) o.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
+          if (!s.motions.empty())
+            o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
+                         s.file + ": motions = " + s.motions[c.motion]});
+          if (s.duration_s > 0.0)
+            o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
+          for (std::size_t p = 0; p < s.vary.size(); ++p) {
+            const std::string& v = s.vary[p].values[c.values[p]];
+            o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
+          }
+          Prepared& pc = prepared[c.index];
+          pc.bridge = io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
+          (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
+        } catch (...) {
+          failed[i] = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 1; j < jobs; ++j) pool.emplace_back(prepare_cases);
+    prepare_cases();
+    for (auto& t : pool) t.join();
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
+  }
+  // Each record is read once.
   std::map<std::string, motion::GroundMotion> records;
   for (const Case& c : all) {
-    std::vector<io::Override> o;
-    for (const auto& [k, v] : s.set) o.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
-    if (!s.motions.empty())
-      o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
-                   s.file + ": motions = " + s.motions[c.motion]});
-    if (s.duration_s > 0.0)
-      o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
-    for (std::size_t p = 0; p < s.vary.size(); ++p) {
-      const std::string& v = s.vary[p].values[c.values[p]];
-      o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
-    }
     Prepared& pc = prepared[c.index];
-    pc.bridge = io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
-    (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
     const auto& mr = pc.bridge.motion;
     const std::string key = fmt::format("{}\n{}\n{}\n{}", mr.source, static_cast<int>(mr.format),
                                         static_cast<int>(mr.units), mr.dt_s);
@@ -357,8 +382,6 @@ std::string run_study(const StudySpec& s, const Options& options) {
       if (options.progress) options.progress(d, all.size());
     }
   };
-  int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(1, all.size())));
   std::vector<std::thread> pool;
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
