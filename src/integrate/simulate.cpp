@@ -177,6 +177,9 @@ struct Recurrence {
   int r = 0;
   double At[kFastMaxN][kFastMaxN] = {};  ///< A transposed: At[j] is column j (packed loads)
   double b0[kFastMaxN] = {}, b1[kFastMaxN] = {}, c[kFastMaxN] = {};
+  /// No entry of A couples two reduced dofs (model 2: masses joined only by contacts), so
+  /// each dof's (q, q', q'') advances by its own 3 x 3 block.
+  bool decoupled = false;
   int deck = 0;              ///< reduced index of the deck
   double deck_off = 0.0;     ///< x_deck = q[deck] + deck_off
   double mr[kFastMaxR] = {};
@@ -896,6 +899,10 @@ void Engine::build_recurrence(std::uint32_t mask) {
     store(col);
     for (int i = 0; i < N; ++i) f.At[j][i] = col[i];
   }
+  f.decoupled = true;
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i)
+      if (i % r != j % r && f.At[j][i] != 0.0) f.decoupled = false;
   unit(-1, q, qd, qdd);
   reduced_step(mask, zero, q, qd, qdd, 1.0, 0.0, h, true, q1, qd1, qdd1);
   store(f.b0);
@@ -1127,8 +1134,14 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     const double ag1 = ag_(t1);
     double y1[N];
     for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
-    for (int j = 0; j < N; ++j)
-      for (int i = 0; i < N; ++i) y1[i] += f.At[j][i] * y[j];
+    if (R > 1 && f.decoupled) {
+      // The same sums without the zero products, in the same order.
+      for (int j = 0; j < N; ++j)
+        for (int i = j % R; i < N; i += R) y1[i] += f.At[j][i] * y[j];
+    } else {
+      for (int j = 0; j < N; ++j)
+        for (int i = 0; i < N; ++i) y1[i] += f.At[j][i] * y[j];
+    }
     bool clear = true;
     for (int i = 0; i < nsw; ++i) {
       // Clear at the end, and for a displacement also inside: |g''| <= max(|g''(0)|,
