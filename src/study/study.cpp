@@ -308,8 +308,13 @@ std::string run_study(const StudySpec& s, const Options& options) {
   std::vector<std::string> rows(all.size());
   std::vector<std::exception_ptr> errors(all.size());
   std::atomic<std::size_t> next{0}, done{0};
+  auto take = [&](std::size_t& i) {
+    if (options.next_case) return options.next_case(i) && i < all.size();
+    i = next++;
+    return i < all.size();
+  };
   auto worker = [&] {
-    for (std::size_t i = next++; i < all.size(); i = next++) {
+    for (std::size_t i = 0; take(i);) {
       if (options.done) {
         const auto it = options.done->find(i);
         if (it != options.done->end()) {

@@ -66,6 +66,12 @@ struct Options {
   const std::map<std::size_t, std::string>* done = nullptr;
   /// Called from worker threads with each newly finished case's row (for the journal).
   std::function<void(std::size_t, const std::string&)> on_row;
+  /// Where the worker threads take their cases (a sweep over MPI ranks hands them out from
+  /// rank 0): sets the next case index and returns true, or returns false when none is left;
+  /// called from several threads at once, must not throw. Empty: every case, in order. The
+  /// text returned then holds the header and the rows of the cases taken (and of `done`'s
+  /// cases taken), in case order; a failing case is still rethrown at the end.
+  std::function<bool(std::size_t&)> next_case;
 };
 
 /// Runs the study and returns results.csv's text. Throws InputError for a bad case (the
