@@ -75,6 +75,34 @@ add_executable(bridgepound_cli app/main.cpp app/export_command.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 
+# `mpirun -np N bridgepound sweep STUDY.toml` (docs/cluster.md): the command line is linked with
+# MPI and gains app/mpi_sweep.cpp; the library is the same. AUTO: when MPI is found (Debian:
+# libopenmpi-dev openmpi-bin), ON: required, OFF: never. Started without mpirun, the MPI build
+# is one process and never initialises MPI.
+set(BRIDGEPOUND_MPI AUTO CACHE STRING "Sweeps over MPI ranks: AUTO (when MPI is found), ON (required) or OFF")
+set_property(CACHE BRIDGEPOUND_MPI PROPERTY STRINGS AUTO ON OFF)
+set(BRIDGEPOUND_HAVE_MPI OFF)
+if(NOT BRIDGEPOUND_MPI STREQUAL "AUTO" AND NOT BRIDGEPOUND_MPI)
+  message(STATUS "bridgepound: sweeps over MPI ranks off (BRIDGEPOUND_MPI=${BRIDGEPOUND_MPI})")
+else()
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  if(BRIDGEPOUND_MPI STREQUAL "AUTO")
+    find_package(MPI COMPONENTS CXX QUIET)
+  else()
+    find_package(MPI COMPONENTS CXX REQUIRED)
+  endif()
+  if(MPI_CXX_FOUND)
+    set(BRIDGEPOUND_HAVE_MPI ON)
+    message(STATUS "bridgepound: sweeps over MPI ranks (MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
+    target_sources(bridgepound_cli PRIVATE app/mpi_sweep.cpp)
+    target_compile_definitions(bridgepound_cli PRIVATE BRIDGEPOUND_WITH_MPI=1)
+    target_link_libraries(bridgepound_cli PRIVATE MPI::MPI_CXX)
+  else()
+    message(STATUS "bridgepound: sweeps over MPI ranks skipped: MPI not found "
+                   "(Debian: apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+endif()
+
 if(BRIDGEPOUND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

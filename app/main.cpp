@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <mutex>
 #include <algorithm>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,6 +21,7 @@
 #include "bridgepound/core/error.hpp"
 #include "analysis_options.hpp"
 #include "export_command.hpp"
+#include "mpi_sweep.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
@@ -234,7 +236,37 @@ std::string file_bytes(const std::string& path) {
   return s.str();
 }
 
+/// What a sweep's journal is tied to: the program, the study file, its bridge file and [set].
+/// Every MPI rank must compute the same (it must read the same inputs).
+std::string sweep_fingerprint(const std::string& study_file, const bp::study::StudySpec& study) {
+  std::string inputs_bytes = std::string(kVersion) + "\n" + file_bytes(study_file) + "\n" + file_bytes(study.bridge_file);
+  for (const auto& o : study.set) inputs_bytes += "\n" + o.first + "=" + o.second;
+  return bp::study::fingerprint(inputs_bytes);
+}
+
 int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, bool force, bool resume) {
+  namespace mpi = bp::cli::mpi;
+#ifdef BRIDGEPOUND_WITH_MPI
+  // Under mpirun (or srun) the ranks share the sweep (app/mpi_sweep.hpp); started directly,
+  // this is one process and MPI is never initialised.
+  std::optional<mpi::Session> session;
+  if (mpi::launched_by_mpi()) session.emplace();
+  if (session && session->rank() > 0) {
+    session->work([&] {
+      auto study = bp::study::load_study(study_file);
+      auto fp = sweep_fingerprint(study_file, study);
+      return std::pair{std::move(study), std::move(fp)};
+    }, std::max(0, jobs));
+    return 0;  // rank 0 reports the sweep, and any error
+  }
+#else
+  if (mpi::launched_with_others()) {
+    if (mpi::launcher_rank() > 0) return 2;  // rank 0 says why
+    throw bp::InputError({"command line", 0, "mpirun", "",
+                          "this bridgepound was built without MPI, so each rank would run the whole sweep: build it "
+                          "with MPI (cmake -DBRIDGEPOUND_MPI=ON, docs/cluster.md) or run it without mpirun"});
+  }
+#endif
   if (jobs < 0) throw bp::InputError({"command line", 0, "--jobs", std::to_string(jobs), "expected a number of jobs >= 1 (0: every core)"});
   const auto study = bp::study::load_study(study_file);
   const fs::path target = out.empty() ? bp::io::default_output_dir(study_file, "sweep") : fs::path(out);
@@ -245,9 +277,8 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   // loses nothing: --resume runs only the cases missing.
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const fs::path journal_path = parent / ("." + target.filename().string() + ".sweep-journal");
-  std::string inputs_bytes = std::string(kVersion) + "\n" + file_bytes(study_file) + "\n" + file_bytes(study.bridge_file);
-  for (const auto& o : study.set) inputs_bytes += "\n" + o.first + "=" + o.second;
-  bp::study::Journal journal(journal_path, bp::study::fingerprint(inputs_bytes), resume);
+  const std::string fingerprint = sweep_fingerprint(study_file, study);
+  bp::study::Journal journal(journal_path, fingerprint, resume);
   if (resume) {  // a killed run's half-written staging folder is of no use now
     const std::string stale = "." + target.filename().string() + ".partial-";
     std::error_code ec;
@@ -264,7 +295,12 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   ProgressBar bar;
   if (isatty(STDERR_FILENO)) opt.progress = [&bar](std::size_t d, std::size_t t) { bar(d, t); };
   const auto t0 = std::chrono::steady_clock::now();
+#ifdef BRIDGEPOUND_WITH_MPI
+  mpi::Stats stats;
+  const std::string csv = session ? session->coordinate(study, opt, fingerprint, stats) : bp::study::run_study(study, opt);
+#else
   const std::string csv = bp::study::run_study(study, opt);
+#endif
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bp::io::write_text(dir.staging() / "results.csv", csv);
   dir.commit();
@@ -272,6 +308,13 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   const auto n = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
   fmt::print("sweep {}: {} analyses in {:.2f} s\n  results in {}/results.csv\n", study_file, n, seconds,
              dir.target().string());
+#ifdef BRIDGEPOUND_WITH_MPI
+  if (session)
+    fmt::print("  {} MPI rank(s), {} thread(s) on rank 0; {} rows from the other ranks in {} chunks, gathered in "
+               "{:.1f} us per row on rank 0\n",
+               stats.ranks, stats.threads_rank0, stats.rows_from_workers, stats.chunks,
+               stats.rows_from_workers ? 1e6 * stats.gather_s / static_cast<double>(stats.rows_from_workers) : 0.0);
+#endif
   return 0;
 }
 
@@ -383,9 +426,12 @@ int main(int argc, char** argv) {
   int sweep_jobs = 0;
   bool sweep_force = false, sweep_resume = false;
   auto* sweep = app.add_subcommand("sweep", "Many analyses: the cartesian product of a study file's models, motions "
-                                            "and varied bridge keys, in parallel; one results.csv");
+                                            "and varied bridge keys, in parallel; one results.csv. In the MPI build, "
+                                            "`mpirun -np N bridgepound sweep STUDY.toml` shares the cases over N ranks "
+                                            "and writes the same results.csv (docs/cluster.md)");
   sweep->add_option("STUDY", sweep_file, "Study file (TOML)")->required();
-  sweep->add_option("--jobs,-j", sweep_jobs, "Parallel jobs (default: every core)");
+  sweep->add_option("--jobs,-j", sweep_jobs,
+                    "Parallel jobs (default: every core; under mpirun: per rank, default the cores the rank is bound to)");
   sweep->add_option("--out", sweep_out, "Results folder (default: a new folder named after the study)");
   sweep->add_flag("--force", sweep_force, "Replace an existing results folder given with --out");
   sweep->add_flag("--resume", sweep_resume,
