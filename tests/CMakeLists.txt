@@ -1,5 +1,11 @@
 find_package(GTest REQUIRED)
 file(GLOB BRIDGEPOUND_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The sweep over MPI ranks is tested where the command line was built with MPI: the MpiSweep
+# tests exist only there (they run mpirun, BRIDGEPOUND_MPIEXEC).
+list(FILTER BRIDGEPOUND_TEST_SOURCES EXCLUDE REGEX "/test_mpi_sweep\\.cpp$")
+if(BRIDGEPOUND_HAVE_MPI)
+  list(APPEND BRIDGEPOUND_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_sweep.cpp)
+endif()
 add_executable(bridgepound_tests ${BRIDGEPOUND_TEST_SOURCES})
 target_link_libraries(bridgepound_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main
                       nlohmann_json::nlohmann_json fmt::fmt)
@@ -10,6 +16,9 @@ target_compile_definitions(bridgepound_tests PRIVATE
   BRIDGEPOUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   BRIDGEPOUND_CLI="$<TARGET_FILE:bridgepound_cli>")
 add_dependencies(bridgepound_tests bridgepound_cli)
+if(BRIDGEPOUND_HAVE_MPI)
+  target_compile_definitions(bridgepound_tests PRIVATE BRIDGEPOUND_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 include(GoogleTest)
 gtest_discover_tests(bridgepound_tests DISCOVERY_TIMEOUT 60)
 
