@@ -39,7 +39,14 @@ namespace bridgepound::cli::mpi {
 namespace {
 
 constexpr int kTagStart = 1, kTagReport = 2, kTagChunk = 3;
+/// How often a waiting thread looks for a message: rank 0 for the others' reports (each asks
+/// for more before it runs out, so this is seldom on the critical path), a rank for its reply.
+constexpr auto kServePoll = std::chrono::microseconds(1000);
 constexpr auto kPoll = std::chrono::microseconds(250);
+/// A rank sends its finished rows at least this often (and at once with a request for more
+/// or when it has kBatchRows): what a rank that dies can lose besides its cases in progress.
+constexpr auto kRowsEvery = std::chrono::milliseconds(10);
+constexpr std::size_t kBatchRows = 256;
 
 /// The cores this process may run on (its affinity mask: what mpirun's binding or Slurm's
 /// --cpus-per-task gives it), at least 1.
@@ -88,8 +95,17 @@ struct Reader {
   }
 };
 
+/// Sends and waits until the message is away. Not MPI_Send: past the eager limit (4 KiB in
+/// shared memory) it spins until the receiver takes the message, a core taken from the
+/// analyses for as long as the receiver's poll.
 void send(const std::string& b, int to, int tag) {
-  check(MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "MPI_Send");
+  MPI_Request request;
+  check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request), "MPI_Isend");
+  for (int done = 0;;) {
+    check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "MPI_Test");
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
 }
 
 /// Receives a message if one with `tag` from `from` is waiting (no wait otherwise).
@@ -299,7 +315,7 @@ std::string Session::coordinate(const study::StudySpec& s, const study::Options&
       int from = 0;
       auto msg = try_receive(MPI_ANY_SOURCE, kTagReport, &from);
       if (!msg) {
-        std::this_thread::sleep_for(kPoll);
+        std::this_thread::sleep_for(kServePoll);
         continue;
       }
       const auto t0 = std::chrono::steady_clock::now();
@@ -428,7 +444,7 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
     std::lock_guard<std::mutex> lock(m);
     outbox.emplace_back(i, row);
     taken.erase(i);
-    wake_mpi.notify_one();
+    if (outbox.size() >= kBatchRows) wake_mpi.notify_one();
   };
   std::thread compute([&] {
     std::exception_ptr e;
@@ -445,6 +461,7 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
 
   const long die_after = rank_ == 1 ? kill_after() : -1;
   std::size_t sent = 0;
+  auto last_sent = std::chrono::steady_clock::now();
   while (true) {
     if (asked) {
       if (auto b = try_receive(0, kTagChunk)) {
@@ -462,16 +479,23 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
     {
       std::unique_lock<std::mutex> lock(m);
       auto wants = [&] { return started && !exhausted && !asked && queue.size() < static_cast<std::size_t>(threads); };
-      wake_mpi.wait_for(lock, asked ? std::chrono::microseconds(kPoll) : std::chrono::microseconds(20000),
-                        [&] { return !outbox.empty() || wants() || computed; });
+      const auto now = std::chrono::steady_clock::now();
+      const auto due = last_sent + kRowsEvery;
+      if (outbox.empty() || now < due) {  // rows are waiting to be sent, or nothing is: sleep
+        const auto until = outbox.empty() ? now + kRowsEvery : due;
+        wake_mpi.wait_until(lock, asked ? std::min(until, now + kPoll) : until,
+                            [&] { return outbox.size() >= kBatchRows || wants() || computed; });
+      }
       request = wants();
       final = computed;
-      out.swap(outbox);
+      if (request || final || outbox.size() >= kBatchRows || std::chrono::steady_clock::now() >= due)
+        out.swap(outbox);
       if (request) asked = true;
       if (final && error) f = failure_of(error, taken.empty() && !started, taken.empty() ? 0 : *taken.begin());
     }
     if (out.empty() && !request && !final) continue;
     report(final, request, out, f);
+    if (!out.empty()) last_sent = std::chrono::steady_clock::now();
     sent += out.size();
     if (die_after >= 0 && sent >= static_cast<std::size_t>(die_after)) raise(SIGKILL);
     if (final) break;
