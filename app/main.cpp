@@ -278,14 +278,15 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const fs::path journal_path = parent / ("." + target.filename().string() + ".sweep-journal");
   const std::string fingerprint = sweep_fingerprint(study_file, study);
-  bp::study::Journal journal(journal_path, fingerprint, resume);
   if (resume) {  // a killed run's half-written staging folder is of no use now
     const std::string stale = "." + target.filename().string() + ".partial-";
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(parent, ec))
       if (e.path().filename().string().rfind(stale, 0) == 0) fs::remove_all(e.path(), ec);
   }
+  // The results folder before the journal: a refused --out leaves no journal behind.
   bp::io::OutputDir dir(target, force, inputs);
+  bp::study::Journal journal(journal_path, fingerprint, resume);
   bp::study::Options opt;
   opt.jobs = jobs;
   opt.done = &journal.done();

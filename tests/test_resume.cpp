@@ -80,4 +80,21 @@ TEST(SweepResume, KilledAndResumedEqualsUninterrupted) {
   fs::remove_all(d);
 }
 
+TEST(SweepResume, ARefusedResultsFolderLeavesNoJournal) {
+  const fs::path d = fs::temp_directory_path() / ("bridgepound-refused-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d / "taken");
+  {
+    std::ofstream s(d / "study.toml");
+    s << "bridge = \"" << BRIDGEPOUND_SOURCE_DIR << "/examples/two-span-overcrossing.toml\"\nmodels = [1]\n"
+      << "duration = 1.0\n[vary]\n\"abutments.restitution\" = [0.4, 0.6]\n";
+  }
+  const std::string cli = BRIDGEPOUND_CLI;
+  EXPECT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "taken"}, d)), 2);  // the folder exists
+  EXPECT_FALSE(fs::exists(d / ".taken.sweep-journal"));
+  fs::remove(d / "taken");
+  EXPECT_EQ(wait_for(spawn({cli, "sweep", "study.toml", "--out", "taken"}, d)), 0);  // not "use --resume"
+  fs::remove_all(d);
+}
+
 }  // namespace
