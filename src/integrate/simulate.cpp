@@ -674,6 +674,13 @@ class Engine {
   bool try_stick(std::uint32_t& mask, int i, Kin& k, double t);
 
   void record(const Kin& k, double t, std::uint32_t mask, RunResult& out) {
+    if (s_.history_sink) {
+      Energy e = energy_;
+      e.kinetic_J = kinetic(k.v);
+      e.strain_J = strain(mask, k.x);
+      s_.history_sink->row(t, k.x.data(), k.v.data(), deck_energy(k), e);
+      return;
+    }
     History& h = out.history;
     h.t_s.push_back(t);
     for (int i = 0; i < n_; ++i) h.x_m.push_back(k.x(i)), h.v_m_s.push_back(k.v(i));
@@ -1242,15 +1249,15 @@ RunResult Engine::run() {
   energy_.initial_J = kinetic(k.v) + strain(mask, k.x);
   track(k, 0.0, mask, out);
   const bool history = s_.record_history;
-  if (history) {
+  if (history && !s_.history_sink) {
     const std::size_t rows = static_cast<std::size_t>(nsteps / s_.output_stride + 2);
     out.history.t_s.reserve(rows);
     out.history.x_m.reserve(rows * n_);
     out.history.v_m_s.reserve(rows * n_);
     out.history.deck_energy_J.reserve(rows);
     out.history.energy.reserve(rows);
-    record(k, 0.0, mask, out);
   }
+  if (history) record(k, 0.0, mask, out);
 
   double t = 0.0;
   Kin trial, located, probe;

@@ -52,32 +52,48 @@ class Writer {
   fmt::memory_buffer buf_;
 };
 
+}  // namespace
+
+struct HistoryCsv::Impl {
+  Impl(const model::Model& m, const fs::path& file) : w(file), n(m.dof()), d(m.deck) {
+    auto& b = w.buf();
+    fmt::format_to(std::back_inserter(b), "t_s,deck_x_m,deck_v_m_s,deck_energy_J");
+    for (int i = 0; i < n; ++i)
+      if (i != d) fmt::format_to(std::back_inserter(b), ",{0}_x_m,{0}_v_m_s", m.masses[i].name);
+    fmt::format_to(std::back_inserter(b),
+                   ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,deck_impact_loss_J,"
+                   "equivalent_damper_J,balance_residual_J\n");
+  }
+  Writer w;
+  int n, d;
+};
+
+HistoryCsv::HistoryCsv(const model::Model& model, const fs::path& file)
+    : impl_(std::make_unique<Impl>(model, file)) {}
+HistoryCsv::~HistoryCsv() = default;
+
+void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_energy_J,
+                     const integrate::Energy& e) {
+  auto& b = impl_->w.buf();
+  const int n = impl_->n, d = impl_->d;
+  fmt::format_to(std::back_inserter(b), "{},{},{},{}", t_s, x[d], v[d], deck_energy_J);
+  for (int i = 0; i < n; ++i)
+    if (i != d) fmt::format_to(std::back_inserter(b), ",{},{}", x[i], v[i]);
+  fmt::format_to(std::back_inserter(b), ",{},{},{},{},{},{},{},{}\n", e.input_J, e.kinetic_J, e.strain_J,
+                 e.damping_J, e.impact_dissipated_J, e.deck_impact_loss_J, e.equivalent_damper_J, e.residual_J());
+  impl_->w.flush_if_large();
+}
+
+void HistoryCsv::close() { impl_->w.close(); }
+
+namespace {
+
 void write_history(const run::Analysis& a, const fs::path& file) {
   const auto& h = a.result.history;
-  const auto& m = a.model;
-  Writer w(file);
-  auto& b = w.buf();
-  const int n = h.dof;
-  const int d = m.deck;
-  fmt::format_to(std::back_inserter(b), "t_s,deck_x_m,deck_v_m_s,deck_energy_J");
-  for (int i = 0; i < n; ++i)
-    if (i != d) fmt::format_to(std::back_inserter(b), ",{0}_x_m,{0}_v_m_s", m.masses[i].name);
-  fmt::format_to(std::back_inserter(b),
-                 ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,deck_impact_loss_J,"
-                 "equivalent_damper_J,balance_residual_J\n");
-  for (std::size_t r = 0; r < h.t_s.size(); ++r) {
-    const double* x = &h.x_m[r * n];
-    const double* v = &h.v_m_s[r * n];
-    fmt::format_to(std::back_inserter(b), "{},{},{},{}", h.t_s[r], x[d], v[d], h.deck_energy_J[r]);
-    for (int i = 0; i < n; ++i)
-      if (i != d) fmt::format_to(std::back_inserter(b), ",{},{}", x[i], v[i]);
-    const auto& e = h.energy[r];
-    fmt::format_to(std::back_inserter(b), ",{},{},{},{},{},{},{},{}\n", e.input_J, e.kinetic_J,
-                   e.strain_J, e.damping_J, e.impact_dissipated_J, e.deck_impact_loss_J,
-                   e.equivalent_damper_J, e.residual_J());
-    w.flush_if_large();
-  }
-  w.close();
+  HistoryCsv csv(a.model, file);
+  for (std::size_t r = 0; r < h.t_s.size(); ++r)
+    csv.row(h.t_s[r], &h.x_m[r * h.dof], &h.v_m_s[r * h.dof], h.deck_energy_J[r], h.energy[r]);
+  csv.close();
 }
 
 void write_events(const run::Analysis& a, const fs::path& file) {
@@ -235,7 +251,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
 
 void write_run_outputs(const run::Analysis& a, const fs::path& dir) {
   write_text(dir / "summary.json", summary_json(a).dump(2) + "\n");
-  if (a.settings.record_history) write_history(a, dir / "history.csv");
+  if (a.settings.record_history && !a.history_streamed) write_history(a, dir / "history.csv");
   write_events(a, dir / "events.csv");
 }
 

@@ -17,7 +17,7 @@ integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const
 }
 
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
-                 const motion::GroundMotion& record, bool record_history) {
+                 const motion::GroundMotion& record, bool record_history, integrate::HistorySink* history_sink) {
   Analysis a;
   a.bridge = bridge;
   a.model = model::build_model(bridge, kind);
@@ -29,6 +29,8 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
   }
   a.settings = solver_settings(bridge, a.motion);
   a.settings.record_history = record_history;
+  a.settings.history_sink = record_history ? history_sink : nullptr;
+  a.history_streamed = a.settings.history_sink != nullptr;
   try {
     a.result = integrate::simulate(a.model, a.motion, a.settings);
   } catch (const InputError& e) {
@@ -54,8 +56,9 @@ InputError with_origin(const model::BridgeSpec& bridge, const InputError& e) {
   return InputError(info);
 }
 
-Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history) {
-  return analyze(bridge, kind, read_record(bridge), record_history);
+Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history,
+                 integrate::HistorySink* history_sink) {
+  return analyze(bridge, kind, read_record(bridge), record_history, history_sink);
 }
 
 }  // namespace bridgepound::run

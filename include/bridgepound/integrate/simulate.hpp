@@ -17,6 +17,17 @@
 
 namespace bridgepound::integrate {
 
+struct Energy;
+
+/// Where output rows go when they are not kept in RunResult::history: called at every
+/// output step (and the last) with the full state, so a long record's history can be
+/// written to disk as it is made. A virtual call per output row, never per step.
+class HistorySink {
+ public:
+  virtual ~HistorySink() = default;
+  virtual void row(double t_s, const double* x_m, const double* v_m_s, double deck_energy_J, const Energy& energy) = 0;
+};
+
 struct SolverSettings {
   model::IntegratorKind integrator = model::IntegratorKind::kWilsonTheta;
   double theta = 1.4;
@@ -26,6 +37,9 @@ struct SolverSettings {
   double dt_s = 0.01;
   int output_stride = 1;        ///< history every n-th step (and the last)
   bool record_history = true;
+  /// With record_history: the rows go here as they are made, and RunResult::history stays
+  /// empty (memory independent of the record's length). Not owned.
+  HistorySink* history_sink = nullptr;
   bool locate_events = true;    ///< false: switch at step ends only (for the proof that location matters)
   /// Split each step into equal sub-steps where dt exceeds kMaxStepOverPeriod of the
   /// shortest period or kMaxStepOverDampingTime of the shortest damping time m/c over

@@ -4,6 +4,7 @@
 /// sibling folder that is renamed into place by commit().
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -43,7 +44,24 @@ std::filesystem::path default_output_dir(const std::string& input, const std::st
 /// summary.json as a JSON value.
 nlohmann::json summary_json(const run::Analysis& a);
 
-/// Writes summary.json, history.csv (if recorded) and events.csv into `dir`.
+/// history.csv written row by row as an analysis makes them: memory independent of the
+/// record's length. close() after the run (it reports a failed write).
+class HistoryCsv : public integrate::HistorySink {
+ public:
+  HistoryCsv(const model::Model& model, const std::filesystem::path& file);
+  ~HistoryCsv() override;
+  HistoryCsv(const HistoryCsv&) = delete;
+  HistoryCsv& operator=(const HistoryCsv&) = delete;
+  void row(double t_s, const double* x_m, const double* v_m_s, double deck_energy_J,
+           const integrate::Energy& energy) override;
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Writes summary.json, history.csv (if recorded and not streamed) and events.csv into `dir`.
 void write_run_outputs(const run::Analysis& a, const std::filesystem::path& dir);
 
 /// calibration.json as a JSON value (interface.md, Outputs of calibrate).

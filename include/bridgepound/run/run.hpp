@@ -21,6 +21,7 @@ struct Analysis {
   motion::GroundMotion motion;   ///< scaled and truncated: what was applied
   integrate::SolverSettings settings;
   integrate::RunResult result;
+  bool history_streamed = false;  ///< the history went to a HistorySink, not result.history
 };
 
 /// Reads the bridge's record; an error is given the file and line (or option) where the
@@ -36,10 +37,14 @@ integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const
 
 /// Reads the record, builds the model and runs it. `record_history` false: summary and
 /// events only. Throws InputError / NumericalError.
-Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history = true);
+/// With a `history_sink`, the history rows go there as they are made (run: history.csv
+/// streamed to disk) and result.history stays empty.
+Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history = true,
+                 integrate::HistorySink* history_sink = nullptr);
 
 /// The same with a record already read (sweeps and calibrations read it once).
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
-                 const motion::GroundMotion& record, bool record_history = true);
+                 const motion::GroundMotion& record, bool record_history = true,
+                 integrate::HistorySink* history_sink = nullptr);
 
 }  // namespace bridgepound::run
