@@ -115,6 +115,9 @@ struct StateSystem {
   int master[kMaxDof];   ///< a full dof standing for each reduced one
   bool has_full_step = false;
   Ldlt full_step;        ///< factorization of the effective stiffness for the nominal dt
+  /// Kr and Cr diagonal (no spring or dashpot between reduced dofs: model 2, and every
+  /// one-dof state): the steps solve dof by dof, without a factorization.
+  bool diagonal = false;
   Eigen::MatrixXd exact_step;  ///< exact integrator: exp of the augmented matrix for dt
   std::vector<Eigen::MatrixXd> exact_nodes;  ///< the same for the Gauss nodes of the energy sums
 };
@@ -184,9 +187,9 @@ struct Recurrence {
   double deck_off = 0.0;     ///< x_deck = q[deck] + deck_off
   double mr[kFastMaxR] = {};
   double dash[kFastMaxR] = {};  ///< ground dashpots, reduced (always diagonal)
-  int ndamp = 0;             ///< engaged gap dampers: c (w . q')^2
-  double damp_c[kFastMaxTerms] = {};
-  double damp_w[kFastMaxTerms][kFastMaxR] = {};
+  /// Engaged gap dampers' power sum c (w . q')^2 = q'^T D q', D = sum c w w^T.
+  bool has_dampers = false;
+  double D[kFastMaxR][kFastMaxR] = {};
   /// Kinetic + strain energy as (q, q')^T Q (q, q') + l . q + e0: every spring's
   /// k/2 (w . q + off)^2 and every mass's m/2 q'^2, expanded once.
   double Q[2 * kFastMaxR][2 * kFastMaxR] = {};
@@ -246,6 +249,19 @@ class Engine {
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
   void cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const;
+  /// Within a step the method's displacement is the cubic
+  ///   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
+  /// which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
+  template <class Note>
+  static void cubic_extremes(double x0, double v0, double a0, double a1, double t, double h, Note&& note) {
+    double roots[2];
+    const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
+    for (int i = 0; i < nr; ++i) {
+      const double s = roots[i];
+      if (!(s > 0.0 && s < h)) continue;
+      note(x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h))), t + s);
+    }
+  }
   void note_peak(double x, double t, RunResult& out) const {
     out.deck_max_x_m = std::max(out.deck_max_x_m, x);
     out.deck_min_x_m = std::min(out.deck_min_x_m, x);
@@ -323,6 +339,10 @@ class Engine {
     sys.Kr = T.transpose() * sys.K * T;
     sys.Cr = T.transpose() * sys.C * T;
     sys.fr = T.transpose() * (sys.f - sys.K * sys.s0);
+    sys.diagonal = true;
+    for (int i = 0; i < sys.r; ++i)
+      for (int j = 0; j < sys.r; ++j)
+        if (i != j && (sys.Kr(i, j) != 0.0 || sys.Cr(i, j) != 0.0)) sys.diagonal = false;
   }
 
   static void add_pair(Mat& A, int a, int b, double k) {
@@ -399,6 +419,23 @@ class Engine {
   void hht_step(std::uint32_t mask, const Vec& fr, const Vec& q, const Vec& qd, const Vec& qdd, double ag0,
                 double ag1, double h, bool nominal, double a, double g, double b, Vec& q1, Vec& qd1, Vec& qdd1) {
     StateSystem& sys = systems_[mask];
+    if (sys.diagonal) {
+      // The same equations, one dof at a time (the effective stiffness is diagonal).
+      const int r = sys.r;
+      q1.resize(r), qd1.resize(r), qdd1.resize(r);
+      for (int j = 0; j < r; ++j) {
+        const double k = sys.Kr(j, j), c = sys.Cr(j, j), m = sys.mr(j);
+        const double u = qd(j) / (b * h) + (0.5 / b - 1.0) * qdd(j);
+        const double r1 = fr(j) - m * ag1, r0 = fr(j) - m * ag0;
+        const double rhs = (1.0 + a) * r1 - a * r0 - c * qd(j) - k * q(j) + m * u -
+                           (1.0 + a) * (c * (h * (1.0 - g) * qdd(j) - g * h * u));
+        const double d = rhs / ((1.0 + a) * (k + g / (b * h) * c) + m / (b * h * h));
+        qdd1(j) = d / (b * h * h) - u;
+        qd1(j) = qd(j) + h * ((1.0 - g) * qdd(j) + g * qdd1(j));
+        q1(j) = q(j) + d;
+      }
+      return;
+    }
     const Vec u = qd / (b * h) + (0.5 / b - 1.0) * qdd;  // q1'' = d / (b h^2) - u
     const Vec r1 = fr - sys.mr * ag1, r0 = fr - sys.mr * ag0;
     Vec rhs = (1.0 + a) * r1 - a * r0 - sys.Cr * qd - sys.Kr * q;
@@ -518,6 +555,21 @@ class Engine {
     StateSystem& sys = systems_[mask];
     const WilsonCoef c(s_.theta, h);
     const double ag_theta = ag0 + s_.theta * (ag1 - ag0);
+    if (sys.diagonal) {
+      // The same equations, one dof at a time (Khat is diagonal).
+      const int r = sys.r;
+      q1.resize(r), qd1.resize(r), qdd1.resize(r);
+      for (int j = 0; j < r; ++j) {
+        const double k = sys.Kr(j, j), cj = sys.Cr(j, j), m = sys.mr(j);
+        const double rhs = fr(j) - m * ag_theta - k * q(j) + m * (c.a2 * qd(j) + 2.0 * qdd(j)) +
+                           cj * (2.0 * qd(j) + c.a3 * qdd(j));
+        const double d = rhs / (k + c.a1 * cj + c.a0 * m);
+        qdd1(j) = c.a4 * d + c.a5 * qd(j) + c.a6 * qdd(j);
+        qd1(j) = qd(j) + c.a7 * (qdd1(j) + qdd(j));
+        q1(j) = q(j) + h * qd(j) + c.a8 * (qdd1(j) + 2.0 * qdd(j));
+      }
+      return;
+    }
     // The total form solved for its increment d = q(t + theta h) - q(t):
     //   Khat d = R(t + theta h) - K q + M (a2 q' + 2 q'') + C (2 q' + a3 q''),
     // which is Bathe's Khat q_theta = R_hat less Khat q, exact in arithmetic but free of
@@ -963,11 +1015,12 @@ void Engine::build_recurrence(std::uint32_t mask) {
     const auto& g = m_.gaps[i];
     if (!add_strain(g.stiffness_N_per_m, g.a, g.b, -g.gap_m)) return;
     if (g.damping_N_s_per_m == 0.0) continue;
-    if (f.ndamp == kFastMaxTerms) return;
-    const int t = f.ndamp++;
-    f.damp_c[t] = g.damping_N_s_per_m;
-    if (g.a != kGround) f.damp_w[t][sys.group[g.a]] += 1.0;
-    if (g.b != kGround) f.damp_w[t][sys.group[g.b]] -= 1.0;
+    double w[kFastMaxR] = {};
+    if (g.a != kGround) w[sys.group[g.a]] += 1.0;
+    if (g.b != kGround) w[sys.group[g.b]] -= 1.0;
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < r; ++j) f.D[i][j] += g.damping_N_s_per_m * w[i] * w[j];
+    f.has_dampers = true;
   }
 
   // Switching functions as forms, found by evaluating them on unit states.
@@ -1115,16 +1168,32 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     double mv = 0.0;
     for (int j = 0; j < R; ++j) mv += f.mr[j] * v[j], p.dash += f.dash[j] * v[j] * v[j];
     p.input = -mv * ag;
-    for (int d = 0; d < f.ndamp; ++d) {
-      double u = 0.0;
-      for (int j = 0; j < R; ++j) u += f.damp_w[d][j] * v[j];
-      p.damp += f.damp_c[d] * u * u;
-    }
+    if (f.has_dampers)
+      for (int i = 0; i < R; ++i) {
+        double row = 0.0;
+        for (int j = 0; j < R; ++j) row += f.D[i][j] * v[j];
+        p.damp += row * v[i];
+      }
     return p;
   };
   double e_in = energy_.input_J, e_dash = energy_.damping_J, e_damp = energy_.equivalent_damper_J;
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   double max_res = max_residual_, max_in = out.max_abs_input_J;
+  // The deck's extremes in locals: a store through `out` each step would make the compiler
+  // reload the recurrence after it (they might alias).
+  double x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m,
+         t_peak = out.deck_peak_time_s;
+  auto note = [&](double x, double at) {
+    x_max = std::max(x_max, x);
+    x_min = std::min(x_min, x);
+    if (std::abs(x) > x_peak) x_peak = std::abs(x), t_peak = at;
+  };
+  auto peaks_to_out = [&] {
+    out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
+  };
+  auto peaks_from_out = [&] {
+    x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m, t_peak = out.deck_peak_time_s;
+  };
   Power p0 = power(y + R, ag0);
   auto write_back = [&] {
     energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
@@ -1173,7 +1242,7 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
       const double v0 = y[R + f.deck], v1 = y1[R + f.deck];
       const double a0 = y[2 * R + f.deck], a1 = y1[2 * R + f.deck];
       if (!(v0 * v1 > 0.0 && std::min(std::abs(v0), std::abs(v1)) > 0.125 * h * std::abs(a1 - a0)))
-        cubic_peak(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h, out);
+        cubic_extremes(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h, note);
     } else {
       for (int nd = 0; nd < f.nodes; ++nd) {
         const auto& m = f.node_v[nd];
@@ -1196,10 +1265,12 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
           k0.x(i) = y[j] + sys.s0(i), k0.v(i) = y[R + j], k0.a(i) = y[2 * R + j];
           k1.x(i) = y1[j] + sys.s0(i), k1.v(i) = y1[R + j], k1.a(i) = y1[2 * R + j];
         }
+        peaks_to_out();
         interior_peak(mask, k0, k1, t1 - h, h, out);
+        peaks_from_out();
       }
     }
-    note_peak(xd, t1, out);
+    note(xd, t1);
     double stored = f.e0;
     for (int i = 0; i < 2 * R; ++i) {
       double row = i < R ? f.l[i] : 0.0;
@@ -1220,6 +1291,7 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     }
   }
   write_back();
+  peaks_to_out();
   return n;
 }
 
@@ -1429,16 +1501,7 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
 }
 
 void Engine::cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const {
-  // Within a step the method's displacement is the cubic
-  //   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
-  // which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
-  double roots[2];
-  const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
-  for (int i = 0; i < nr; ++i) {
-    const double s = roots[i];
-    if (!(s > 0.0 && s < h)) continue;
-    note_peak(x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h))), t + s, out);
-  }
+  cubic_extremes(x0, v0, a0, a1, t, h, [&](double x, double at) { note_peak(x, at, out); });
 }
 
 void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h) {
