@@ -193,6 +193,7 @@ struct Recurrence {
   /// Kinetic + strain energy as (q, q')^T Q (q, q') + l . q + e0: every spring's
   /// k/2 (w . q + off)^2 and every mass's m/2 q'^2, expanded once.
   double Q[2 * kFastMaxR][2 * kFastMaxR] = {};
+  bool strain_diagonal = false;  ///< Q's q block diagonal (no spring between reduced dofs)
   double l[kFastMaxR] = {};
   double e0 = 0.0;
   int nsw = 0;
@@ -509,34 +510,63 @@ class Engine {
   static void exact_series(const StateSystem& sys, const Vec& fr, const Vec& q, const Vec& qd, double ag0,
                            double ag1, double h, Vec& q1, Vec& qd1, Vec& qdd1) {
     const int r = sys.r;
-    Vec dq = q, dv = qd;  // d_k, position and velocity parts
-    q1 = q, qd1 = qd;
-    double scale = 1.0;   // h^k / k!
+    double dq[kMaxDof], dv[kMaxDof], nq[kMaxDof], nv[kMaxDof], sq[kMaxDof], sv[kMaxDof];
+    for (int j = 0; j < r; ++j) dq[j] = sq[j] = q(j), dv[j] = sv[j] = qd(j);
+    double scale = 1.0;  // h^k / k!
     int unchanged = 0;
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0; k < 60 && unchanged < 2; ++k) {
       // d_k+1 = A d_k (+ c0 for k = 0, + c1 for k = 1)
-      Vec nq = dv;
-      Vec nv = -(sys.Kr * dq + sys.Cr * dv);
-      for (int j = 0; j < r; ++j) {
-        nv(j) /= sys.mr(j);
-        if (k == 0) nv(j) += fr(j) / sys.mr(j) - ag0;
-        if (k == 1) nv(j) += -(ag1 - ag0) / h;
+      bool same = true;
+      for (int i = 0; i < r; ++i) {
+        double f = 0.0;
+        if (sys.diagonal) {
+          f = sys.Kr(i, i) * dq[i] + sys.Cr(i, i) * dv[i];
+        } else {
+          for (int j = 0; j < r; ++j) f += sys.Kr(i, j) * dq[j] + sys.Cr(i, j) * dv[j];
+        }
+        nq[i] = dv[i];
+        nv[i] = -f / sys.mr(i);
+        if (k == 0) nv[i] += fr(i) / sys.mr(i) - ag0;
+        if (k == 1) nv[i] += -(ag1 - ag0) / h;
       }
       scale *= h / (k + 1);
-      const Vec tq = scale * nq, tv = scale * nv;
-      const Vec oq = q1, ov = qd1;
-      q1 += tq, qd1 += tv;
-      dq = nq, dv = nv;
-      unchanged = q1 == oq && qd1 == ov ? unchanged + 1 : 0;
-      if (k >= 2 && unchanged == 2) break;
+      for (int i = 0; i < r; ++i) {
+        const double oq = sq[i], ov = sv[i];
+        sq[i] += scale * nq[i], sv[i] += scale * nv[i];
+        same = same && sq[i] == oq && sv[i] == ov;
+        dq[i] = nq[i], dv[i] = nv[i];
+      }
+      unchanged = k >= 1 && same ? unchanged + 1 : 0;
     }
-    const Vec rhs = fr - sys.mr * ag1 - sys.Cr * qd1 - sys.Kr * q1;
-    qdd1.resize(r);
-    for (int j = 0; j < r; ++j) qdd1(j) = rhs(j) / sys.mr(j);
+    q1.resize(r), qd1.resize(r), qdd1.resize(r);
+    for (int i = 0; i < r; ++i) q1(i) = sq[i], qd1(i) = sv[i];
+    for (int i = 0; i < r; ++i) {
+      double f = fr(i) - sys.mr(i) * ag1;
+      for (int j = 0; j < r; ++j) f -= sys.Cr(i, j) * sv[j] + sys.Kr(i, j) * sq[j];
+      qdd1(i) = f / sys.mr(i);
+    }
   }
 
   static Eigen::MatrixXd augmented_exp(const StateSystem& sys, double h) {
     const int r = sys.r, n2 = 2 * r;
+    if (sys.diagonal && r > 1) {
+      // The dofs do not interact: the augmented matrix is block diagonal under a
+      // permutation, one 6 x 6 block (q_j, q_j', and their two load entries) per dof, and
+      // so is its exponential.
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(3 * n2, 3 * n2);
+      for (int j = 0; j < r; ++j) {
+        Eigen::Matrix<double, 6, 6> b = Eigen::Matrix<double, 6, 6>::Zero();
+        b(0, 1) = 1.0;
+        b(1, 0) = -sys.Kr(j, j) / sys.mr(j);
+        b(1, 1) = -sys.Cr(j, j) / sys.mr(j);
+        b(0, 2) = b(1, 3) = b(2, 4) = b(3, 5) = 1.0;
+        const Eigen::Matrix<double, 6, 6> e = (b * h).exp();
+        const int at[6] = {j, r + j, n2 + j, n2 + r + j, 2 * n2 + j, 2 * n2 + r + j};
+        for (int a = 0; a < 6; ++a)
+          for (int c = 0; c < 6; ++c) E(at[a], at[c]) = e(a, c);
+      }
+      return E;
+    }
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * n2, 3 * n2);
     for (int i = 0; i < r; ++i) {
       B(i, r + i) = 1.0;
@@ -985,6 +1015,9 @@ void Engine::build_recurrence(std::uint32_t mask) {
         const int c = j >= 0 ? j : N + 3 + j;
         for (int i = 0; i < r; ++i) f.node_v[nd][c][i] = qd1(i);
       }
+      for (int c = 0; c < N; ++c)
+        for (int i = 0; i < r; ++i)
+          if (i != c % r && f.node_v[nd][c][i] != 0.0) f.decoupled = false;
     }
   }
 
@@ -1022,6 +1055,11 @@ void Engine::build_recurrence(std::uint32_t mask) {
       for (int j = 0; j < r; ++j) f.D[i][j] += g.damping_N_s_per_m * w[i] * w[j];
     f.has_dampers = true;
   }
+
+  f.strain_diagonal = true;
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j)
+      if (i != j && f.Q[i][j] != 0.0) f.strain_diagonal = false;
 
   // Switching functions as forms, found by evaluating them on unit states.
   Kin kin;
@@ -1210,12 +1248,13 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     const double ag1 = ag_(t1);
     double y1[N];
     for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
+    // (The exact step does not depend on q'': its columns of A are zero and skipped.)
     if (R > 1 && f.decoupled) {
       // The same sums without the zero products, in the same order.
-      for (int j = 0; j < N; ++j)
+      for (int j = 0; j < (exact ? 2 * R : N); ++j)
         for (int i = j % R; i < N; i += R) y1[i] += f.At[j][i] * y[j];
     } else {
-      for (int j = 0; j < N; ++j)
+      for (int j = 0; j < (exact ? 2 * R : N); ++j)
         for (int i = 0; i < N; ++i) y1[i] += f.At[j][i] * y[j];
     }
     bool clear = true;
@@ -1248,8 +1287,12 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
         const auto& m = f.node_v[nd];
         double v[R];
         for (int j = 0; j < R; ++j) v[j] = m[N][j] * ag0 + m[N + 1][j] * ag1 + m[N + 2][j];
-        for (int i = 0; i < N; ++i)
-          for (int j = 0; j < R; ++j) v[j] += m[i][j] * y[i];
+        if (R > 1 && f.decoupled) {
+          for (int i = 0; i < 2 * R; ++i) v[i % R] += m[i][i % R] * y[i];
+        } else {
+          for (int i = 0; i < 2 * R; ++i)
+            for (int j = 0; j < R; ++j) v[j] += m[i][j] * y[i];
+        }
         const Power pn = power(v, ag0 + (ag1 - ag0) * f.node_frac[nd]);
         e_in += f.node_weight[nd] * pn.input;
         e_dash += f.node_weight[nd] * pn.dash;
@@ -1271,11 +1314,16 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
       }
     }
     note(xd, t1);
+    // Kinetic (diagonal in q') plus strain energy (q's block of Q, diagonal in model 2).
     double stored = f.e0;
-    for (int i = 0; i < 2 * R; ++i) {
-      double row = i < R ? f.l[i] : 0.0;
-      for (int j = 0; j < 2 * R; ++j) row += f.Q[i][j] * y1[j];
-      stored += row * y1[i];
+    for (int i = 0; i < R; ++i) {
+      double row = f.l[i];
+      if (f.strain_diagonal) {
+        row += f.Q[i][i] * y1[i];
+      } else {
+        for (int j = 0; j < R; ++j) row += f.Q[i][j] * y1[j];
+      }
+      stored += row * y1[i] + f.Q[R + i][R + i] * y1[R + i] * y1[R + i];
     }
     const double residual = fixed + e_in - (stored + e_dash + e_damp);
     max_in = std::max(max_in, std::abs(e_in));
@@ -1525,6 +1573,8 @@ void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double
     for (int j = 0; j < nodes; ++j) {
       const double f = (j / 3 + kNode[j % 3]) / panels;  // fraction of the step
       if (nominal) exact_apply(sys, sys.exact_nodes[j], sys.fr, q, qd, ag0, ag1, h, f * h, q1, qd1, qdd1);
+      else if ((omega_max_ + rate_max_) * f * h <= 1.0)
+        exact_series(sys, sys.fr, q, qd, ag0, ag0 + (ag1 - ag0) * f, f * h, q1, qd1, qdd1);
       else exact_apply(sys, augmented_exp(sys, f * h), sys.fr, q, qd, ag0, ag1, h, f * h, q1, qd1, qdd1);
       expand(sys, q1, qd1, qdd1, p);
       const double w = kWeight[j % 3] * h / panels;
