@@ -809,7 +809,9 @@ class Engine {
 
   void build_recurrence(std::uint32_t mask);
   long fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
-  template <int R, int S>
+  template <bool E>
+  long fast_shape(int r, int nsw, std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
+  template <int R, int S, bool E>
   long fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
 };
 
@@ -1131,20 +1133,26 @@ long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_en
   // model 2: up to three dofs, two or four switches); any other takes the same code with counts
   // read at run time.
   const int r = fast_[mask]->r, nsw = fast_[mask]->nsw;
+  if (s_.integrator == model::IntegratorKind::kExact) return fast_shape<true>(r, nsw, mask, k, t, n, n_end, out);
+  return fast_shape<false>(r, nsw, mask, k, t, n, n_end, out);
+}
+
+template <bool E>
+long Engine::fast_shape(int r, int nsw, std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
   switch (r * 8 + nsw) {
-    case 8 + 0: return fast_run<1, 0>(mask, k, t, n, n_end, out);
-    case 8 + 2: return fast_run<1, 2>(mask, k, t, n, n_end, out);
-    case 8 + 4: return fast_run<1, 4>(mask, k, t, n, n_end, out);
-    case 16 + 2: return fast_run<2, 2>(mask, k, t, n, n_end, out);
-    case 16 + 4: return fast_run<2, 4>(mask, k, t, n, n_end, out);
-    case 24 + 2: return fast_run<3, 2>(mask, k, t, n, n_end, out);
-    case 24 + 4: return fast_run<3, 4>(mask, k, t, n, n_end, out);
+    case 8 + 0: return fast_run<1, 0, E>(mask, k, t, n, n_end, out);
+    case 8 + 2: return fast_run<1, 2, E>(mask, k, t, n, n_end, out);
+    case 8 + 4: return fast_run<1, 4, E>(mask, k, t, n, n_end, out);
+    case 16 + 2: return fast_run<2, 2, E>(mask, k, t, n, n_end, out);
+    case 16 + 4: return fast_run<2, 4, E>(mask, k, t, n, n_end, out);
+    case 24 + 2: return fast_run<3, 2, E>(mask, k, t, n, n_end, out);
+    case 24 + 4: return fast_run<3, 4, E>(mask, k, t, n, n_end, out);
     default: break;
   }
   switch (r) {
-    case 1: return fast_run<1, -1>(mask, k, t, n, n_end, out);
-    case 2: return fast_run<2, -1>(mask, k, t, n, n_end, out);
-    case 3: return fast_run<3, -1>(mask, k, t, n, n_end, out);
+    case 1: return fast_run<1, -1, E>(mask, k, t, n, n_end, out);
+    case 2: return fast_run<2, -1, E>(mask, k, t, n, n_end, out);
+    case 3: return fast_run<3, -1, E>(mask, k, t, n, n_end, out);
     default: return n;
   }
 }
@@ -1155,13 +1163,14 @@ long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_en
 /// which the general step then takes with event location. The energy ledger and the
 /// deck's extremes are those of the general step (Simpson on the step's interpolant, or
 /// the exact integrator's Gauss nodes). Fixed sizes, no allocation, no call per step.
-template <int R, int S>
+template <int R, int S, bool E>
 long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
   constexpr int N = 3 * R;
+  constexpr bool exact = E;  // the exact integrator (Gauss-node ledger), else Simpson
   const Recurrence& f = *fast_[mask];
   const StateSystem& sys = systems_[mask];
   const double h = s_.dt_s;
-  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;  // the loop's constants, once
   const bool history = s_.record_history;
   const long stride = s_.output_stride;
   const int nsw = S >= 0 ? S : f.nsw;
@@ -1264,23 +1273,23 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
       const FastSwitch& s = f.sw[i];
       g1[i] = value(s, y1, ag1);
       c1[i] = s.dip ? curvature(s, y1) : 0.0;
-      clear &= std::min(g0[i], g1[i]) - 0.125 * h * h * std::max(c0[i], c1[i]) > s.clear;
+      clear &= std::min(g0[i], g1[i]) - hh8 * std::max(c0[i], c1[i]) > s.clear;
     }
     const double xd = y1[f.deck] + f.deck_off;
     if (!clear || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
 
     Power p1 = power(y1 + R, ag1);
-    if (!exact) {
+    if constexpr (!exact) {
       double vm[R];
-      for (int j = 0; j < R; ++j) vm[j] = y[R + j] + (h / 8.0) * (3.0 * y[2 * R + j] + y1[2 * R + j]);
+      for (int j = 0; j < R; ++j) vm[j] = y[R + j] + h8 * (3.0 * y[2 * R + j] + y1[2 * R + j]);
       const Power pm = power(vm, 0.5 * (ag0 + ag1));
-      e_in += h / 6.0 * (p0.input + 4.0 * pm.input + p1.input);
-      e_dash += h / 6.0 * (p0.dash + 4.0 * pm.dash + p1.dash);
-      e_damp += h / 6.0 * (p0.damp + 4.0 * pm.damp + p1.damp);
+      e_in += h6 * (p0.input + 4.0 * pm.input + p1.input);
+      e_dash += h6 * (p0.dash + 4.0 * pm.dash + p1.dash);
+      e_damp += h6 * (p0.damp + 4.0 * pm.damp + p1.damp);
       // The deck's extremes inside the step, on the cubic: only where its velocity can vanish.
       const double v0 = y[R + f.deck], v1 = y1[R + f.deck];
       const double a0 = y[2 * R + f.deck], a1 = y1[2 * R + f.deck];
-      if (!(v0 * v1 > 0.0 && std::min(std::abs(v0), std::abs(v1)) > 0.125 * h * std::abs(a1 - a0)))
+      if (!(v0 * v1 > 0.0 && std::min(std::abs(v0), std::abs(v1)) > h8 * std::abs(a1 - a0)))
         cubic_extremes(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h, note);
     } else {
       for (int nd = 0; nd < f.nodes; ++nd) {
