@@ -1,5 +1,6 @@
-// Google Benchmark suite: whole analyses and a calibration of the example bridge.
-//   ./build/bench/bridgepound_bench            (every benchmark, counters in the table)
+// Google Benchmark suite: the stepping rate over a long run, whole analyses of every model with
+// every integrator, a calibration and sweep throughput, on the example bridge.
+//   ./build/bench/bridgepound_bench --benchmark_counters_tabular=true   (every benchmark, counters as columns)
 // Uses the first 10 s of El Centro 1940 from ../shared where present, else the built-in
 // synthetic record (the benchmark's label says which).
 
