@@ -5,6 +5,7 @@
 // synthetic record (the benchmark's label says which).
 
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <filesystem>
 
@@ -34,73 +35,68 @@ bp::model::BridgeSpec example_bridge() {
   return b;
 }
 
+/// El Centro 1940 from ../shared where present, else the built-in synthetic record, up to
+/// duration_s (0: the whole record).
+bp::motion::GroundMotion el_centro(double duration_s) {
+  const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
+  bp::motion::MotionRequest r;
+  r.source = std::filesystem::exists(path) ? path : "builtin:synthetic";
+  return bp::motion::prepare(bp::motion::read_motion(r), 1.0, duration_s);
+}
+
 const bp::motion::GroundMotion& record() {
-  static const bp::motion::GroundMotion g = [] {
-    const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
-    bp::motion::MotionRequest r;
-    r.source = std::filesystem::exists(path) ? path : "builtin:synthetic";
-    return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 10.0);
-  }();
+  static const bp::motion::GroundMotion g = el_centro(10.0);
   return g;
 }
 
-void analysis(benchmark::State& state, bp::model::ModelKind kind,
-              bp::model::IntegratorKind integrator = bp::model::IntegratorKind::kWilsonTheta) {
+/// Analyses of one model without history, events located and the energy ledger kept;
+/// reports steps/s and analyses/s.
+void analyses(benchmark::State& state, bp::model::ModelKind kind, bp::model::IntegratorKind integrator,
+              const bp::motion::GroundMotion& motion, double dt_s) {
   const auto m = bp::model::build_model(example_bridge(), kind);
   bp::integrate::SolverSettings s;
   s.integrator = integrator;
-  s.dt_s = 0.005;
+  s.dt_s = dt_s;
   s.record_history = false;
   long steps = 0;
   for (auto _ : state) {
-    const auto r = bp::integrate::simulate(m, record(), s);
+    const auto r = bp::integrate::simulate(m, motion, s);
     benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
     steps += r.steps;
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["analyses_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(record().source.rfind("builtin:", 0) == 0 ? "synthetic 10 s, dt 0.005" : "El Centro 10 s, dt 0.005");
+  state.SetLabel(fmt::format("{}, {}, {} {:g} s, dt {:g}", bp::model::model_name(kind),
+                             bp::model::integrator_name(integrator),
+                             motion.source.rfind("builtin:", 0) == 0 ? "synthetic" : "El Centro",
+                             motion.analysis_end_s(), dt_s));
 }
 
-void BM_Model1Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kGapSpring); }
-void BM_Model2Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kClassicalImpact); }
-void BM_Model3Analysis(benchmark::State& s) { analysis(s, bp::model::ModelKind::kEquivalentDamper); }
+void BM_Model1Analysis(benchmark::State& s) {
+  analyses(s, bp::model::ModelKind::kGapSpring, bp::model::IntegratorKind::kWilsonTheta, record(), 0.005);
+}
+void BM_Model2Analysis(benchmark::State& s) {
+  analyses(s, bp::model::ModelKind::kClassicalImpact, bp::model::IntegratorKind::kWilsonTheta, record(), 0.005);
+}
+void BM_Model3Analysis(benchmark::State& s) {
+  analyses(s, bp::model::ModelKind::kEquivalentDamper, bp::model::IntegratorKind::kWilsonTheta, record(), 0.005);
+}
 
-/// Every model with every integrator: state.range(0) = model 1..3, range(1) = integrator.
+/// Every model with every integrator, 10 s at dt = 0.005: range(0) = model 1..3,
+/// range(1) = integrator (0 Wilson theta, 1 Newmark, 2 HHT, 3 exact).
 void BM_ModelIntegrator(benchmark::State& s) {
-  const auto kind = static_cast<bp::model::ModelKind>(s.range(0));
-  const auto integ = static_cast<bp::model::IntegratorKind>(s.range(1));
-  analysis(s, kind, integ);
-  s.SetLabel(std::string(bp::model::model_name(kind)) + ", " + bp::model::integrator_name(integ));
+  analyses(s, static_cast<bp::model::ModelKind>(s.range(0)), static_cast<bp::model::IntegratorKind>(s.range(1)),
+           record(), 0.005);
 }
 
-/// The stepping rate over a long run: the whole El Centro record (or 60 s of the synthetic
-/// one) at dt = 0.0005, every model with every integrator, no history, events located and
-/// the energy ledger kept. range(0) = model 1..3, range(1) = integrator.
-void BM_Steps(benchmark::State& state) {
-  static const bp::motion::GroundMotion long_record = [] {
-    const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
-    bp::motion::MotionRequest r;
-    r.source = std::filesystem::exists(path) ? path : "builtin:synthetic";
-    return bp::motion::prepare(bp::motion::read_motion(r), 1.0, 0.0);
-  }();
-  const auto kind = static_cast<bp::model::ModelKind>(state.range(0));
-  const auto integ = static_cast<bp::model::IntegratorKind>(state.range(1));
-  const auto m = bp::model::build_model(example_bridge(), kind);
-  bp::integrate::SolverSettings s;
-  s.integrator = integ;
-  s.dt_s = 0.0005;
-  s.record_history = false;
-  long steps = 0;
-  for (auto _ : state) {
-    const auto r = bp::integrate::simulate(m, long_record, s);
-    benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
-    steps += r.steps;
-  }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.SetLabel(std::string(bp::model::model_name(kind)) + ", " + bp::model::integrator_name(integ) + ", " +
-                 std::to_string(steps / std::max<long>(1, static_cast<long>(state.iterations()))) + " steps");
+/// The stepping rate over a long run: the whole El Centro record (40 s; or the synthetic
+/// one) at dt = 0.0005, so that the per-analysis set-up and the events weigh little;
+/// range(0) = model 1..3, range(1) = integrator (0 Wilson theta, 3 exact).
+void BM_Steps(benchmark::State& s) {
+  static const bp::motion::GroundMotion whole = el_centro(0.0);
+  analyses(s, static_cast<bp::model::ModelKind>(s.range(0)), static_cast<bp::model::IntegratorKind>(s.range(1)),
+           whole, 0.0005);
 }
 BENCHMARK(BM_Steps)->ArgsProduct({{1, 2, 3}, {0, 3}})->Unit(benchmark::kMillisecond);
 

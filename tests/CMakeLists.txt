@@ -30,5 +30,7 @@ add_subdirectory(package)
 if(NOT BRIDGEPOUND_SANITIZE)
   add_executable(bridgepound_alloc_tests alloc/test_no_allocation.cpp)
   target_link_libraries(bridgepound_alloc_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main)
+  target_compile_definitions(bridgepound_alloc_tests PRIVATE
+    BRIDGEPOUND_SHARED_MOTIONS="${CMAKE_SOURCE_DIR}/../shared/data/ground-motions")
   gtest_discover_tests(bridgepound_alloc_tests DISCOVERY_TIMEOUT 60)
 endif()

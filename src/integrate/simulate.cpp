@@ -146,7 +146,6 @@ struct WilsonCoef {
 /// multi-span bridge) takes the general step, which gives the same result more slowly.
 inline constexpr int kFastMaxR = 3;
 inline constexpr int kFastMaxN = 3 * kFastMaxR;
-inline constexpr int kFastMaxTerms = 8;     ///< strain and damper terms of one state
 inline constexpr int kFastMaxSwitches = 8;
 inline constexpr int kFastMaxNodes = 12;    ///< Gauss nodes of an exact step's energy sums
 

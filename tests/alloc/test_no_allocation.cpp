@@ -9,9 +9,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "bridgepound/integrate/simulate.hpp"
-#include "bridgepound/model/model.hpp"
-#include "bridgepound/motion/ground_motion.hpp"
+#include "../support.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -29,28 +27,16 @@ namespace {
 
 namespace bp = bridgepound;
 
+/// The example bridge with gaps that never close (no event in any analysis) and bilinear
+/// soil in model 2 (its switches are checked every step).
 bp::model::BridgeSpec bridge() {
-  bp::model::BridgeSpec b;
-  b.deck_mass_kg = 8.0e5;
-  b.pier_stiffness_N_per_m = 4.93e7;
-  b.pier_damping_ratio = 0.05;
-  bp::model::AbutmentSpec a;
-  a.gap_m = 10.0;  // never closed: no event in any analysis
-  a.stiffness_N_per_m = 1.5e8;
-  a.tension_stiffness_N_per_m = 0.5e8;  // bilinear soil in model 2: its switches are checked
-  a.mass_kg = 2.0e5;
-  a.restitution = 0.6;
-  a.equivalent_damping_N_s_per_m = 3.4e6;
-  b.left = b.right = a;
+  auto b = bptest::example_bridge();
+  for (auto* a : {&b.left, &b.right}) a->gap_m = 10.0, a->tension_stiffness_N_per_m = 0.5e8;
   return b;
 }
 
 long allocations_of(const bp::model::Model& m, bp::model::IntegratorKind integrator, double duration_s) {
-  bp::motion::GroundMotion g;
-  g.source = "sine";
-  g.dt_s = 0.01;
-  const long n = static_cast<long>(duration_s / g.dt_s) + 1;
-  for (long i = 0; i < n; ++i) g.accel_m_s2.push_back(0.5 * std::sin(2.0 * 3.141592653589793 * 1.3 * i * g.dt_s));
+  const auto g = bptest::sine(0.5, 1.3, duration_s, 0.01);
   bp::integrate::SolverSettings s;
   s.integrator = integrator;
   s.dt_s = 0.005;
