@@ -40,14 +40,18 @@ inline bool launched_by_mpi() {
 
 /// This process's rank by the launcher's environment (0 when none says).
 inline long launcher_rank() {
-  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"})
     if (const long r = detail::env_long(v); r >= 0) return r;
   return 0;
 }
 
-/// True when an MPI launcher started this process together with others.
+/// True when a launcher started this process together with others. Under `srun --mpi=pmix`
+/// only PMIX_RANK is set (not the size), so Slurm's own count of the step's tasks is asked
+/// too: SLURM_STEP_NUM_TASKS, 1 in a batch script itself (its step is one task), N in every
+/// task of `srun -n N` with or without --mpi.
 inline bool launched_with_others() {
-  return detail::env_long("OMPI_COMM_WORLD_SIZE") > 1 || detail::env_long("PMI_SIZE") > 1 || launcher_rank() > 0;
+  return detail::env_long("OMPI_COMM_WORLD_SIZE") > 1 || detail::env_long("PMI_SIZE") > 1 ||
+         detail::env_long("SLURM_STEP_NUM_TASKS") > 1 || launcher_rank() > 0;
 }
 
 /// What the coordinator measured, for the sweep's summary and docs/cluster.md's cost model.
