@@ -30,6 +30,16 @@ void write_all(int fd, const std::string& s, const fs::path& path) {
   }
 }
 
+/// Puts what was written on the disk or the file server. EINVAL: a file that cannot be
+/// synchronised (a pipe, some special file systems), nothing to do.
+void sync_data(int fd, const fs::path& path) {
+  while (::fdatasync(fd) != 0) {
+    if (errno == EINTR) continue;
+    if (errno == EINVAL || errno == EROFS) return;
+    throw std::runtime_error("cannot write the sweep journal " + path.string() + ": " + std::strerror(errno));
+  }
+}
+
 }  // namespace
 
 std::string fingerprint(const std::string& bytes) {
@@ -80,10 +90,14 @@ Journal::Journal(fs::path path, const std::string& fp, bool resume) : path_(std:
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot open the sweep journal " + path_.string() + ": " + std::strerror(errno));
   if (!exists) write_all(fd_, kHeader + fp + "\n", path_);
+  synced_ = std::chrono::steady_clock::now();
 }
 
 Journal::~Journal() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0) {
+    ::fdatasync(fd_);  // a sweep that failed keeps its rows for --resume; best effort here
+    ::close(fd_);
+  }
 }
 
 void Journal::append(std::size_t index, const std::string& row) {
@@ -91,6 +105,11 @@ void Journal::append(std::size_t index, const std::string& row) {
   if (line.empty() || line.back() != '\n') line += '\n';
   std::lock_guard<std::mutex> lock(mutex_);
   write_all(fd_, line, path_);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - synced_ >= std::chrono::seconds(1)) {
+    sync_data(fd_, path_);
+    synced_ = now;
+  }
 }
 
 void Journal::remove() {

@@ -2,8 +2,12 @@
 /// The journal that lets a sweep survive a crash or a kill: every finished case's row is
 /// appended (one write per line) as it finishes; `sweep --resume` reads the complete lines
 /// back, runs only the cases missing and writes the same results.csv as an uninterrupted run.
-/// A line cut short by the kill is dropped and its case run again.
+/// A line cut short by the kill is dropped and its case run again. A killed process loses
+/// nothing written (the rows are in the kernel's page cache); a machine that fails loses at
+/// most the last second's rows: append calls fdatasync(2) when a second has passed since the
+/// last one, which on NFS or Lustre is what puts the rows on the server.
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -25,7 +29,8 @@ class Journal {
 
   /// Rows finished before, by case index (each ends with '\n').
   const std::map<std::size_t, std::string>& done() const { return done_; }
-  /// Appends a finished row (thread-safe; one write(2) per line).
+  /// Appends a finished row (thread-safe; one write(2) per line, an fdatasync at most once
+  /// a second).
   void append(std::size_t index, const std::string& row);
   /// Deletes the journal file (after the results are in place).
   void remove();
@@ -35,6 +40,7 @@ class Journal {
   std::filesystem::path path_;
   int fd_ = -1;
   std::mutex mutex_;
+  std::chrono::steady_clock::time_point synced_;
   std::map<std::size_t, std::string> done_;
 };
 
