@@ -4,7 +4,9 @@
 // Messages (MPI_BYTE, sizes found with MPI_Probe):
 //   kTagStart  0 -> r: u8 go, then the inputs' fingerprint (go = 0: rank 0 failed, stop)
 //   kTagReport r -> 0: u8 final, u8 request, u32 threads, u64 rows, then per row u64 index,
-//                      u64 length and its text; when final, the rank's error (see Failure)
+//                      u64 length and its text; when final, the rank's error (see Failure).
+//                      Sent at least every kHeartbeat (empty if need be): a rank silent for
+//                      the silence timeout is taken for dead or hung, and rank 0 ends the job.
 //   kTagChunk  0 -> r: u64 case indices to run next; none: every case is handed out
 // No call blocks in MPI: waits poll (MPI_Iprobe) with short sleeps, so a waiting thread does
 // not take a core from the analyses.
@@ -21,6 +23,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <exception>
@@ -47,6 +50,38 @@ constexpr auto kPoll = std::chrono::microseconds(250);
 /// or when it has kBatchRows): what a rank that dies can lose besides its cases in progress.
 constexpr auto kRowsEvery = std::chrono::milliseconds(10);
 constexpr std::size_t kBatchRows = 256;
+/// A rank reports at least this often, with no rows if it has none, from the time it has
+/// read the study until its final report (its MPI thread does; its analyses may take longer).
+constexpr auto kHeartbeat = std::chrono::seconds(1);
+/// Rank 0 ends the job (MPI_Abort) when a rank that has not sent its final report has sent
+/// nothing for this long: a rank that died, under a launcher that does not end the job when a
+/// rank dies (srun without --kill-on-bad-exit), or hung. BRIDGEPOUND_MPI_SILENCE_TIMEOUT
+/// (seconds) sets it; it must exceed the time a rank takes to read the study.
+constexpr double kSilenceTimeoutS = 60.0;
+
+double silence_timeout_s() {
+  static const double t = [] {
+    const char* v = std::getenv("BRIDGEPOUND_MPI_SILENCE_TIMEOUT");
+    const double s = v && *v ? std::strtod(v, nullptr) : 0.0;
+    return s > 0.0 ? s : kSilenceTimeoutS;
+  }();
+  return t;
+}
+
+/// Ends the job because `rank` is silent (dead or hung): every rank, at once. Not an
+/// exception: the analyses' threads cannot be stopped and the other ranks are waiting. The
+/// journal keeps every row rank 0 received.
+[[noreturn]] void abort_silent(int rank, const char* how, double seconds) {
+  int me = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  std::fprintf(stderr,
+               "bridgepound: error: MPI rank %d has %s for %.0f s (its node failed, or it hung): rank %d ends the "
+               "job. The journal keeps every row rank 0 received: run the sweep again with --resume to finish it\n",
+               rank, how, seconds, me);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();  // MPI_Abort does not return
+}
 
 /// The cores this process may run on (its affinity mask: what mpirun's binding or Slurm's
 /// --cpus-per-task gives it), at least 1.
@@ -101,9 +136,12 @@ struct Reader {
 void send(const std::string& b, int to, int tag) {
   MPI_Request request;
   check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request), "MPI_Isend");
+  const auto t0 = std::chrono::steady_clock::now();
   for (int done = 0;;) {
     check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "MPI_Test");
     if (done) return;
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (waited > silence_timeout_s()) abort_silent(to, "taken no message", waited);
     std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
 }
@@ -122,9 +160,14 @@ std::optional<std::string> try_receive(int from, int tag, int* source = nullptr)
   return b;
 }
 
+/// Waits for a message from `from`, which answers at once when it is alive (rank 0's start
+/// and its answers to requests).
 std::string receive(int from, int tag) {
+  const auto t0 = std::chrono::steady_clock::now();
   while (true) {
     if (auto b = try_receive(from, tag)) return *b;
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (waited > silence_timeout_s()) abort_silent(from, "sent nothing", waited);
     std::this_thread::sleep_for(kPoll);
   }
 }
@@ -211,11 +254,12 @@ Failure failure_of(std::exception_ptr e, bool before_cases, std::uint64_t index)
   return f;
 }
 
-/// A test-only fault (docs/cluster.md): with BRIDGEPOUND_TEST_MPI_KILL_AFTER=N in the
-/// environment, rank 1 kills itself with SIGKILL once it has sent N rows, as a node that
-/// fails would die.
-long kill_after() {
-  const char* v = std::getenv("BRIDGEPOUND_TEST_MPI_KILL_AFTER");
+/// Test-only faults (docs/cluster.md): with BRIDGEPOUND_TEST_MPI_KILL_AFTER=N in the
+/// environment, rank 1 kills itself with SIGKILL once rank 0 has journaled N of its rows, as a
+/// node that fails would die; with BRIDGEPOUND_TEST_MPI_HANG_AFTER=N its MPI thread stops
+/// there instead and never sends again, as a hung node or a dead one under srun would.
+long test_fault_after(const char* name) {
+  const char* v = std::getenv(name);
   return v && *v ? std::strtol(v, nullptr, 10) : -1;
 }
 
@@ -310,15 +354,29 @@ std::string Session::coordinate(const study::StudySpec& s, const study::Options&
   // Serve the other ranks until each has sent its final report.
   int active = size_ - 1;
   std::exception_ptr journal_error;
+  const double silence_s = silence_timeout_s();
+  std::vector<std::chrono::steady_clock::time_point> heard(static_cast<std::size_t>(size_),
+                                                           std::chrono::steady_clock::now());
+  std::vector<char> finished_rank(static_cast<std::size_t>(size_), 0);
+  auto last_look = std::chrono::steady_clock::now();
   try {
     while (active > 0) {
       int from = 0;
       auto msg = try_receive(MPI_ANY_SOURCE, kTagReport, &from);
+      const auto t0 = std::chrono::steady_clock::now();
+      if (t0 - last_look >= std::chrono::milliseconds(100)) {  // a rank silent for too long?
+        last_look = t0;
+        for (int q = 1; q < size_; ++q) {
+          const double silent = std::chrono::duration<double>(t0 - heard[static_cast<std::size_t>(q)]).count();
+          if (finished_rank[static_cast<std::size_t>(q)] || (msg && q == from) || silent < silence_s) continue;
+          abort_silent(q, "sent nothing", silent);
+        }
+      }
       if (!msg) {
         std::this_thread::sleep_for(kServePoll);
         continue;
       }
-      const auto t0 = std::chrono::steady_clock::now();
+      heard[static_cast<std::size_t>(from)] = t0;
       Reader r{*msg};
       const bool final = r.get<std::uint8_t>() != 0, request = r.get<std::uint8_t>() != 0;
       const int their_threads = static_cast<int>(r.get<std::uint32_t>());
@@ -355,6 +413,7 @@ std::string Session::coordinate(const study::StudySpec& s, const study::Options&
         }
         if (final) {
           --active;
+          finished_rank[static_cast<std::size_t>(from)] = 1;
           Failure f = get_failure(r);
           if (f.kind != Kind::kNone) note(std::move(f));
         }
@@ -459,9 +518,11 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
     wake_mpi.notify_one();
   });
 
-  const long die_after = rank_ == 1 ? kill_after() : -1;
+  const long die_after = rank_ == 1 ? test_fault_after("BRIDGEPOUND_TEST_MPI_KILL_AFTER") : -1;
+  const long hang_after = rank_ == 1 ? test_fault_after("BRIDGEPOUND_TEST_MPI_HANG_AFTER") : -1;
   std::size_t sent = 0;
   auto last_sent = std::chrono::steady_clock::now();
+  auto last_report = last_sent - kHeartbeat;  // the first report at once: rank 0 hears this rank is up
   while (true) {
     if (asked) {
       if (auto b = try_receive(0, kTagChunk)) {
@@ -493,11 +554,28 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
       if (request) asked = true;
       if (final && error) f = failure_of(error, taken.empty() && !started, taken.empty() ? 0 : *taken.begin());
     }
-    if (out.empty() && !request && !final) continue;
+    if (out.empty() && !request && !final && std::chrono::steady_clock::now() - last_report < kHeartbeat) continue;
     report(final, request, out, f);
-    if (!out.empty()) last_sent = std::chrono::steady_clock::now();
+    last_report = std::chrono::steady_clock::now();
+    if (!out.empty()) last_sent = last_report;
     sent += out.size();
-    if (die_after >= 0 && sent >= static_cast<std::size_t>(die_after)) raise(SIGKILL);
+    const bool die = die_after >= 0 && sent >= static_cast<std::size_t>(die_after);
+    const bool hang = hang_after >= 0 && sent >= static_cast<std::size_t>(hang_after);
+    if ((die || hang) && !final) {
+      // Rank 0 journals a report's rows before it answers its request, and its answers come
+      // in order: once the answer to a request sent after these rows is here, they are in the
+      // journal. (Not at once: MPI_Isend of a short message completes before rank 0 has it.)
+      if (!request) {
+        std::unique_lock<std::mutex> lock(m);
+        const bool pending = asked;
+        lock.unlock();
+        if (pending) (void)receive(0, kTagChunk);  // the answer to a request sent before these rows
+        report(false, true, {}, Failure{});
+      }
+      (void)receive(0, kTagChunk);
+      if (die) raise(SIGKILL);
+      while (true) std::this_thread::sleep_for(std::chrono::seconds(1));  // hung: mpirun's abort ends it
+    }
     if (final) break;
   }
   compute.join();

@@ -8,6 +8,8 @@
 // arrives (the sweep journal, so --resume works as for one process) and writes results.csv.
 // Every other rank runs its chunks on its cores with run_study and streams the rows back as
 // they finish. A rank that dies loses only the cases it had not sent; --resume runs them.
+// Every rank reports at least once a second; a rank silent for 60 s (dead under a launcher
+// that does not end the job, or hung) makes rank 0 end the job with MPI_Abort, naming it.
 //
 // Only app/mpi_sweep.cpp includes mpi.h, and only the MPI build (BRIDGEPOUND_MPI, see
 // CMakeLists.txt) compiles it; launched_by_mpi() and launched_with_others() need no MPI, so

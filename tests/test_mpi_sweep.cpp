@@ -1,6 +1,7 @@
 // `mpirun -np N bridgepound sweep` (docs/cluster.md): 1 and 2 ranks write the results.csv of
 // one process byte for byte; a rank killed part-way loses no finished case of the others and
-// --resume completes the study; errors are those of one process, reported once. Compiled only
+// --resume completes the study; a rank that falls silent ends the job, named, instead of
+// hanging it; errors are those of one process, reported once. Compiled only
 // in the MPI build (tests/CMakeLists.txt); mpirun is BRIDGEPOUND_MPIEXEC, Open MPI's options
 // go in by environment (root in CI, two ranks even on one core).
 
@@ -43,8 +44,9 @@ Exit run(const std::vector<std::string>& args, const fs::path& dir, const std::v
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
     setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
-    // When a rank dies or fails, mpirun ends the others with SIGTERM, which Open MPI's
-    // runtime catches, and SIGKILL a second later: at once here, so the tests are short.
+    // When a rank dies or fails, mpirun sends the others SIGTERM (which ends them: neither
+    // bridgepound nor the MPI library catches it), then waits odls_base_sigkill_timeout (1 s)
+    // before a SIGKILL for any left: no wait here, so the tests are short.
     setenv("OMPI_MCA_odls_base_sigkill_timeout", "0", 1);
     if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(127);
     std::vector<char*> argv;
@@ -125,7 +127,9 @@ TEST(MpiSweep, ARankKilledPartWayLosesNoFinishedCaseAndResumeCompletes) {
   // 400 cases of about 2 ms each, so that rank 0 is still at work when mpirun ends it.
   write_study(d.path / "study.toml", 20, 10, "[set]\n\"analysis.dt\" = 0.002\n", 20.0);
   ASSERT_EQ(run({kCli, "sweep", "study.toml", "--out", "whole", "--jobs", "2"}, d.path).status, 0);
-  // Rank 1 dies (SIGKILL, as a failed node) after sending 10 rows; mpirun then ends rank 0.
+  // Rank 1 dies (SIGKILL, as a failed node) once rank 0 has answered a request sent after its
+  // first 10 rows, so they are journaled (rank 0 journals before it answers); mpirun then
+  // ends rank 0.
   const Exit killed = run(mpirun(2, {"sweep", "study.toml", "--out", "killed"}), d.path,
                           {"BRIDGEPOUND_TEST_MPI_KILL_AFTER=10"});
   EXPECT_NE(killed.status, 0);
@@ -144,6 +148,33 @@ TEST(MpiSweep, ARankKilledPartWayLosesNoFinishedCaseAndResumeCompletes) {
   for (const auto& e : fs::directory_iterator(d.path))
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
   std::printf("[ MEASURED ] 2 ranks, rank 1 killed: %d of 400 cases journaled; resumed: results.csv identical\n",
+              finished);
+}
+
+TEST(MpiSweep, ASilentRankEndsTheJobNamingItAndResumeCompletes) {
+  Folder d("silent");
+  write_study(d.path / "study.toml", 20, 10);  // 400 cases
+  // Rank 1's MPI thread stops after its first 10 rows are journaled, as a hung node would, or
+  // a dead one under a launcher that does not end the job (srun without --kill-on-bad-exit):
+  // rank 0 hears nothing from it for 3 s (60 s by default) and ends the job, saying which.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Exit hung = run(mpirun(2, {"sweep", "study.toml", "--out", "hung"}), d.path,
+                        {"BRIDGEPOUND_TEST_MPI_HANG_AFTER=10", "BRIDGEPOUND_MPI_SILENCE_TIMEOUT=3"});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(hung.status, 0);
+  EXPECT_EQ(count(hung.err, "bridgepound: error: MPI rank 1 has sent nothing for 3 s"), 1) << hung.err;
+  EXPECT_NE(hung.err.find("--resume"), std::string::npos) << hung.err;
+  EXPECT_FALSE(fs::exists(d.path / "hung"));
+  const fs::path journal = d.path / ".hung.sweep-journal";
+  ASSERT_TRUE(fs::exists(journal));
+  const int finished = count(bptest::slurp(journal), "\n") - 1;
+  EXPECT_GE(finished, 10);
+  // The journal is that of any sweep: one process finishes it.
+  const Exit resumed = run({kCli, "sweep", "study.toml", "--out", "hung", "--resume", "--jobs", "2"}, d.path);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(count(bptest::slurp(d.path / "hung" / "results.csv"), "\n"), 401);
+  EXPECT_FALSE(fs::exists(journal));
+  std::printf("[ MEASURED ] 2 ranks, rank 1 silent: job ended after %.1f s, %d of 400 cases journaled\n", seconds,
               finished);
 }
 
