@@ -210,6 +210,13 @@ TEST_F(ContactCli, ContactsCommandWritesTablesAndFigures) {
   for (const char* law : {"classical,", "linear,", "kelvin-voigt,", "hertz,", "hertzdamp,", "hertzdamp-md2006,", "jankowski,"})
     EXPECT_NE(csv.find(std::string("\n") + law), std::string::npos) << law;
   EXPECT_NE(r.out.find("e_eff at e = 0.4"), std::string::npos);
+  // The report compares the record's run with one collision in the numbers of this run, not
+  // in words that held for one record only.
+  const std::string report = bptest::slurp(dir_ / "c" / "report.md");
+  EXPECT_NE(report.find("Effective e on this record against one collision of the two masses at e = 0.6"),
+            std::string::npos) << report;
+  EXPECT_NE(report.find("At the end of this record: classical "), std::string::npos) << report;
+  EXPECT_EQ(report.find("lose almost nothing"), std::string::npos) << report;
   const auto bad = run("contacts b.toml --restitution 0 --out d");
   EXPECT_EQ(bad.status, 2);
   EXPECT_FALSE(fs::exists(dir_ / "d"));

@@ -160,6 +160,11 @@ CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::Gr
   res.e_bridge = *bridge.right.restitution;
   const double m1 = bridge.deck_mass_kg, m2 = *bridge.right.mass_kg;
 
+  auto collide = [&](ContactLaw law, double e, bool tension) {
+    const double k = law == ContactLaw::kClassical ? 0.0 : side_stiffness(bridge, law, bridge.right);
+    return single_collision(law, m1, m2, e, k, 1.0, tension, opt.settings);
+  };
+
   // 1. Every law on the bridge and record.
   for (ContactLaw law : kAllContactLaws) {
     ContactAnalysis a = analyze_contact(bridge, law, record, true, opt.settings);
@@ -174,6 +179,7 @@ CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::Gr
     row.deck_loss_J = r.energy.deck_impact_loss_J;
     row.dissipated_J = r.energy.impact_dissipated_J;
     row.effective_restitution = weighted_restitution(a.episodes);
+    row.single_collision_restitution = collide(law, res.e_bridge, false).e_effective;
     row.balance_error_rel = r.balance_error_rel;
     row.steps = a.accepted_steps;
     row.wall_time_s = a.wall_time_s;
@@ -183,10 +189,6 @@ CompareResult compare_contacts(const model::BridgeSpec& bridge, const motion::Gr
   }
 
   // 2. One collision of the bridge's masses: the table and the curve.
-  auto collide = [&](ContactLaw law, double e, bool tension) {
-    const double k = law == ContactLaw::kClassical ? 0.0 : side_stiffness(bridge, law, bridge.right);
-    return single_collision(law, m1, m2, e, k, 1.0, tension, opt.settings);
-  };
   auto rows_for = [&](double e, std::vector<RestitutionRow>& out) {
     for (ContactLaw law : kAllContactLaws) {
       out.push_back(collide(law, e, false));
@@ -286,6 +288,45 @@ void figure(const report::Figure& f, const fs::path& dir, bool pngs) {
   else report::write_plot_files(f, dir);
 }
 
+/// What this record's runs say about the e of a contact and the energy lost, in numbers: the
+/// report's text must hold for whatever bridge and record were run.
+std::string record_vs_collision_md(const CompareResult& r) {
+  std::string s = fmt::format("Effective e on this record against one collision of the two masses at e = {:.3g} (next "
+                              "section):",
+                              r.e_bridge);
+  double worst = 0.0;
+  const char* sep = " ";
+  for (const auto& row : r.laws) {
+    if (!dissipative(row.law) || !std::isfinite(row.effective_restitution) || !(row.single_collision_restitution > 0.0))
+      continue;
+    const double d = row.effective_restitution / row.single_collision_restitution - 1.0;
+    fmt::format_to(std::back_inserter(s), "{}{} {} against {} ({:+.1f} %)", sep, contact_law_name(row.law),
+                   fmt_e(row.effective_restitution), fmt_e(row.single_collision_restitution), 100.0 * d);
+    worst = std::max(worst, std::abs(d));
+    sep = ", ";
+  }
+  fmt::format_to(std::back_inserter(s),
+                 ". They differ (here by up to {:.1f} %) as far as the pier, the abutment's soil spring and the record "
+                 "move the masses during a contact, which one collision leaves out.\n",
+                 100.0 * worst);
+  return s;
+}
+
+std::string deck_loss_caption(const CompareResult& r) {
+  std::string elastic, diss;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0, classical = 0.0;
+  for (const auto& row : r.laws) {
+    if (row.law == ContactLaw::kClassical) classical = row.deck_loss_J;
+    else if (dissipative(row.law)) lo = std::min(lo, row.deck_loss_J), hi = std::max(hi, row.deck_loss_J);
+    else elastic += fmt::format("{}{} {:.3g} J", elastic.empty() ? "" : ", ", contact_law_name(row.law), row.deck_loss_J);
+  }
+  return fmt::format("The deck's energy loss summed over the collisions (1/2 m_d (v_before^2 - v_after^2) per contact "
+                     "episode), against time. At the end of this record: classical {:.3g} J, the dissipative laws "
+                     "{:.3g} to {:.3g} J, the elastic laws {} (whose contacts dissipate nothing: the deck's loss is "
+                     "what it hands to the abutment, the pier and the ground).",
+                     classical, lo, hi, elastic);
+}
+
 }  // namespace
 
 std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs) {
@@ -371,8 +412,7 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
       f.series.push_back(std::move(s));
     }
     figure(f, dir, pngs);
-    figs.push_back({f.name, "The deck's energy loss summed over the collisions (1/2 m_d (v_before^2 - v_after^2) per "
-                            "contact episode), against time: the elastic laws lose almost nothing."});
+    figs.push_back({f.name, deck_loss_caption(r)});
   }
   {
     report::Figure f;
@@ -464,7 +504,8 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
   md += "## On the record\n\n" + cmp_md +
         "\nEffective e: sum of separation speeds over sum of closing speeds of the complete contact episodes. "
         "Deck energy loss: 1/2 m_d (v_before^2 - v_after^2) per episode. Contact damping: the elements' "
-        "damping work (for classical: Newton's impact loss).\n\n";
+        "damping work (for classical: Newton's impact loss). " +
+        record_vs_collision_md(r) + "\n";
   md += "## One collision of the deck and abutment masses\n\n" + rest_md +
         "\nThe deck at 1 m/s hits the abutment at rest, no other force; the effective restitution of every law "
         "is independent of the closing speed and of the stiffness. Kelvin-Voigt with its force clipped at zero "

@@ -34,6 +34,10 @@ struct LawRow {
   double deck_loss_J = 0.0;        ///< L2: sum of 1/2 m_d (v_before^2 - v_after^2)
   double dissipated_J = 0.0;       ///< Newton's impact loss, or the elements' damping work
   double effective_restitution = 0.0;  ///< weighted_restitution
+  /// The same law's effective e in one collision of the deck and abutment masses at the
+  /// bridge's e (no pier, ground or record): what effective_restitution would be if nothing
+  /// but the two masses took part in a contact.
+  double single_collision_restitution = 0.0;
   double balance_error_rel = 0.0;
   long steps = 0;
   double wall_time_s = 0.0;
