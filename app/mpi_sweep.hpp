@@ -8,6 +8,8 @@
 // arrives (the sweep journal, so --resume works as for one process) and writes results.csv.
 // Every other rank runs its chunks on its cores with run_study and streams the rows back as
 // they finish. A rank that dies loses only the cases it had not sent; --resume runs them.
+// Every rank reports at least once a second; a rank silent for 60 s (dead under a launcher
+// that does not end the job, or hung) makes rank 0 end the job with MPI_Abort, naming it.
 //
 // Only app/mpi_sweep.cpp includes mpi.h, and only the MPI build (BRIDGEPOUND_MPI, see
 // CMakeLists.txt) compiles it; launched_by_mpi() and launched_with_others() need no MPI, so
@@ -40,14 +42,18 @@ inline bool launched_by_mpi() {
 
 /// This process's rank by the launcher's environment (0 when none says).
 inline long launcher_rank() {
-  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"})
     if (const long r = detail::env_long(v); r >= 0) return r;
   return 0;
 }
 
-/// True when an MPI launcher started this process together with others.
+/// True when a launcher started this process together with others. Under `srun --mpi=pmix`
+/// only PMIX_RANK is set (not the size), so Slurm's own count of the step's tasks is asked
+/// too: SLURM_STEP_NUM_TASKS, 1 in a batch script itself (its step is one task), N in every
+/// task of `srun -n N` with or without --mpi.
 inline bool launched_with_others() {
-  return detail::env_long("OMPI_COMM_WORLD_SIZE") > 1 || detail::env_long("PMI_SIZE") > 1 || launcher_rank() > 0;
+  return detail::env_long("OMPI_COMM_WORLD_SIZE") > 1 || detail::env_long("PMI_SIZE") > 1 ||
+         detail::env_long("SLURM_STEP_NUM_TASKS") > 1 || launcher_rank() > 0;
 }
 
 /// What the coordinator measured, for the sweep's summary and docs/cluster.md's cost model.
