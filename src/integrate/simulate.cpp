@@ -1036,18 +1036,17 @@ void Engine::build_recurrence(std::uint32_t mask) {
       f.l[i] += k * off * w[i];
     }
     f.e0 += 0.5 * k * off * off;
-    return true;
   };
   for (int i = 0; i < static_cast<int>(m_.ground_springs.size()); ++i) {
     const auto& g = m_.ground_springs[i];
     const int b = switch_bit(SwitchKind::kSoil, i);
     const double k = b >= 0 && bit(mask, b) ? g.stiffness_neg_N_per_m : g.stiffness_pos_N_per_m;
-    if (!add_strain(k, g.dof, kGround, 0.0)) return;
+    add_strain(k, g.dof, kGround, 0.0);
   }
   for (int i = 0; i < static_cast<int>(m_.gaps.size()); ++i) {
     if (!bit(mask, switch_bit(SwitchKind::kGap, i))) continue;
     const auto& g = m_.gaps[i];
-    if (!add_strain(g.stiffness_N_per_m, g.a, g.b, -g.gap_m)) return;
+    add_strain(g.stiffness_N_per_m, g.a, g.b, -g.gap_m);
     if (g.damping_N_s_per_m == 0.0) continue;
     double w[kFastMaxR] = {};
     if (g.a != kGround) w[sys.group[g.a]] += 1.0;
