@@ -77,7 +77,10 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     std::exception_ptr failure;
     std::mutex failure_mutex;
     auto worker = [&] {
-      for (int i = next++; i < n; i = next++) {
+      // The stiffest dampers first: they are sub-stepped, so they cost the most, and taking
+      // them early leaves the cheap ones to even out the threads at the end.
+      for (int j = next++; j < n; j = next++) {
+        const int i = n - 1 - j;
         try {
           l3[i] = loss(std::exp(sv[i]));
         } catch (...) {
