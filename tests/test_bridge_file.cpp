@@ -865,3 +865,67 @@ TEST(FuzzRegression, AnEquivalentDampingThatOverflowsIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A sweep parses its bridge file once and applies each case's overrides to it (BridgeCases):
+/// every case must equal a fresh parse, a case must not see an earlier case's overrides, and
+/// an error must name the line of the bridge file (toml++ drops source regions on a copy).
+TEST(BridgeCases, EachCaseEqualsAFreshParseAndLeavesNothingBehind) {
+  io::BridgeCases cases(kBase, kName);
+  const std::vector<std::vector<io::Override>> sets = {
+      {{"abutments.gap=0.03", "vary"}, {"abutments.left.restitution=0.4", "vary"}},
+      {},
+      {{"analysis.dt=0.001", "set"}, {"motion.source=builtin:quiet?duration=2&dt=0.01", "motions"}},
+      {{"abutments.right.mass=3.0e5", "vary"}},
+      {},
+  };
+  for (const auto& o : sets) {
+    const auto fresh = io::parse_bridge(kBase, kName, o);
+    const auto b = cases.instantiate(o);
+    EXPECT_EQ(b.left.gap_m, fresh.left.gap_m);
+    EXPECT_EQ(b.right.gap_m, fresh.right.gap_m);
+    EXPECT_EQ(*b.left.restitution, *fresh.left.restitution);
+    EXPECT_EQ(*b.right.restitution, *fresh.right.restitution);
+    EXPECT_EQ(*b.right.mass_kg, *fresh.right.mass_kg);
+    EXPECT_EQ(b.analysis.dt_s, fresh.analysis.dt_s);
+    EXPECT_EQ(b.motion.source, fresh.motion.source);
+    ASSERT_EQ(b.origins.size(), fresh.origins.size());
+    for (const auto& [key, where] : fresh.origins) {
+      ASSERT_TRUE(b.origins.count(key)) << key;
+      EXPECT_EQ(b.origins.at(key).file, where.file) << key;
+      EXPECT_EQ(b.origins.at(key).line, where.line) << key;
+    }
+  }
+  const auto last = cases.instantiate({});
+  EXPECT_EQ(last.left.gap_m, 0.025) << "the first case's override was taken back";
+  EXPECT_EQ(last.right.mass_kg, 2.0e5);
+}
+
+TEST(BridgeCases, ErrorsNameTheBridgeFilesLineAfterEarlierCases) {
+  const std::string text = bptest::replace_once(kBase, "stiffness = 150000000.0", "stiffness = \"3 furlongs\"");
+  InputErrorInfo fresh;
+  std::string fresh_message;
+  try {
+    (void)io::parse_bridge(text, kName, {{"abutments.gap=0.03", "vary"}});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    fresh = e.info();
+    fresh_message = e.what();
+  }
+  ASSERT_GT(fresh.line, 0);
+  io::BridgeCases cases(text, kName);
+  for (int k = 0; k < 3; ++k) {  // the same error each time: nothing of a failed case stays
+    try {
+      (void)cases.instantiate({{"abutments.gap=0.03", "vary"}});
+      FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.info().file, fresh.file);
+      EXPECT_EQ(e.info().line, fresh.line);
+      EXPECT_EQ(e.info().key, fresh.key);
+      EXPECT_EQ(std::string(e.what()), fresh_message);
+    }
+  }
+}
+
+}  // namespace

@@ -6,6 +6,8 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
+#include <type_traits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -155,7 +157,40 @@ const toml::table* table_at(const Reader& r, const toml::table& root, const std:
   return n->as_table();
 }
 
-void apply_override(toml::table& root, const Override& o, SourceTexts& texts) {
+/// What applying overrides changed in a table, to put it back (BridgeCases): the nodes
+/// replaced are moved out and back, so they keep their source regions (a copy of a toml++
+/// node drops them, and with them every line number of an error message).
+class UndoLog {
+ public:
+  UndoLog() = default;
+  UndoLog(const UndoLog&) = delete;
+  UndoLog& operator=(const UndoLog&) = delete;
+  ~UndoLog() { restore(); }
+  /// Before dst[key] is replaced or inserted.
+  void before_assign(toml::table& dst, const toml::key& key) {
+    Entry e{&dst, std::string(key.str()), nullptr};
+    if (toml::node* n = dst.get(key))
+      n->visit([&](auto& x) { e.old = std::make_unique<std::remove_cvref_t<decltype(x)>>(std::move(x)); });
+    entries_.push_back(std::move(e));
+  }
+  void restore() noexcept {
+    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+      if (it->old) it->old->visit([&](auto& x) { it->dst->insert_or_assign(it->key, std::move(x)); });
+      else it->dst->erase(it->key);
+    }
+    entries_.clear();
+  }
+
+ private:
+  struct Entry {
+    toml::table* dst;
+    std::string key;
+    std::unique_ptr<toml::node> old;  ///< null: the key was not there
+  };
+  std::vector<Entry> entries_;
+};
+
+void apply_override(toml::table& root, const Override& o, SourceTexts& texts, UndoLog* undo = nullptr) {
   const std::string& option = o.assignment;
   const std::string where = o.origin.empty() ? "--set " + option : o.origin;
   const auto eq = option.find('=');
@@ -193,11 +228,13 @@ void apply_override(toml::table& root, const Override& o, SourceTexts& texts) {
               throw InputError({where, 0, full, node_text(*existing, texts),
                                 "is a value in the bridge file, not a table"});
             if (!existing) {
+              if (undo) undo->before_assign(dst, k);
               dst.insert_or_assign(k, toml::table{});
               existing = dst.get(k);
             }
             merge(*existing->as_table(), *sub, full + ".");
           } else {
+            if (undo) undo->before_assign(dst, k);
             dst.insert_or_assign(k, std::move(v));
           }
         }
@@ -286,6 +323,9 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
 }
 
+model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts, const std::string& name,
+                              const std::string& base_dir);
+
 }  // namespace
 
 model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
@@ -294,7 +334,29 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
   toml::table root = parse_toml(text, name);
   SourceTexts texts{{name, text}};
   for (const auto& o : overrides) apply_override(root, o, texts);
+  return read_bridge(root, texts, name, base_dir);
+}
 
+struct BridgeCases::Impl {
+  std::string text, name, base_dir;
+  toml::table root;
+};
+
+BridgeCases::BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir)
+    : impl_(std::make_unique<Impl>(Impl{text, name, base_dir, parse_toml(text, name)})) {}
+BridgeCases::~BridgeCases() = default;
+
+model::BridgeSpec BridgeCases::instantiate(const std::vector<Override>& overrides) {
+  SourceTexts texts{{impl_->name, impl_->text}};
+  UndoLog undo;  // the table is back as parsed when this returns or throws
+  for (const auto& o : overrides) apply_override(impl_->root, o, texts, &undo);
+  return read_bridge(impl_->root, texts, impl_->name, impl_->base_dir);
+}
+
+namespace {
+
+model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts, const std::string& name,
+                              const std::string& base_dir) {
   const Reader r(name, texts);
   model::BridgeSpec b;
   b.file = name;
@@ -502,6 +564,8 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
   }
   return b;
 }
+
+}  // namespace
 
 std::vector<Override> set_overrides(const std::vector<std::string>& assignments) {
   std::vector<Override> v;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <toml++/toml.h>
@@ -288,6 +289,13 @@ std::string run_study(const StudySpec& s, const Options& options) {
     std::vector<std::exception_ptr> failed(all.size());
     std::atomic<std::size_t> next_case{0};
     auto prepare_cases = [&] {
+      // The bridge file parsed once per thread; each case's overrides applied and taken back.
+      std::optional<io::BridgeCases> bridge_cases;
+      try {
+        bridge_cases.emplace(bridge_text, s.bridge_file, base_dir);
+      } catch (...) {
+        // Not valid TOML: every case reports it, the first one wins below.
+      }
       for (std::size_t i = next_case++; i < all.size(); i = next_case++) {
         const Case& c = all[i];
         try {
@@ -303,7 +311,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
             o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
           }
           Prepared& pc = prepared[c.index];
-          pc.bridge = io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
+          pc.bridge = bridge_cases ? bridge_cases->instantiate(o) : io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
           (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
         } catch (...) {
           failed[i] = std::current_exception();

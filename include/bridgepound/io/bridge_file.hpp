@@ -1,6 +1,7 @@
 #pragma once
 /// Bridge files (TOML, interface.md): reading, --set overrides and every validation rule.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,5 +30,23 @@ model::BridgeSpec load_bridge_file(const std::string& path,
 model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
                                const std::vector<Override>& overrides = {},
                                const std::string& base_dir = ".");
+
+/// One bridge file for many cases that differ only in their overrides (a sweep): the text
+/// is parsed once, and instantiate(o) equals parse_bridge(text, name, o, base_dir), error
+/// messages and their line numbers included. Each case's overrides are applied to the
+/// parsed table and taken back afterwards, so an object serves one thread at a time.
+class BridgeCases {
+ public:
+  /// Throws InputError for a file that is not valid TOML, as parse_bridge does.
+  BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir = ".");
+  ~BridgeCases();
+  BridgeCases(const BridgeCases&) = delete;
+  BridgeCases& operator=(const BridgeCases&) = delete;
+  model::BridgeSpec instantiate(const std::vector<Override>& overrides);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace bridgepound::io
