@@ -85,7 +85,7 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir) {
   fmt::print("  energy: input {}, damping {}, balance error {:.2e} (relative)\n", si(e.input_J, "J"),
              si(e.damping_J, "J"), r.balance_error_rel);
   if (r.substeps_per_step > 1)
-    fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) for the stiffest contact state "
+    fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) in the contact states that need it "
                "(shortest period {:.4g} s, shortest damping time {:.3g} s)\n",
                r.substeps_per_step, a.settings.dt_s / r.substeps_per_step, r.shortest_period_s,
                r.shortest_damping_time_s);

@@ -216,6 +216,7 @@ class Engine {
     systems_.resize(std::size_t{1} << switches_.size());
     for (std::uint32_t mask = 0; mask < systems_.size(); ++mask) build_system(mask, systems_[mask]);
     fast_.resize(systems_.size());
+    coarse_.resize(systems_.size());
     mass_.resize(n_);
     for (int i = 0; i < n_; ++i) mass_[i] = m.masses[i].mass_kg;
     double w = 0.0;
@@ -240,6 +241,11 @@ class Engine {
   RunResult run();
   /// The shortest period and the shortest damping time over every contact state.
   std::pair<double, double> time_scales() const;
+  /// The shortest period and damping time of one contact state.
+  static std::pair<double, double> state_scales(const StateSystem& sys);
+  /// With the step split into n sub-steps for the stiffest state: each state's kernel
+  /// takes the most sub-steps at once (a divisor of n) its own time scales allow.
+  void set_macro(int n);
   /// Sets the step (before run): every n-th step of dt is an output step.
   void set_step(double dt_s, int output_stride) {
     s_.dt_s = dt_s;
@@ -805,13 +811,19 @@ class Engine {
   double max_residual_ = 0.0;
   int impacts_this_step_ = 0;
   std::vector<std::unique_ptr<Recurrence>> fast_;  ///< per contact state, built on first visit
+  /// Where the step is sub-stepped for the stiffest state only: each state's kernel takes
+  /// macro_[mask] sub-steps at once (a step that state's own time scales allow), with its
+  /// recurrence for that length in coarse_.
+  std::vector<int> macro_;
+  std::vector<std::unique_ptr<Recurrence>> coarse_;
 
-  void build_recurrence(std::uint32_t mask);
+  void build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool nominal);
   long fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
-  template <bool E>
-  long fast_shape(int r, int nsw, std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
+  long fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                  RunResult& out);
   template <int R, int S, bool E>
-  long fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out);
+  long fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                RunResult& out);
 };
 
 bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
@@ -961,14 +973,11 @@ void Engine::apply_switch(std::uint32_t& mask, int i, Kin& k, double t, RunResul
   }
 }
 
-void Engine::build_recurrence(std::uint32_t mask) {
-  auto& slot = fast_[mask];
-  slot = std::make_unique<Recurrence>();
-  Recurrence& f = *slot;
+void Engine::build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool nominal) {
   StateSystem& sys = systems_[mask];
   const int r = sys.r, N = 3 * r;
-  const double h = s_.dt_s;
   const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  if (exact && !nominal) return;  // the exact integrator is never sub-stepped
   if (r > kFastMaxR || static_cast<int>(switches_.size()) > kFastMaxSwitches) return;
   if (exact && 3 * exact_panels(h) > kFastMaxNodes) return;
   f.r = r;
@@ -985,7 +994,7 @@ void Engine::build_recurrence(std::uint32_t mask) {
   double col[kFastMaxN];
   for (int j = 0; j < N; ++j) {
     unit(j, q, qd, qdd);
-    reduced_step(mask, zero, q, qd, qdd, 0.0, 0.0, h, true, q1, qd1, qdd1);
+    reduced_step(mask, zero, q, qd, qdd, 0.0, 0.0, h, nominal, q1, qd1, qdd1);
     store(col);
     for (int i = 0; i < N; ++i) f.At[j][i] = col[i];
   }
@@ -994,11 +1003,11 @@ void Engine::build_recurrence(std::uint32_t mask) {
     for (int i = 0; i < N; ++i)
       if (i % r != j % r && f.At[j][i] != 0.0) f.decoupled = false;
   unit(-1, q, qd, qdd);
-  reduced_step(mask, zero, q, qd, qdd, 1.0, 0.0, h, true, q1, qd1, qdd1);
+  reduced_step(mask, zero, q, qd, qdd, 1.0, 0.0, h, nominal, q1, qd1, qdd1);
   store(f.b0);
-  reduced_step(mask, zero, q, qd, qdd, 0.0, 1.0, h, true, q1, qd1, qdd1);
+  reduced_step(mask, zero, q, qd, qdd, 0.0, 1.0, h, nominal, q1, qd1, qdd1);
   store(f.b1);
-  reduced_step(mask, sys.fr, q, qd, qdd, 0.0, 0.0, h, true, q1, qd1, qdd1);
+  reduced_step(mask, sys.fr, q, qd, qdd, 0.0, 0.0, h, nominal, q1, qd1, qdd1);
   store(f.c);
 
   if (exact) {
@@ -1125,34 +1134,57 @@ void Engine::build_recurrence(std::uint32_t mask) {
 }
 
 long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
-  if (!fast_[mask]) build_recurrence(mask);
-  if (fast_[mask]->status != Recurrence::Status::kReady) return n;
-  // The common shapes get loops of fixed length (models 1 and 3: one dof, two gaps;
-  // model 2: up to three dofs, two or four switches); any other takes the same code with counts
-  // read at run time.
-  const int r = fast_[mask]->r, nsw = fast_[mask]->nsw;
-  if (s_.integrator == model::IntegratorKind::kExact) return fast_shape<true>(r, nsw, mask, k, t, n, n_end, out);
-  return fast_shape<false>(r, nsw, mask, k, t, n, n_end, out);
+  if (!fast_[mask]) {
+    fast_[mask] = std::make_unique<Recurrence>();
+    build_recurrence(mask, *fast_[mask], s_.dt_s, true);
+  }
+  const Recurrence& fine = *fast_[mask];
+  if (fine.status != Recurrence::Status::kReady) return n;
+  const int m = macro_.empty() ? 1 : macro_[mask];
+  if (m == 1) return fast_shape(fine, 1, mask, k, t, n, n_end, out);
+  // Sub-steps up to the next multiple of m, then m at a time while clear, then the rest.
+  const long aligned = std::min(n_end, (n + m - 1) / m * m);
+  if (n < aligned) {
+    n = fast_shape(fine, 1, mask, k, t, n, aligned, out);
+    if (n < aligned) return n;
+  }
+  if (!coarse_[mask]) {
+    coarse_[mask] = std::make_unique<Recurrence>();
+    build_recurrence(mask, *coarse_[mask], m * s_.dt_s, false);
+  }
+  if (coarse_[mask]->status == Recurrence::Status::kReady) {
+    n = fast_shape(*coarse_[mask], m, mask, k, t, n, n_end, out);
+    if (n + m <= n_end) return n;  // stopped at an event or a close call
+  }
+  return fast_shape(fine, 1, mask, k, t, n, n_end, out);
 }
 
-template <bool E>
-long Engine::fast_shape(int r, int nsw, std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
-  switch (r * 8 + nsw) {
-    case 8 + 0: return fast_run<1, 0, E>(mask, k, t, n, n_end, out);
-    case 8 + 2: return fast_run<1, 2, E>(mask, k, t, n, n_end, out);
-    case 8 + 4: return fast_run<1, 4, E>(mask, k, t, n, n_end, out);
-    case 16 + 2: return fast_run<2, 2, E>(mask, k, t, n, n_end, out);
-    case 16 + 4: return fast_run<2, 4, E>(mask, k, t, n, n_end, out);
-    case 24 + 2: return fast_run<3, 2, E>(mask, k, t, n, n_end, out);
-    case 24 + 4: return fast_run<3, 4, E>(mask, k, t, n, n_end, out);
+long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                        RunResult& out) {
+  // The common shapes get loops of fixed length (models 1 and 3: one dof, two gaps;
+  // model 2: up to three dofs, two or four switches); any other takes the same code with
+  // counts read at run time.
+  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+#define BRIDGEPOUND_FAST(R, S)                                                   \
+  return exact ? fast_run<R, S, true>(f, m, mask, k, t, n, n_end, out) \
+               : fast_run<R, S, false>(f, m, mask, k, t, n, n_end, out)
+  switch (f.r * 8 + f.nsw) {
+    case 8 + 0: BRIDGEPOUND_FAST(1, 0);
+    case 8 + 2: BRIDGEPOUND_FAST(1, 2);
+    case 8 + 4: BRIDGEPOUND_FAST(1, 4);
+    case 16 + 2: BRIDGEPOUND_FAST(2, 2);
+    case 16 + 4: BRIDGEPOUND_FAST(2, 4);
+    case 24 + 2: BRIDGEPOUND_FAST(3, 2);
+    case 24 + 4: BRIDGEPOUND_FAST(3, 4);
     default: break;
   }
-  switch (r) {
-    case 1: return fast_run<1, -1, E>(mask, k, t, n, n_end, out);
-    case 2: return fast_run<2, -1, E>(mask, k, t, n, n_end, out);
-    case 3: return fast_run<3, -1, E>(mask, k, t, n, n_end, out);
+  switch (f.r) {
+    case 1: BRIDGEPOUND_FAST(1, -1);
+    case 2: BRIDGEPOUND_FAST(2, -1);
+    case 3: BRIDGEPOUND_FAST(3, -1);
     default: return n;
   }
+#undef BRIDGEPOUND_FAST
 }
 
 /// Nominal steps of one contact state by its recurrence, from step n while every
@@ -1162,12 +1194,13 @@ long Engine::fast_shape(int r, int nsw, std::uint32_t mask, Kin& k, double& t, l
 /// deck's extremes are those of the general step (Simpson on the step's interpolant, or
 /// the exact integrator's Gauss nodes). Fixed sizes, no allocation, no call per step.
 template <int R, int S, bool E>
-long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
+long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                      RunResult& out) {
   constexpr int N = 3 * R;
   constexpr bool exact = E;  // the exact integrator (Gauss-node ledger), else Simpson
-  const Recurrence& f = *fast_[mask];
   const StateSystem& sys = systems_[mask];
-  const double h = s_.dt_s;
+  const double hf = s_.dt_s;   // the engine's (sub-)step
+  const double h = m * hf;     // this kernel's step: m of them (f is the recurrence for h)
   const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;  // the loop's constants, once
   const bool history = s_.record_history;
   const long stride = s_.output_stride;
@@ -1250,8 +1283,8 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     energy_.kinetic_J = kinetic(k.v);
     energy_.strain_J = strain(mask, k.x);
   };
-  for (; n < n_end; ++n) {
-    const double t1 = static_cast<double>(n + 1) * h;
+  for (; n + m <= n_end; n += m) {
+    const double t1 = static_cast<double>(n + m) * hf;
     const double ag1 = ag_(t1);
     double y1[N];
     for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
@@ -1340,7 +1373,7 @@ long Engine::fast_run(std::uint32_t mask, Kin& k, double& t, long n, long n_end,
     ag0 = ag1;
     p0 = p1;
     t = t1;
-    if (history && (n + 1) % stride == 0) {
+    if (history && (n + m) % stride == 0) {
       write_back();
       record(k, t, mask, out);
     }
@@ -1619,22 +1652,40 @@ double largest_eigenvalue(const Mat& a) {
 
 /// The fastest time scales over every contact state: the shortest period 2 pi / omega_max
 /// and the shortest damping time 1 / lambda_max of Mr^-1/2 Cr Mr^-1/2.
-std::pair<double, double> Engine::time_scales() const {
-  double omega2_max = 0.0, rate_max = 0.0;
-  for (const auto& sys : systems_) {
-    Mat k = sys.Kr, c = sys.Cr;
-    for (int i = 0; i < sys.r; ++i)
-      for (int j = 0; j < sys.r; ++j) {
-        const double w = std::sqrt(sys.mr(i) * sys.mr(j));
-        k(i, j) /= w;
-        c(i, j) /= w;
-      }
-    omega2_max = std::max(omega2_max, largest_eigenvalue(k));
-    rate_max = std::max(rate_max, largest_eigenvalue(c));
-  }
+std::pair<double, double> Engine::state_scales(const StateSystem& sys) {
+  Mat k = sys.Kr, c = sys.Cr;
+  for (int i = 0; i < sys.r; ++i)
+    for (int j = 0; j < sys.r; ++j) {
+      const double w = std::sqrt(sys.mr(i) * sys.mr(j));
+      k(i, j) /= w;
+      c(i, j) /= w;
+    }
+  const double omega2 = largest_eigenvalue(k), rate = largest_eigenvalue(c);
   const double inf = std::numeric_limits<double>::infinity();
-  return {omega2_max > 0.0 ? 2.0 * std::numbers::pi / std::sqrt(omega2_max) : inf,
-          rate_max > 0.0 ? 1.0 / rate_max : inf};
+  return {omega2 > 0.0 ? 2.0 * std::numbers::pi / std::sqrt(omega2) : inf, rate > 0.0 ? 1.0 / rate : inf};
+}
+
+std::pair<double, double> Engine::time_scales() const {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::pair<double, double> out{inf, inf};
+  for (const auto& sys : systems_) {
+    const auto [period, damping_time] = state_scales(sys);
+    out.first = std::min(out.first, period);
+    out.second = std::min(out.second, damping_time);
+  }
+  return out;
+}
+
+void Engine::set_macro(int n) {
+  macro_.assign(systems_.size(), 1);
+  if (n <= 1) return;
+  const double h = s_.dt_s;  // dt / n
+  for (std::size_t mask = 0; mask < systems_.size(); ++mask) {
+    const auto [period, damping_time] = state_scales(systems_[mask]);
+    const double h_max = std::min(kMaxStepOverPeriod * period, kMaxStepOverDampingTime * damping_time);
+    for (int d = 1; d <= n; ++d)
+      if (n % d == 0 && d * h <= h_max * (1.0 + 1e-12)) macro_[mask] = d;
+  }
 }
 
 namespace {
@@ -1681,6 +1732,7 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
   const auto scales = engine.time_scales();
   const int n = settings.auto_substep && !exact ? substeps_for(scales, settings.dt_s) : 1;
   engine.set_step(settings.dt_s / n, settings.output_stride * n);
+  engine.set_macro(n);
   RunResult r = engine.run();
   r.shortest_period_s = scales.first;
   r.shortest_damping_time_s = scales.second;

@@ -242,7 +242,9 @@ nlohmann::json summary_json(const run::Analysis& a) {
   j["shortest_damping_time_s"] = r.shortest_damping_time_s;
   j["dt_over_shortest_period"] = a.settings.dt_s / r.shortest_period_s;
   j["substepping"] = r.substeps_per_step > 1
-                         ? fmt::format("each step split into {} to keep h <= T_min/20 and h <= m/c", r.substeps_per_step)
+                         ? fmt::format("each step split into {} in the states that need it, to keep h <= T/20 and "
+                                       "h <= m/c / 10 in every state",
+                                       r.substeps_per_step)
                          : std::string("none needed");
   j["coarse"] = h > integrate::kMaxStepOverPeriod * r.shortest_period_s * (1 + 1e-9) ||
                 h > integrate::kMaxStepOverDampingTime * r.shortest_damping_time_s * (1 + 1e-9);
