@@ -376,12 +376,13 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
 
   // Figures.
   std::vector<std::pair<std::string, std::string>> figs;
-  {
+  // One curve per law of a quantity along its history, value(history, row).
+  auto history_figure = [&](const char* name, const char* title, const char* ylabel, const auto& value) {
     report::Figure f;
-    f.name = "contacts_deck_displacement";
-    f.title = "Deck displacement with each contact law";
+    f.name = name;
+    f.title = title;
     f.xlabel = "time t (s)";
-    f.ylabel = "deck displacement x_d (m)";
+    f.ylabel = ylabel;
     f.key = "top left";
     for (const auto& a : r.runs) {
       const auto& h = a.base.result.history;
@@ -389,29 +390,24 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
       s.title = contact_law_name(a.law);
       s.color = law_color(a.law);
       s.x = h.t_s;
-      for (std::size_t i = 0; i < h.t_s.size(); ++i) s.y.push_back(h.x_m[i * h.dof + a.base.model.deck]);
+      for (std::size_t i = 0; i < h.t_s.size(); ++i) s.y.push_back(value(a, h, i));
       f.series.push_back(std::move(s));
     }
     figure(f, dir, pngs);
+    return f;
+  };
+  {
+    const auto f = history_figure("contacts_deck_displacement", "Deck displacement with each contact law",
+                                  "deck displacement x_d (m)", [](const auto& a, const auto& h, std::size_t i) {
+                                    return h.x_m[i * h.dof + a.base.model.deck];
+                                  });
     figs.push_back({f.name, "Deck displacement histories of every contact law on the same bridge and record."});
   }
   {
-    report::Figure f;
-    f.name = "contacts_deck_loss";
-    f.title = "Cumulative deck energy loss in the collisions";
-    f.xlabel = "time t (s)";
-    f.ylabel = "deck energy loss L (J)";
-    f.key = "top left";
-    for (const auto& a : r.runs) {
-      const auto& h = a.base.result.history;
-      report::Series s;
-      s.title = contact_law_name(a.law);
-      s.color = law_color(a.law);
-      s.x = h.t_s;
-      for (const auto& e : h.energy) s.y.push_back(e.deck_impact_loss_J);
-      f.series.push_back(std::move(s));
-    }
-    figure(f, dir, pngs);
+    const auto f = history_figure("contacts_deck_loss", "Cumulative deck energy loss in the collisions",
+                                  "deck energy loss L (J)", [](const auto&, const auto& h, std::size_t i) {
+                                    return h.energy[i].deck_impact_loss_J;
+                                  });
     figs.push_back({f.name, deck_loss_caption(r)});
   }
   {
