@@ -5,11 +5,9 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "bridgepound/core/error.hpp"
+#include "../core/parallel.hpp"
 
 namespace bridgepound::calibrate {
 
@@ -71,29 +69,14 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     std::vector<double> sv(n), fv(n);
     std::vector<double> l3(n);
     for (int i = 0; i < n; ++i) sv[i] = s0 + (s1 - s0) * i / (n - 1);
-    // The scan's points are independent: spread over the threads asked for.
-    const int jobs = std::clamp(s.jobs > 0 ? s.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1, n);
-    std::atomic<int> next{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto worker = [&] {
-      // The stiffest dampers first: they are sub-stepped, so they cost the most, and taking
-      // them early leaves the cheap ones to even out the threads at the end.
-      for (int j = next++; j < n; j = next++) {
-        const int i = n - 1 - j;
-        try {
-          l3[i] = loss(std::exp(sv[i]));
-        } catch (...) {
-          const std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    // The scan's points are independent: spread over the threads asked for, the stiffest
+    // dampers first (they are sub-stepped, so they cost the most, and taking them early
+    // leaves the cheap ones to even out the threads at the end).
+    core::for_each_index(static_cast<std::size_t>(n), core::thread_count(s.jobs, static_cast<std::size_t>(n)),
+                         [&](std::size_t j, int) {
+                           const int i = n - 1 - static_cast<int>(j);
+                           l3[i] = loss(std::exp(sv[i]));
+                         });
     for (int i = 0; i < n; ++i) {
       r.scan.push_back({std::exp(sv[i]), l3[i]});
       fv[i] = l3[i] - target;

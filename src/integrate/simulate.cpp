@@ -1273,13 +1273,17 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m, t_peak = out.deck_peak_time_s;
   };
   Power p0 = power(y + R, ag0);
+  auto to_kin = [&](const double* z, Kin& to) {  // reduced (q, q', q'') to full coordinates
+    to.x.resize(n_), to.v.resize(n_), to.a.resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      const int j = sys.group[i];
+      to.x(i) = z[j] + sys.s0(i), to.v(i) = z[R + j], to.a(i) = z[2 * R + j];
+    }
+  };
   auto write_back = [&] {
     energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
     max_residual_ = max_res, out.max_abs_input_J = max_in;
-    for (int i = 0; i < n_; ++i) {
-      const int j = sys.group[i];
-      k.x(i) = y[j] + sys.s0(i), k.v(i) = y[R + j], k.a(i) = y[2 * R + j];
-    }
+    to_kin(y, k);
     energy_.kinetic_J = kinetic(k.v);
     energy_.strain_J = strain(mask, k.x);
   };
@@ -1341,13 +1345,8 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
       if (y[R + f.deck] * y1[R + f.deck] < 0.0) {
         // Rare (twice a period): the exact extreme by root finding, through the general path.
         Kin k0, k1;
-        k0.x.resize(n_), k0.v.resize(n_), k0.a.resize(n_);
-        k1 = k0;
-        for (int i = 0; i < n_; ++i) {
-          const int j = sys.group[i];
-          k0.x(i) = y[j] + sys.s0(i), k0.v(i) = y[R + j], k0.a(i) = y[2 * R + j];
-          k1.x(i) = y1[j] + sys.s0(i), k1.v(i) = y1[R + j], k1.a(i) = y1[2 * R + j];
-        }
+        to_kin(y, k0);
+        to_kin(y1, k1);
         peaks_to_out();
         interior_peak(mask, k0, k1, t1 - h, h, out);
         peaks_from_out();

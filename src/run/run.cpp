@@ -33,6 +33,7 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
   a.history_streamed = a.settings.history_sink != nullptr;
   try {
     a.result = integrate::simulate(a.model, a.motion, a.settings);
+    a.settings.history_sink = nullptr;  // the caller's, and done with: not kept in the result
   } catch (const InputError& e) {
     throw with_origin(bridge, e);
   }

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 #include <toml++/toml.h>
 
 #include "bridgepound/calibrate/calibrate.hpp"
@@ -20,6 +20,7 @@
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/units/units.hpp"
+#include "../core/parallel.hpp"
 #include "../io/toml_input.hpp"
 
 namespace bridgepound::study {
@@ -280,51 +281,30 @@ std::string run_study(const StudySpec& s, const Options& options) {
   const std::string base_dir = bdir.empty() ? "." : bdir.string();
 
   // Every case's bridge is built (and so checked) before anything runs: in parallel, each
-  // case its own bridge, the first failing case (in case order) reported.
+  // case its own bridge, the first failing case (in case order) reported. Each thread
+  // applies the case's overrides to its own copy of the parsed bridge file.
   const std::vector<Case> all = cases(s);
   std::vector<Prepared> prepared(all.size());
-  const int jobs = std::clamp(options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency()),
-                              1, static_cast<int>(std::max<std::size_t>(1, all.size())));
-  {
-    std::vector<std::exception_ptr> failed(all.size());
-    std::atomic<std::size_t> next_case{0};
-    auto prepare_cases = [&] {
-      // The bridge file parsed once per thread; each case's overrides applied and taken back.
-      std::optional<io::BridgeCases> bridge_cases;
-      try {
-        bridge_cases.emplace(bridge_text, s.bridge_file, base_dir);
-      } catch (...) {
-        // Not valid TOML: every case reports it, the first one wins below.
-      }
-      for (std::size_t i = next_case++; i < all.size(); i = next_case++) {
-        const Case& c = all[i];
-        try {
-          std::vector<io::Override> o;
-          for (const auto& [k, v] : s.set) o.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
-          if (!s.motions.empty())
-            o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
-                         s.file + ": motions = " + s.motions[c.motion]});
-          if (s.duration_s > 0.0)
-            o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
-          for (std::size_t p = 0; p < s.vary.size(); ++p) {
-            const std::string& v = s.vary[p].values[c.values[p]];
-            o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
-          }
-          Prepared& pc = prepared[c.index];
-          pc.bridge = bridge_cases ? bridge_cases->instantiate(o) : io::parse_bridge(bridge_text, s.bridge_file, o, base_dir);
-          (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
-        } catch (...) {
-          failed[i] = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int j = 1; j < jobs; ++j) pool.emplace_back(prepare_cases);
-    prepare_cases();
-    for (auto& t : pool) t.join();
-    for (const auto& e : failed)
-      if (e) std::rethrow_exception(e);
-  }
+  const int jobs = core::thread_count(options.jobs, all.size());
+  std::vector<std::unique_ptr<io::BridgeCases>> parsed;  // one per thread
+  for (int t = 0; t < jobs; ++t) parsed.push_back(std::make_unique<io::BridgeCases>(bridge_text, s.bridge_file, base_dir));
+  std::vector<io::Override> fixed;  // the same for every case: [set]
+  for (const auto& [k, v] : s.set) fixed.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
+  core::for_each_index(all.size(), jobs, [&](std::size_t i, int t) {
+    const Case& c = all[i];
+    std::vector<io::Override> o = fixed;
+    if (!s.motions.empty())
+      o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
+                   s.file + ": motions = " + s.motions[c.motion]});
+    if (s.duration_s > 0.0) o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
+    for (std::size_t p = 0; p < s.vary.size(); ++p) {
+      const std::string& v = s.vary[p].values[c.values[p]];
+      o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
+    }
+    Prepared& pc = prepared[c.index];
+    pc.bridge = parsed[t]->instantiate(o);
+    (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
+  });
   // Each record is read once.
   std::map<std::string, motion::GroundMotion> records;
   for (const Case& c : all) {
@@ -395,10 +375,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
       if (options.progress) options.progress(d, all.size());
     }
   };
-  std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  core::on_threads(jobs, [&](int) { worker(); });
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);  // the first failing case, whatever the number of jobs
 
