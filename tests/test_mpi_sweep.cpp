@@ -103,7 +103,9 @@ void write_study(const fs::path& file, int stiffness_points, int restitution_poi
 
 TEST(MpiSweep, OneAndTwoRanksWriteTheResultsOfOneProcessByteForByte) {
   Folder d("ranks");
-  write_study(d.path / "study.toml", 20, 10);  // 400 cases
+  // 400 cases of about 2 ms each: long enough that rank 1 has started and takes cases
+  // before rank 0 alone has finished them (cases of 50 us did not always leave it any).
+  write_study(d.path / "study.toml", 20, 10, "[set]\n\"analysis.dt\" = 0.002\n", 20.0);
   ASSERT_EQ(run({kCli, "sweep", "study.toml", "--out", "one-process", "--jobs", "2"}, d.path).status, 0);
   const Exit one = run(mpirun(1, {"sweep", "study.toml", "--out", "rank1"}), d.path);
   ASSERT_EQ(one.status, 0) << one.err;
@@ -153,7 +155,8 @@ TEST(MpiSweep, ARankKilledPartWayLosesNoFinishedCaseAndResumeCompletes) {
 
 TEST(MpiSweep, ASilentRankEndsTheJobNamingItAndResumeCompletes) {
   Folder d("silent");
-  write_study(d.path / "study.toml", 20, 10);  // 400 cases
+  // 400 cases of about 2 ms each, so that rank 1 has its 10 rows before the study is done.
+  write_study(d.path / "study.toml", 20, 10, "[set]\n\"analysis.dt\" = 0.002\n", 20.0);
   // Rank 1's MPI thread stops after its first 10 rows are journaled, as a hung node would, or
   // a dead one under a launcher that does not end the job (srun without --kill-on-bad-exit):
   // rank 0 hears nothing from it for 3 s (60 s by default) and ends the job, saying which.
