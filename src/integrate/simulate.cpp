@@ -1421,7 +1421,7 @@ RunResult Engine::run() {
   double t = 0.0;
   Kin trial, located, probe;
   const int nsw = static_cast<int>(switches_.size());
-  const bool fast = s_.locate_events;
+  const bool fast = s_.locate_events && s_.recurrence_kernel;
   for (long n = 0; n < nsteps; ++n) {
     // Whole steps clear of every event by the state's recurrence; the general step below
     // takes the step it stops at (an event, a close call, or the last step).

@@ -45,6 +45,9 @@ struct SolverSettings {
   /// shortest period or kMaxStepOverDampingTime of the shortest damping time m/c over
   /// every contact state; false: run as asked (the summary then flags a coarse step).
   bool auto_substep = true;
+  /// false: every step by the general path, none by a contact state's recurrence (for the
+  /// proof that the recurrence kernel changes results only at rounding level).
+  bool recurrence_kernel = true;
 };
 
 /// Sub-steps keep h <= T_min / 20 and h <= m/c of the stiffest state.

@@ -1,0 +1,107 @@
+// The recurrence kernel (docs/theory.md §5b) against the general step it stands in for:
+// every model with every integrator, on a record, with and without the kernel.
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "support.hpp"
+
+namespace {
+
+using namespace bptest;
+namespace bp = bridgepound;
+using bp::model::IntegratorKind;
+using bp::model::ModelKind;
+
+struct Case {
+  const char* name;
+  ModelKind model;
+  IntegratorKind integrator;
+  double restitution;
+  /// Model 3's. 6e7 makes its closed state sub-stepped (h <= m/c / 10); the kernel then
+  /// takes whole steps in the open state where the general path takes sub-steps
+  /// throughout, which only the exact integrator does not notice: that case is exact only.
+  double damper_N_s_per_m;
+};
+
+bp::integrate::RunResult run_case(const Case& c, const bp::motion::GroundMotion& g, bool kernel) {
+  auto b = example_bridge();
+  for (auto* side : {&b.left, &b.right}) {
+    side->restitution = c.restitution;
+    side->equivalent_damping_N_s_per_m = c.damper_N_s_per_m;
+  }
+  bp::integrate::SolverSettings s;
+  s.integrator = c.integrator;
+  s.dt_s = 0.005;
+  s.record_history = true;
+  s.recurrence_kernel = kernel;
+  return bp::integrate::simulate(bp::model::build_model(b, c.model), g, s);
+}
+
+class Kernel : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Kernel, AgreesWithTheGeneralStepToRounding) {
+  const auto g = record_10s();
+  const auto fast = run_case(GetParam(), g, true);
+  const auto slow = run_case(GetParam(), g, false);
+  // The same events at the same times, the same extremes, ledger and history, to a
+  // rounding-level tolerance (the kernel sums the same terms in another order).
+  ASSERT_GT(fast.closures_left + fast.closures_right + fast.impacts_left + fast.impacts_right, 0)
+      << "the case must exercise contact";
+  EXPECT_EQ(fast.closures_left, slow.closures_left);
+  EXPECT_EQ(fast.closures_right, slow.closures_right);
+  EXPECT_EQ(fast.impacts_left, slow.impacts_left);
+  EXPECT_EQ(fast.impacts_right, slow.impacts_right);
+  ASSERT_EQ(fast.events.size(), slow.events.size());
+  // An event's time is as well defined as its switching function's slope allows: a grazing
+  // impact (closing at micrometres per second) moves by the state's rounding over that speed.
+  double tol_t = 1e-9;
+  for (std::size_t i = 0; i < fast.events.size(); ++i) {
+    const auto& ev = slow.events[i];
+    if (ev.kind == bp::integrate::EventKind::kImpact)
+      tol_t = 1e-9 + 1e-13 * slow.deck_peak_abs_x_m / std::max(ev.closing_speed_m_s, 1e-300);
+    EXPECT_EQ(fast.events[i].kind, ev.kind);
+    EXPECT_NEAR(fast.events[i].t_s, ev.t_s, tol_t)
+        << bp::integrate::event_kind_name(ev.kind) << ", closing at " << ev.closing_speed_m_s << " m/s";
+  }
+  const double x = slow.deck_peak_abs_x_m, tol_x = 1e-9 * x;
+  EXPECT_NEAR(fast.deck_peak_abs_x_m, x, tol_x);
+  EXPECT_NEAR(fast.deck_max_x_m, slow.deck_max_x_m, tol_x);
+  EXPECT_NEAR(fast.deck_min_x_m, slow.deck_min_x_m, tol_x);
+  EXPECT_NEAR(fast.deck_peak_time_s, slow.deck_peak_time_s, 1e-9);
+  const double e = slow.max_abs_input_J, tol_e = 1e-9 * e;
+  EXPECT_NEAR(fast.max_abs_input_J, e, tol_e);
+  EXPECT_NEAR(fast.energy.input_J, slow.energy.input_J, tol_e);
+  EXPECT_NEAR(fast.energy.damping_J, slow.energy.damping_J, tol_e);
+  EXPECT_NEAR(fast.energy.equivalent_damper_J, slow.energy.equivalent_damper_J, tol_e);
+  EXPECT_NEAR(fast.energy.impact_dissipated_J, slow.energy.impact_dissipated_J, tol_e);
+  EXPECT_NEAR(fast.energy.kinetic_J + fast.energy.strain_J, slow.energy.kinetic_J + slow.energy.strain_J, tol_e);
+  EXPECT_NEAR(fast.balance_error_rel, slow.balance_error_rel, 1e-10);
+  ASSERT_EQ(fast.history.t_s.size(), slow.history.t_s.size());
+  double dx = 0.0;
+  for (std::size_t i = 0; i < fast.history.x_m.size(); ++i)
+    dx = std::max(dx, std::abs(fast.history.x_m[i] - slow.history.x_m[i]));
+  EXPECT_LE(dx, tol_x);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryModelAndIntegrator, Kernel,
+    ::testing::Values(Case{"Model1Wilson", ModelKind::kGapSpring, IntegratorKind::kWilsonTheta, 0.6, 0.0},
+                      Case{"Model1Newmark", ModelKind::kGapSpring, IntegratorKind::kNewmark, 0.6, 0.0},
+                      Case{"Model1Hht", ModelKind::kGapSpring, IntegratorKind::kHht, 0.6, 0.0},
+                      Case{"Model1Exact", ModelKind::kGapSpring, IntegratorKind::kExact, 0.6, 0.0},
+                      Case{"Model2Wilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.6, 0.0},
+                      Case{"Model2Newmark", ModelKind::kClassicalImpact, IntegratorKind::kNewmark, 0.6, 0.0},
+                      Case{"Model2Hht", ModelKind::kClassicalImpact, IntegratorKind::kHht, 0.6, 0.0},
+                      Case{"Model2Exact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.6, 0.0},
+                      Case{"Model2PlasticWilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.0, 0.0},
+                      Case{"Model2PlasticExact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.0, 0.0},
+                      Case{"Model3Wilson", ModelKind::kEquivalentDamper, IntegratorKind::kWilsonTheta, 0.6, 3.4e6},
+                      Case{"Model3Newmark", ModelKind::kEquivalentDamper, IntegratorKind::kNewmark, 0.6, 3.4e6},
+                      Case{"Model3Hht", ModelKind::kEquivalentDamper, IntegratorKind::kHht, 0.6, 3.4e6},
+                      Case{"Model3Exact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 3.4e6},
+                      Case{"Model3SubSteppedExact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 6e7}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
