@@ -824,6 +824,9 @@ class Engine {
   template <int R, int S, bool E>
   long fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                 RunResult& out);
+  template <bool Combine, bool Damp>
+  long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                     RunResult& out);
 };
 
 bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
@@ -1165,6 +1168,14 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
   // model 2: up to three dofs, two or four switches); any other takes the same code with
   // counts read at run time.
   const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  if (!exact && f.r == 1 && f.nsw == 2 && f.sw[0].dip && f.sw[1].dip) {
+    // Models 1 and 3 between events: the one-dof loop with everything in registers.
+    const bool combine = f.sw[0].combine != FastSwitch::Combine::kNone || f.sw[1].combine != FastSwitch::Combine::kNone;
+    if (combine) return f.has_dampers ? fast_run_1dof<true, true>(f, m, mask, k, t, n, n_end, out)
+                                      : fast_run_1dof<true, false>(f, m, mask, k, t, n, n_end, out);
+    return f.has_dampers ? fast_run_1dof<false, true>(f, m, mask, k, t, n, n_end, out)
+                         : fast_run_1dof<false, false>(f, m, mask, k, t, n, n_end, out);
+  }
 #define BRIDGEPOUND_FAST(R, S)                                                   \
   return exact ? fast_run<R, S, true>(f, m, mask, k, t, n, n_end, out) \
                : fast_run<R, S, false>(f, m, mask, k, t, n, n_end, out)
@@ -1379,6 +1390,119 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   }
   write_back();
   peaks_to_out();
+  return n;
+}
+
+/// fast_run for one reduced dof and two displacement switches (models 1 and 3, every
+/// integrator but the exact one): the same arithmetic, with (x, v), the two switches and
+/// the (input, dashpot) powers as pairs in SSE2 registers (GCC/Clang vector extensions:
+/// each lane's operations are the scalar ones, in the same order) and every coefficient
+/// in a local, so the loop neither reloads the recurrence through `f` nor spills it.
+/// Combine: a switch is a compression-only damper's min/max with a second form (model 3's
+/// closed gap); Damp: an engaged damper's power enters the ledger.
+template <bool Combine, bool Damp>
+long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                           RunResult& out) {
+  using d2 = double __attribute__((vector_size(16)));
+  const StateSystem& sys = systems_[mask];
+  const double hf = s_.dt_s, h = m * hf;
+  const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;
+  const bool history = s_.record_history;
+  const long stride = s_.output_stride;
+  const int i0 = sys.master[0];
+  d2 xv = {k.x(i0), k.v(i0)};
+  double a = k.a(i0);
+  // (x1, v1) = c + b0 ag0 + b1 ag1 + A (x, v, a) by pairs of rows; a1 likewise, alone.
+  const d2 c_xv = {f.c[0], f.c[1]}, b0_xv = {f.b0[0], f.b0[1]}, b1_xv = {f.b1[0], f.b1[1]};
+  const d2 ax_xv = {f.At[0][0], f.At[0][1]}, av_xv = {f.At[1][0], f.At[1][1]}, aa_xv = {f.At[2][0], f.At[2][1]};
+  const double c_a = f.c[2], b0_a = f.b0[2], b1_a = f.b1[2], ax_a = f.At[0][2], av_a = f.At[1][2], aa_a = f.At[2][2];
+  // The two switches: a = g + w x (a displacement), and for a damper also b, a general form.
+  const FastSwitch &s0 = f.sw[0], &s1 = f.sw[1];
+  const d2 sw_g = {s0.a.g0, s1.a.g0}, sw_w = {s0.a.w[0], s1.a.w[0]}, sw_clear = {s0.clear, s1.clear};
+  const d2 sw_wabs = {std::abs(s0.a.w[0]), std::abs(s1.a.w[0])};
+  const bool combine0 = s0.combine != FastSwitch::Combine::kNone, combine1 = s1.combine != FastSwitch::Combine::kNone;
+  auto combine = [](const FastSwitch& sw, double av, double x1, double v1, double a1, double ag) {
+    const Form& b = sw.b;
+    double bv = b.g0 + b.w_ag * ag;
+    bv += b.w[0] * x1, bv += b.w[1] * v1, bv += b.w[2] * a1;
+    return sw.combine == FastSwitch::Combine::kMin ? std::min(av, bv) : std::max(av, bv);
+  };
+  auto switches = [&](d2 xv1, double a1, double ag) {
+    d2 g = sw_g + sw_w * d2{xv1[0], xv1[0]};
+    if constexpr (Combine) {
+      if (combine0) g[0] = combine(s0, g[0], xv1[0], xv1[1], a1, ag);
+      if (combine1) g[1] = combine(s1, g[1], xv1[0], xv1[1], a1, ag);
+    }
+    return g;
+  };
+  // (input, dashpot) power at a velocity: (-(m v) ag, (c v) v).
+  const d2 pw = {f.mr[0], f.dash[0]};
+  auto power = [&](double v, double ag) { return pw * d2{v, v} * d2{-ag, v}; };
+  const double damp = f.D[0][0];
+  const double deck_off = f.deck_off;
+  const double l = f.l[0], qxx = f.Q[0][0], qvv = f.Q[1][1], e0 = f.e0;
+  double ag0 = ag_(t);
+  d2 sw0 = switches(xv, a, ag0), cw0 = sw_wabs * std::abs(a);
+  d2 p0 = power(xv[1], ag0);
+  double damp0 = Damp ? damp * xv[1] * xv[1] : 0.0;
+  d2 e = {energy_.input_J, energy_.damping_J};
+  double e_damp = energy_.equivalent_damper_J;
+  const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
+  double max_res = max_residual_, max_in = out.max_abs_input_J;
+  double x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m,
+         t_peak = out.deck_peak_time_s;
+  auto note = [&](double xn, double at) {
+    x_max = std::max(x_max, xn);
+    x_min = std::min(x_min, xn);
+    if (std::abs(xn) > x_peak) x_peak = std::abs(xn), t_peak = at;
+  };
+  auto write_back = [&] {
+    energy_.input_J = e[0], energy_.damping_J = e[1], energy_.equivalent_damper_J = e_damp;
+    max_residual_ = max_res, out.max_abs_input_J = max_in;
+    k.x.resize(n_), k.v.resize(n_), k.a.resize(n_);
+    for (int i = 0; i < n_; ++i) k.x(i) = xv[0] + sys.s0(i), k.v(i) = xv[1], k.a(i) = a;
+    energy_.kinetic_J = kinetic(k.v);
+    energy_.strain_J = strain(mask, k.x);
+  };
+  for (; n + m <= n_end; n += m) {
+    const double t1 = static_cast<double>(n + m) * hf;
+    const double ag1 = ag_(t1);
+    const double x = xv[0], v = xv[1];
+    d2 xv1 = c_xv + b0_xv * ag0 + b1_xv * ag1;
+    double a1 = c_a + b0_a * ag0 + b1_a * ag1;
+    xv1 += ax_xv * x, a1 += ax_a * x;
+    xv1 += av_xv * v, a1 += av_a * v;
+    xv1 += aa_xv * a, a1 += aa_a * a;
+    const d2 sw1 = switches(xv1, a1, ag1), cw1 = sw_wabs * std::abs(a1);
+    // Clear at the end, and inside: |g''| <= max(|g''(0)|, |g''(h)|) (linear acceleration).
+    const d2 margin = (sw0 < sw1 ? sw0 : sw1) - hh8 * (cw0 > cw1 ? cw0 : cw1) - sw_clear;
+    const double x1 = xv1[0], v1 = xv1[1], xd = x1 + deck_off;
+    if (!(margin[0] > 0.0) || !(margin[1] > 0.0) || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
+
+    const d2 p1 = power(v1, ag1);
+    const double vm = v + h8 * (3.0 * a + a1);
+    const d2 pm = power(vm, 0.5 * (ag0 + ag1));
+    e += h6 * (p0 + 4.0 * pm + p1);
+    const double damp1 = Damp ? damp * v1 * v1 : 0.0;
+    if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
+    if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
+      cubic_extremes(x + deck_off, v, a, a1, t1 - h, h, note);
+    note(xd, t1);
+    const double stored = e0 + ((l + qxx * x1) * x1 + qvv * v1 * v1);
+    const double residual = fixed + e[0] - (stored + e[1] + e_damp);
+    max_in = std::max(max_in, std::abs(e[0]));
+    max_res = std::max(max_res, std::abs(residual));
+    xv = xv1, a = a1;
+    sw0 = sw1, cw0 = cw1, p0 = p1, damp0 = damp1;
+    ag0 = ag1;
+    t = t1;
+    if (history && (n + m) % stride == 0) {
+      write_back();
+      record(k, t, mask, out);
+    }
+  }
+  write_back();
+  out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
   return n;
 }
 
