@@ -5,6 +5,8 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <atomic>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "bridgepound/core/error.hpp"
 #include "../core/parallel.hpp"
@@ -81,7 +83,16 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
       r.scan.push_back({std::exp(sv[i]), l3[i]});
       fv[i] = l3[i] - target;
     }
-    auto f = [&](double sl) { return loss(std::exp(sl)) - target; };
+    // The root finder's evaluations, kept: the bracket it returns is two points it has
+    // already run, and the check of the root below reads them instead of running them again.
+    std::vector<std::pair<double, double>> seen;
+    auto f = [&](double sl) {
+      for (const auto& [x, fx] : seen)
+        if (x == sl) return fx;
+      const double fx = loss(std::exp(sl)) - target;
+      seen.emplace_back(sl, fx);
+      return fx;
+    };
     for (int i = 0; i + 1 < n; ++i) {
       if (fv[i] == 0.0) {
         r.roots.push_back(std::exp(sv[i]));
