@@ -824,7 +824,7 @@ class Engine {
   template <int R, int S, bool E>
   long fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                 RunResult& out);
-  template <bool Combine, bool Damp>
+  template <bool Exact, bool Combine, bool Damp>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                      RunResult& out);
 };
@@ -1168,13 +1168,20 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
   // model 2: up to three dofs, two or four switches); any other takes the same code with
   // counts read at run time.
   const bool exact = s_.integrator == model::IntegratorKind::kExact;
-  if (!exact && f.r == 1 && f.nsw == 2 && f.sw[0].dip && f.sw[1].dip) {
+  if (f.r == 1 && f.nsw == 2 && f.sw[0].dip && f.sw[1].dip) {
     // Models 1 and 3 between events: the one-dof loop with everything in registers.
     const bool combine = f.sw[0].combine != FastSwitch::Combine::kNone || f.sw[1].combine != FastSwitch::Combine::kNone;
-    if (combine) return f.has_dampers ? fast_run_1dof<true, true>(f, m, mask, k, t, n, n_end, out)
-                                      : fast_run_1dof<true, false>(f, m, mask, k, t, n, n_end, out);
-    return f.has_dampers ? fast_run_1dof<false, true>(f, m, mask, k, t, n, n_end, out)
-                         : fast_run_1dof<false, false>(f, m, mask, k, t, n, n_end, out);
+#define BRIDGEPOUND_FAST_1DOF(E)                                                                          \
+  if (combine)                                                                                            \
+    return f.has_dampers ? fast_run_1dof<E, true, true>(f, m, mask, k, t, n, n_end, out)                  \
+                         : fast_run_1dof<E, true, false>(f, m, mask, k, t, n, n_end, out);                \
+  return f.has_dampers ? fast_run_1dof<E, false, true>(f, m, mask, k, t, n, n_end, out)                   \
+                       : fast_run_1dof<E, false, false>(f, m, mask, k, t, n, n_end, out)
+    if (exact) {
+      BRIDGEPOUND_FAST_1DOF(true);
+    }
+    BRIDGEPOUND_FAST_1DOF(false);
+#undef BRIDGEPOUND_FAST_1DOF
   }
 #define BRIDGEPOUND_FAST(R, S)                                                   \
   return exact ? fast_run<R, S, true>(f, m, mask, k, t, n, n_end, out) \
@@ -1394,13 +1401,14 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
 }
 
 /// fast_run for one reduced dof and two displacement switches (models 1 and 3, every
-/// integrator but the exact one): the same arithmetic, with (x, v), the two switches and
+/// integrator): the same arithmetic, with (x, v), the two switches and
 /// the (input, dashpot) powers as pairs in SSE2 registers (GCC/Clang vector extensions:
 /// each lane's operations are the scalar ones, in the same order) and every coefficient
 /// in a local, so the loop neither reloads the recurrence through `f` nor spills it.
 /// Combine: a switch is a compression-only damper's min/max with a second form (model 3's
-/// closed gap); Damp: an engaged damper's power enters the ledger.
-template <bool Combine, bool Damp>
+/// closed gap); Damp: an engaged damper's power enters the ledger; Exact: the exact
+/// integrator (its step does not read a; the ledger at its Gauss nodes).
+template <bool Exact, bool Combine, bool Damp>
 long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                            RunResult& out) {
   using d2 = double __attribute__((vector_size(16)));
@@ -1472,7 +1480,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     double a1 = c_a + b0_a * ag0 + b1_a * ag1;
     xv1 += ax_xv * x, a1 += ax_a * x;
     xv1 += av_xv * v, a1 += av_a * v;
-    xv1 += aa_xv * a, a1 += aa_a * a;
+    if constexpr (!Exact) xv1 += aa_xv * a, a1 += aa_a * a;
     const d2 sw1 = switches(xv1, a1, ag1), cw1 = sw_wabs * std::abs(a1);
     // Clear at the end, and inside: |g''| <= max(|g''(0)|, |g''(h)|) (linear acceleration).
     const d2 margin = (sw0 < sw1 ? sw0 : sw1) - hh8 * (cw0 > cw1 ? cw0 : cw1) - sw_clear;
@@ -1480,13 +1488,38 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     if (!(margin[0] > 0.0) || !(margin[1] > 0.0) || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
 
     const d2 p1 = power(v1, ag1);
-    const double vm = v + h8 * (3.0 * a + a1);
-    const d2 pm = power(vm, 0.5 * (ag0 + ag1));
-    e += h6 * (p0 + 4.0 * pm + p1);
     const double damp1 = Damp ? damp * v1 * v1 : 0.0;
-    if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
-    if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
-      cubic_extremes(x + deck_off, v, a, a1, t1 - h, h, note);
+    if constexpr (!Exact) {
+      const double vm = v + h8 * (3.0 * a + a1);
+      const d2 pm = power(vm, 0.5 * (ag0 + ag1));
+      e += h6 * (p0 + 4.0 * pm + p1);
+      if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
+      if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
+        cubic_extremes(x + deck_off, v, a, a1, t1 - h, h, note);
+    } else {
+      for (int nd = 0; nd < f.nodes; ++nd) {
+        const auto& mv = f.node_v[nd];
+        double vn = mv[3][0] * ag0 + mv[4][0] * ag1 + mv[5][0];
+        vn += mv[0][0] * x, vn += mv[1][0] * v;
+        const d2 pn = power(vn, ag0 + (ag1 - ag0) * f.node_frac[nd]);
+        const double wn = f.node_weight[nd];
+        e += wn * pn;
+        if constexpr (Damp) e_damp += wn * (damp * vn * vn);
+      }
+      if (v * v1 < 0.0) {
+        // Rare (twice a period): the exact extreme by root finding, through the general path.
+        Kin k0, k1;
+        auto to_kin = [&](double xs, double vs, double as, Kin& to) {
+          to.x.resize(n_), to.v.resize(n_), to.a.resize(n_);
+          for (int i = 0; i < n_; ++i) to.x(i) = xs + sys.s0(i), to.v(i) = vs, to.a(i) = as;
+        };
+        to_kin(x, v, a, k0);
+        to_kin(x1, v1, a1, k1);
+        out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
+        interior_peak(mask, k0, k1, t1 - h, h, out);
+        x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m, t_peak = out.deck_peak_time_s;
+      }
+    }
     note(xd, t1);
     const double stored = e0 + ((l + qxx * x1) * x1 + qvv * v1 * v1);
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
