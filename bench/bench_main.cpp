@@ -100,12 +100,13 @@ void BM_Steps(benchmark::State& s) {
 }
 BENCHMARK(BM_Steps)->ArgsProduct({{1, 2, 3}, {0, 3}})->Unit(benchmark::kMillisecond);
 
-/// One calibration of the example bridge on 10 s of El Centro at dt = 0.005 (49 scan points
-/// and the refinement), the scan on range(0) threads.
+/// One calibration of the example bridge on 10 s of El Centro at dt = 0.005, the scan on
+/// range(0) threads with range(1) points (0: the default).
 void BM_Calibration(benchmark::State& state) {
   const auto b = example_bridge();
   bp::calibrate::Settings settings;
   settings.jobs = static_cast<int>(state.range(0));
+  if (state.range(1) > 0) settings.scan_points = static_cast<int>(state.range(1));
   int runs = 0;
   for (auto _ : state) {
     const auto c = bp::calibrate::calibrate(b, record(), settings);
@@ -113,6 +114,7 @@ void BM_Calibration(benchmark::State& state) {
     runs = c.model3_runs;
   }
   state.counters["model3_runs"] = runs;
+  state.counters["scan_points"] = settings.scan_points;
   state.counters["calibrations_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -120,7 +122,7 @@ void BM_Calibration(benchmark::State& state) {
 BENCHMARK(BM_Model1Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model2Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model3Analysis)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Calibration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Calibration)->ArgsProduct({{1, 2}, {0, 13}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ModelIntegrator)->ArgsProduct({{1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
 
 /// A sweep of 200 model-2 analyses (10 s at dt = 0.005) on 1 and 2 threads.

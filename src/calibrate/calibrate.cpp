@@ -5,6 +5,7 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -32,6 +33,59 @@ model::BridgeSpec with_damper(const model::BridgeSpec& b, double c) {
 }
 
 }  // namespace
+
+std::vector<double> find_roots(const std::function<double(double)>& f, std::vector<double>& s,
+                               std::vector<double>& fs, double accept) {
+  // Every evaluation kept: TOMS 748's bracket ends and Brent's points are runs already made.
+  std::vector<std::pair<double, double>> seen;
+  double last = 0.0;
+  auto g = [&](double x) {
+    for (const auto& [xs, fx] : seen)
+      if (xs == x) return last = fx;
+    const double fx = f(x);
+    seen.emplace_back(x, fx);
+    return last = fx;
+  };
+  // Pairs hidden around an extremum the scan sees on the wrong side of zero.
+  for (std::size_t i = 1; i + 1 < s.size(); ++i) {
+    const bool max_below = fs[i] < 0.0 && fs[i] > fs[i - 1] && fs[i] >= fs[i + 1];
+    const bool min_above = fs[i] > 0.0 && fs[i] < fs[i - 1] && fs[i] <= fs[i + 1];
+    if (!max_below && !min_above) continue;
+    const double sign = max_below ? -1.0 : 1.0;  // Brent minimizes sign * f
+    std::uintmax_t iters = 30;
+    const auto m = boost::math::tools::brent_find_minima([&](double x) { return sign * g(x); }, s[i - 1], s[i + 1],
+                                                         24, iters);
+    const double fm = g(m.first);
+    if ((fm < 0.0) == (fs[i] < 0.0) && fm != 0.0) continue;
+    const std::size_t at = m.first < s[i] ? i : i + 1;
+    s.insert(s.begin() + static_cast<long>(at), m.first);
+    fs.insert(fs.begin() + static_cast<long>(at), fm);
+    ++i;  // past the inserted point
+  }
+  std::vector<double> roots;
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (fs[i] == 0.0) {
+      roots.push_back(s[i]);
+      continue;
+    }
+    if ((fs[i] < 0.0) == (fs[i + 1] < 0.0) || fs[i + 1] == 0.0) continue;
+    std::uintmax_t iters = 100;
+    const double enough = accept / 100.0;
+    const auto tol = [&](double a, double b) {
+      return std::abs(b - a) <= 1e-14 * std::max(std::abs(a), std::abs(b)) || std::abs(last) <= enough;
+    };
+    seen.emplace_back(s[i], fs[i]), seen.emplace_back(s[i + 1], fs[i + 1]);
+    last = std::numeric_limits<double>::infinity();  // no evaluation of this bracket yet
+    const auto br = boost::math::tools::toms748_solve(g, s[i], s[i + 1], fs[i], fs[i + 1], tol, iters);
+    const double fa = g(br.first), fb = g(br.second);
+    // A sign change across a jump of f (a closing gained or lost) is not a root.
+    if (std::min(std::abs(fa), std::abs(fb)) <= accept) roots.push_back(std::abs(fa) <= std::abs(fb) ? br.first : br.second);
+  }
+  if (fs[n - 1] == 0.0) roots.push_back(s[n - 1]);
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
   Result r;
@@ -83,41 +137,18 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
       r.scan.push_back({std::exp(sv[i]), l3[i]});
       fv[i] = l3[i] - target;
     }
-    // The root finder's evaluations, kept: the bracket it returns is two points it has
-    // already run, and the check of the root below reads them instead of running them again.
-    std::vector<std::pair<double, double>> seen;
-    auto f = [&](double sl) {
-      for (const auto& [x, fx] : seen)
-        if (x == sl) return fx;
-      const double fx = loss(std::exp(sl)) - target;
-      seen.emplace_back(sl, fx);
-      return fx;
-    };
-    for (int i = 0; i + 1 < n; ++i) {
-      if (fv[i] == 0.0) {
-        r.roots.push_back(std::exp(sv[i]));
-        continue;
-      }
-      if ((fv[i] < 0.0) == (fv[i + 1] < 0.0) || fv[i + 1] == 0.0) continue;
-      std::uintmax_t iters = 100;
-      const auto tol = [](double a, double b) { return std::abs(b - a) <= 1e-14 * std::max(std::abs(a), std::abs(b)); };
-      const auto br = boost::math::tools::toms748_solve(f, sv[i], sv[i + 1], fv[i], fv[i + 1], tol, iters);
-      const double fa = f(br.first), fb = f(br.second);
-      const double best = std::abs(fa) <= std::abs(fb) ? br.first : br.second;
-      // A sign change across a jump of L3 (a closing gained or lost) is not a root.
-      if (std::min(std::abs(fa), std::abs(fb)) <= s.loss_rel_tol * target) r.roots.push_back(std::exp(best));
-    }
-    if (fv[n - 1] == 0.0) r.roots.push_back(std::exp(sv[n - 1]));
-    std::sort(r.roots.begin(), r.roots.end());
+    auto f = [&](double sl) { return loss(std::exp(sl)) - target; };
+    for (const double root : find_roots(f, sv, fv, s.loss_rel_tol * target)) r.roots.push_back(std::exp(root));
     if (!r.roots.empty()) {
       r.reached = true;
       r.c_eq_N_s_per_m = r.roots.front();
     } else {
       // Unreached: the closest L3 to the target, refined around the best scan point.
+      const int size = static_cast<int>(sv.size());
       int best = 0;
-      for (int i = 1; i < n; ++i)
+      for (int i = 1; i < size; ++i)
         if (std::abs(fv[i]) < std::abs(fv[best])) best = i;
-      const double lo = sv[std::max(0, best - 1)], hi = sv[std::min(n - 1, best + 1)];
+      const double lo = sv[std::max(0, best - 1)], hi = sv[std::min(size - 1, best + 1)];
       const auto m = boost::math::tools::brent_find_minima([&](double sl) { return std::abs(f(sl)); }, lo, hi, 40);
       r.c_eq_N_s_per_m = std::abs(m.second) < std::abs(fv[best]) ? std::exp(m.first) : std::exp(sv[best]);
     }

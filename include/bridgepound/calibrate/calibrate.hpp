@@ -6,7 +6,10 @@
 /// locks the deck to the abutment), so the range is scanned in log c_eq to bracket every
 /// sign change of L3 - L2, each bracket is refined by TOMS 748 (Boost.Math), and a bracket
 /// across which L3 jumps (a gap closing that appears or vanishes with c_eq) is not a root.
+/// Two roots can hide between two scanned points only around an extremum of L3 that the
+/// scan sees on the wrong side of L2; each such sampled extremum is refined (find_roots).
 
+#include <functional>
 #include <vector>
 
 #include "bridgepound/model/bridge_spec.hpp"
@@ -20,7 +23,7 @@ struct Settings {
   /// zeta = c / (2 sqrt(k_R m_d)).
   double zeta_min = 1e-4;
   double zeta_max = 10.0;
-  int scan_points = 49;             ///< log-spaced, ends included
+  int scan_points = 13;             ///< log-spaced, ends included (2.4 a decade, and the refinement)
   double loss_rel_tol = 1e-9;       ///< |L3 - L2| / L2 at which a root is accepted
   int jobs = 1;                     ///< threads for the scan (0: every core); results do not depend on it
 };
@@ -46,6 +49,15 @@ struct Result {
   run::Analysis model2;               ///< with history
   run::Analysis model3;               ///< at c_eq, with history
 };
+
+/// The roots of f on a scan (s[i], f[i] = f(s[i]), s ascending): every sign change between
+/// neighbours refined by TOMS 748 to 1e-14 in s or until |f| <= accept / 100, and kept if
+/// |f| <= accept there (else it is a jump, not a root). Before that, every sampled local
+/// maximum below zero (minimum above zero) at an interior point is refined by Brent's
+/// minimizer over its two intervals and, where it crosses zero, added to the scan: the
+/// pair of roots around it is then bracketed too. Ascending; s and f gain those points.
+std::vector<double> find_roots(const std::function<double(double)>& f, std::vector<double>& s,
+                               std::vector<double>& fs, double accept);
 
 /// Runs model 2 on `bridge`, then finds model 3's c_eq (the same on both sides). Throws
 /// InputError / NumericalError as run::analyze does.
