@@ -760,22 +760,18 @@ class Engine {
   void impact(std::uint32_t& mask, int i, Kin& k, double t, RunResult& out);
   bool try_stick(std::uint32_t& mask, int i, Kin& k, double t);
 
-  void record(const Kin& k, double t, std::uint32_t mask, RunResult& out) {
+  /// One history row of the state k at t; energy_ is current (track() or the kernel's
+  /// write-back has just set its kinetic and strain parts from k).
+  void record(const Kin& k, double t, RunResult& out) {
     if (s_.history_sink) {
-      Energy e = energy_;
-      e.kinetic_J = kinetic(k.v);
-      e.strain_J = strain(mask, k.x);
-      s_.history_sink->row(t, k.x.data(), k.v.data(), deck_energy(k), e);
+      s_.history_sink->row(t, k.x.data(), k.v.data(), deck_energy(k), energy_);
       return;
     }
     History& h = out.history;
     h.t_s.push_back(t);
     for (int i = 0; i < n_; ++i) h.x_m.push_back(k.x(i)), h.v_m_s.push_back(k.v(i));
     h.deck_energy_J.push_back(deck_energy(k));
-    Energy e = energy_;
-    e.kinetic_J = kinetic(k.v);
-    e.strain_J = strain(mask, k.x);
-    h.energy.push_back(e);
+    h.energy.push_back(energy_);
   }
 
   void track(const Kin& k, double t, std::uint32_t mask, RunResult& out) {
@@ -1392,7 +1388,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     t = t1;
     if (history && (n + m) % stride == 0) {
       write_back();
-      record(k, t, mask, out);
+      record(k, t, out);
     }
   }
   write_back();
@@ -1531,7 +1527,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     t = t1;
     if (history && (n + m) % stride == 0) {
       write_back();
-      record(k, t, mask, out);
+      record(k, t, out);
     }
   }
   write_back();
@@ -1573,7 +1569,7 @@ RunResult Engine::run() {
     out.history.deck_energy_J.reserve(rows);
     out.history.energy.reserve(rows);
   }
-  if (history) record(k, 0.0, mask, out);
+  if (history) record(k, 0.0, out);
 
   double t = 0.0;
   Kin trial, located, probe;
@@ -1661,7 +1657,7 @@ RunResult Engine::run() {
                              t);
       if (t >= t_next) break;
     }
-    if (history && ((n + 1) % s_.output_stride == 0 || n + 1 == nsteps)) record(k, t, mask, out);
+    if (history && ((n + 1) % s_.output_stride == 0 || n + 1 == nsteps)) record(k, t, out);
   }
   out.energy = energy_;
   out.energy.kinetic_J = kinetic(k.v);
