@@ -1,6 +1,8 @@
 // Model 3 (equivalent damper) and its calibration against model 2.
 
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "support.hpp"
@@ -181,6 +183,51 @@ TEST(Calibration, NoImpactsNeedNoDamper) {
   EXPECT_TRUE(c.reached);
   EXPECT_EQ(c.c_eq_N_s_per_m, 0.0);
   EXPECT_EQ(c.target_deck_loss_J, 0.0);
+}
+
+}  // namespace
+
+namespace {
+
+// find_roots on functions with known roots: what the calibration's bracketing promises.
+std::vector<double> scan(double a, double b, int n) {
+  std::vector<double> s(n);
+  for (int i = 0; i < n; ++i) s[i] = a + (b - a) * i / (n - 1);
+  return s;
+}
+
+TEST(FindRoots, EverySignChangeOfASmoothFunction) {
+  auto f = [](double x) { return std::sin(x); };
+  auto s = scan(0.5, 10.0, 13);
+  std::vector<double> fs;
+  for (double x : s) fs.push_back(f(x));
+  const auto roots = bp::calibrate::find_roots(f, s, fs, 1e-12);
+  ASSERT_EQ(roots.size(), 3u);
+  for (int k = 1; k <= 3; ++k) EXPECT_NEAR(roots[k - 1], k * std::numbers::pi, 1e-12);
+}
+
+TEST(FindRoots, APairHiddenBetweenTwoScannedPointsIsFound) {
+  // A narrow bump above zero between the scan's points 5 and 6 (roots 5.3 -+ 0.213): no
+  // sign change at the points, but the sampled maximum (below zero) is refined and crosses.
+  auto f = [](double x) { return -0.5 + 0.6 * std::exp(-4.0 * (x - 5.3) * (x - 5.3)); };
+  auto s = scan(0.0, 12.0, 13);  // points at 0, 1, ..., 12
+  std::vector<double> fs;
+  for (double x : s) fs.push_back(f(x));
+  for (double v : fs) ASSERT_LT(v, 0.0) << "the scan alone must see no sign change";
+  const auto roots = bp::calibrate::find_roots(f, s, fs, 1e-12);
+  ASSERT_EQ(roots.size(), 2u);
+  for (double r : roots) EXPECT_NEAR(f(r), 0.0, 1e-12);
+  EXPECT_LT(roots[0], 5.3);
+  EXPECT_GT(roots[1], 5.3);
+  EXPECT_EQ(s.size(), 14u) << "the refined maximum joins the scan";
+}
+
+TEST(FindRoots, AJumpAcrossZeroIsNotARoot) {
+  auto f = [](double x) { return x < 2.5 ? -1.0 - 0.1 * x : 1.0 + 0.1 * x; };
+  auto s = scan(0.0, 5.0, 13);
+  std::vector<double> fs;
+  for (double x : s) fs.push_back(f(x));
+  EXPECT_TRUE(bp::calibrate::find_roots(f, s, fs, 1e-9).empty());
 }
 
 }  // namespace
