@@ -101,7 +101,8 @@ void BM_Steps(benchmark::State& s) {
 BENCHMARK(BM_Steps)->ArgsProduct({{1, 2, 3}, {0, 3}})->Unit(benchmark::kMillisecond);
 
 /// One calibration of the example bridge on 10 s of El Centro at dt = 0.005, the scan on
-/// range(0) threads with range(1) points (0: the default).
+/// range(0) threads with range(1) points (0: the default, 13; 49 was the default before
+/// the scan refined its extrema).
 void BM_Calibration(benchmark::State& state) {
   const auto b = example_bridge();
   bp::calibrate::Settings settings;
@@ -122,7 +123,7 @@ void BM_Calibration(benchmark::State& state) {
 BENCHMARK(BM_Model1Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model2Analysis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Model3Analysis)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Calibration)->ArgsProduct({{1, 2}, {0, 13}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Calibration)->ArgsProduct({{1, 2}, {0, 49}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ModelIntegrator)->ArgsProduct({{1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
 
 /// A sweep of 200 model-2 analyses (10 s at dt = 0.005) on 1 and 2 threads.
