@@ -203,6 +203,20 @@ struct Recurrence {
   double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR] = {};  ///< [node][column][velocity]
 };
 
+/// The deck's extremes as the kernels keep them, in locals: a store through the RunResult
+/// each step would make the compiler reload the recurrence after it (they might alias).
+struct DeckExtremes {
+  double max, min, peak, t_peak;
+  explicit DeckExtremes(const RunResult& r)
+      : max(r.deck_max_x_m), min(r.deck_min_x_m), peak(r.deck_peak_abs_x_m), t_peak(r.deck_peak_time_s) {}
+  void note(double x, double t) {
+    max = std::max(max, x);
+    min = std::min(min, x);
+    if (std::abs(x) > peak) peak = std::abs(x), t_peak = t;
+  }
+  void to(RunResult& r) const { r.deck_max_x_m = max, r.deck_min_x_m = min, r.deck_peak_abs_x_m = peak, r.deck_peak_time_s = t_peak; }
+};
+
 class Engine {
  public:
   Engine(const model::Model& m, const motion::GroundMotion& motion, const SolverSettings& s)
@@ -1271,21 +1285,10 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   double e_in = energy_.input_J, e_dash = energy_.damping_J, e_damp = energy_.equivalent_damper_J;
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   double max_res = max_residual_, max_in = out.max_abs_input_J;
-  // The deck's extremes in locals: a store through `out` each step would make the compiler
-  // reload the recurrence after it (they might alias).
-  double x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m,
-         t_peak = out.deck_peak_time_s;
-  auto note = [&](double x, double at) {
-    x_max = std::max(x_max, x);
-    x_min = std::min(x_min, x);
-    if (std::abs(x) > x_peak) x_peak = std::abs(x), t_peak = at;
-  };
-  auto peaks_to_out = [&] {
-    out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
-  };
-  auto peaks_from_out = [&] {
-    x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m, t_peak = out.deck_peak_time_s;
-  };
+  DeckExtremes ext(out);
+  auto note = [&](double x, double at) { ext.note(x, at); };
+  auto peaks_to_out = [&] { ext.to(out); };
+  auto peaks_from_out = [&] { ext = DeckExtremes(out); };
   Power p0 = power(y + R, ag0);
   auto to_kin = [&](const double* z, Kin& to) {  // reduced (q, q', q'') to full coordinates
     to.x.resize(n_), to.v.resize(n_), to.a.resize(n_);
@@ -1453,13 +1456,8 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   double e_damp = energy_.equivalent_damper_J;
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   double max_res = max_residual_, max_in = out.max_abs_input_J;
-  double x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m,
-         t_peak = out.deck_peak_time_s;
-  auto note = [&](double xn, double at) {
-    x_max = std::max(x_max, xn);
-    x_min = std::min(x_min, xn);
-    if (std::abs(xn) > x_peak) x_peak = std::abs(xn), t_peak = at;
-  };
+  DeckExtremes ext(out);
+  auto note = [&](double xn, double at) { ext.note(xn, at); };
   auto write_back = [&] {
     energy_.input_J = e[0], energy_.damping_J = e[1], energy_.equivalent_damper_J = e_damp;
     max_residual_ = max_res, out.max_abs_input_J = max_in;
@@ -1511,9 +1509,9 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
         };
         to_kin(x, v, a, k0);
         to_kin(x1, v1, a1, k1);
-        out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
+        ext.to(out);
         interior_peak(mask, k0, k1, t1 - h, h, out);
-        x_max = out.deck_max_x_m, x_min = out.deck_min_x_m, x_peak = out.deck_peak_abs_x_m, t_peak = out.deck_peak_time_s;
+        ext = DeckExtremes(out);
       }
     }
     note(xd, t1);
@@ -1531,7 +1529,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     }
   }
   write_back();
-  out.deck_max_x_m = x_max, out.deck_min_x_m = x_min, out.deck_peak_abs_x_m = x_peak, out.deck_peak_time_s = t_peak;
+  ext.to(out);
   return n;
 }
 
