@@ -1448,6 +1448,15 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   const double damp = f.D[0][0];
   const double deck_off = f.deck_off;
   const double l = f.l[0], qxx = f.Q[0][0], qvv = f.Q[1][1], e0 = f.e0;
+  // The exact integrator's Gauss nodes (one panel: three) for its ledger.
+  const bool three_nodes = Exact && f.nodes == 3;
+  d2 n01[6] = {}, frac01 = {}, w01 = {};
+  double n2[6] = {}, frac2 = 0.0, w2 = 0.0;
+  if (three_nodes) {
+    for (int c = 0; c < 6; ++c) n01[c] = d2{f.node_v[0][c][0], f.node_v[1][c][0]}, n2[c] = f.node_v[2][c][0];
+    frac01 = d2{f.node_frac[0], f.node_frac[1]}, frac2 = f.node_frac[2];
+    w01 = d2{f.node_weight[0], f.node_weight[1]}, w2 = f.node_weight[2];
+  }
   double ag0 = ag_(t);
   d2 sw0 = switches(xv, a, ag0), cw0 = sw_wabs * std::abs(a);
   d2 p0 = power(xv[1], ag0);
@@ -1490,6 +1499,24 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
       if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
       if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
         cubic_extremes(x + deck_off, v, a, a1, t1 - h, h, note);
+    } else if (three_nodes) {
+      // The velocities at nodes 0 and 1 as a pair, node 2 alone; the sums in node order.
+      d2 vn = n01[3] * ag0 + n01[4] * ag1 + n01[5];
+      vn += n01[0] * x, vn += n01[1] * v;
+      double vn2 = n2[3] * ag0 + n2[4] * ag1 + n2[5];
+      vn2 += n2[0] * x, vn2 += n2[1] * v;
+      const double dag = ag1 - ag0;
+      const d2 agn = ag0 + dag * frac01;
+      const d2 in = (f.mr[0] * vn) * -agn, dash = (f.dash[0] * vn) * vn;
+      const d2 win = w01 * in, wdash = w01 * dash;
+      e += d2{win[0], wdash[0]};
+      e += d2{win[1], wdash[1]};
+      e += w2 * power(vn2, ag0 + dag * frac2);
+      if constexpr (Damp) {
+        e_damp += w01[0] * (damp * vn[0] * vn[0]);
+        e_damp += w01[1] * (damp * vn[1] * vn[1]);
+        e_damp += w2 * (damp * vn2 * vn2);
+      }
     } else {
       for (int nd = 0; nd < f.nodes; ++nd) {
         const auto& mv = f.node_v[nd];
@@ -1500,6 +1527,8 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
         e += wn * pn;
         if constexpr (Damp) e_damp += wn * (damp * vn * vn);
       }
+    }
+    if constexpr (Exact) {
       if (v * v1 < 0.0) {
         // Rare (twice a period): the exact extreme by root finding, through the general path.
         Kin k0, k1;
