@@ -59,6 +59,51 @@ int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
 /// Solves the symmetric positive definite system A x = b of a small state (r <= 3) by
 /// Cholesky on the stack: the probe steps of event location have a new step length, so a
 /// new effective stiffness, each time. Returns false where A is not positive definite.
+/// The first point on the violated side of a crossing of f in (lo, hi], f(lo) > 0 > f(hi):
+/// a point c with f(c) <= 0 no further than tol past the crossing. From `guess` (the
+/// step's cubic interpolant's crossing, or NaN for regula falsi) a Newton step with `slope`
+/// (the cubic's f' there, or NaN), then secant steps through the latest two evaluations,
+/// kept inside the bracket. It ends when the bracket is no wider than tol, or when a
+/// step falls below tol/2 from a point on the violated side (from the valid side, the next
+/// evaluation is tol/2 across); a bracket that has not halved in four evaluations is
+/// bisected. (Near a grazing crossing f is rounding noise: the secant's steps fall below
+/// tol there too, where a bracket would close only by chance.) NaN after max_evals.
+template <class F>
+double locate_crossing(F&& f, double lo, double hi, double flo, double fhi, double tol, double guess, double slope,
+                       int max_evals) {
+  double xp = 0.0, fp = 0.0;
+  bool has_prev = false;
+  double c = guess > lo && guess < hi ? guess : hi - fhi * ((hi - lo) / (fhi - flo));
+  double width = hi - lo;
+  for (int evals = 0, since = 0; evals < max_evals; ++evals) {
+    c = std::min(std::max(c, lo + 0.25 * tol), hi - 0.25 * tol);
+    const double fc = f(c);
+    if (fc > 0.0) {
+      lo = c, flo = fc;
+    } else if (fc < 0.0) {
+      hi = c, fhi = fc;
+    } else {
+      return c;  // on the boundary itself
+    }
+    if (hi - lo <= tol) return hi;
+    double next = has_prev && fc != fp ? c - fc * ((c - xp) / (fc - fp))
+                  : slope < 0.0        ? c - fc / slope
+                                       : hi - fhi * ((hi - lo) / (fhi - flo));
+    if (std::abs(next - c) <= 0.5 * tol) {
+      if (fc < 0.0) return c;
+      next = c + 0.5 * tol;
+    }
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (++since == 4) {
+      if (hi - lo > 0.5 * width) next = 0.5 * (lo + hi);
+      since = 0, width = hi - lo;
+    }
+    xp = c, fp = fc, has_prev = true;
+    c = next;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 bool solve_small_spd(const Mat& A, const Vec& b, Vec& x) {
   const int r = static_cast<int>(A.rows());
   double L[3][3] = {};
@@ -266,6 +311,12 @@ class Engine {
     s_.output_stride = output_stride;
   }
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
+  /// A switching function linear in the displacements on the step's cubic interpolant from
+  /// k0 to k1: g(s) = g[0] + g[1] s + g[2] s^2 + g[3] s^3; false for any other. stretch: a
+  /// compression-only damper's gap gives its stretch's cubic (the function itself is the
+  /// lesser of that and the damper's force; equal to it without damping), for a first guess.
+  bool switch_cubic(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double g[4],
+                    bool stretch = false) const;
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
   void cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const;
@@ -1632,6 +1683,24 @@ RunResult Engine::run() {
         };
         double f0 = switch_value(mask, i, k, t) - offset, fh = f(end);
         double lo = 0.0, hi = 0.0;
+        // The step's cubic for this function, where it is one: first guesses, no steps.
+        double g[4];
+        const bool cubic = switch_cubic(mask, i, k, trial, h, g, true);
+        auto gc = [&](double s) { return g[0] - offset + s * (g[1] + s * (g[2] + s * g[3])); };
+        if (!(f0 > 0.0) && fh < 0.0 && cubic) {
+          // Starting on the boundary: try the cubic's highest point inside the bracket first.
+          double roots[2];
+          const int nr = quadratic_roots(3.0 * g[3], 2.0 * g[2], g[1], h, roots);
+          for (int r = 0; r < nr; ++r) {
+            const double s = roots[r];
+            if (!(s > 0.0 && s < end && gc(s) > 0.0)) continue;
+            const double fs = f(s);
+            if (fs > 0.0) {
+              lo = s, f0 = fs;
+              break;
+            }
+          }
+        }
         if (!(f0 > 0.0) && fh < 0.0) {
           // Starting on the boundary (just after this element's own event): if the motion
           // first moves into the valid side, the crossing is a later one; look for a point
@@ -1645,12 +1714,23 @@ RunResult Engine::run() {
           }
         }
         if (f0 > 0.0 && fh < 0.0) {
-          std::uintmax_t iters = 200;
-          const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
-          const auto r = boost::math::tools::toms748_solve(f, lo, end, f0, fh, tol, iters);
-          if (iters >= 200 && !tol(r.first, r.second))
-            throw NumericalError("an event could not be located within its step", t);
-          hi = r.second;
+          double guess = std::numeric_limits<double>::quiet_NaN(), slope = guess;
+          if (cubic && gc(lo) > 0.0 && gc(end) < 0.0) {
+            // The cubic's crossing by regula falsi and Newton on the cubic itself.
+            double a = lo, b = end, s = lo + (end - lo) * (gc(lo) / (gc(lo) - gc(end)));
+            for (int it = 0; it < 8; ++it) {
+              const double v = gc(s);
+              if (v > 0.0) a = s; else b = s;
+              const double d = g[1] + s * (2.0 * g[2] + 3.0 * s * g[3]);
+              double next = d != 0.0 ? s - v / d : 0.5 * (a + b);
+              if (!(next > a && next < b)) next = 0.5 * (a + b);
+              if (std::abs(next - s) <= 1e-15 * h) break;
+              s = next;
+            }
+            guess = s, slope = g[1] + s * (2.0 * g[2] + 3.0 * s * g[3]);
+          }
+          hi = locate_crossing(f, lo, end, f0, fh, 4e-16 * h, guess, slope, 200);
+          if (!(hi >= 0.0)) throw NumericalError("an event could not be located within its step", t);
         } else if (fh >= 0.0) {
           continue;  // violated only within rounding of the bracket: not an event
         }
@@ -1695,10 +1775,8 @@ RunResult Engine::run() {
   return out;
 }
 
-bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const {
-  // Switching functions that are linear in the displacements follow the step's cubic
-  // interpolant, g(s) = g0 + g1 s + g2 s^2 + g3 s^3; a minimum below -tol inside the step
-  // is a crossing that both step ends miss (a gap that closes and opens within one step).
+bool Engine::switch_cubic(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double g[4],
+                          bool stretch) const {
   double c[kMaxDof];
   for (int j = 0; j < n_; ++j) c[j] = 0.0;
   const Switch& sw = switches_[i];
@@ -1706,7 +1784,7 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
   switch (sw.kind) {
     case SwitchKind::kGap: {
       const auto& g = m_.gaps[sw.index];
-      if (g.compression_only) return false;
+      if (g.compression_only && !stretch) return false;
       const double sign = on ? 1.0 : -1.0;
       if (g.a != kGround) c[g.a] += sign;
       if (g.b != kGround) c[g.b] -= sign;
@@ -1729,7 +1807,17 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
     g2 += c[j] * 0.5 * k0.a(j);
     g3 += c[j] * (k1.a(j) - k0.a(j)) / (6.0 * h);
   }
-  const double g0 = switch_value(mask, i, k0, 0.0);
+  g[0] = switch_value(mask, i, k0, 0.0), g[1] = g1, g[2] = g2, g[3] = g3;
+  return true;
+}
+
+bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const {
+  // Switching functions that are linear in the displacements follow the step's cubic
+  // interpolant, g(s) = g0 + g1 s + g2 s^2 + g3 s^3; a minimum below -tol inside the step
+  // is a crossing that both step ends miss (a gap that closes and opens within one step).
+  double g[4];
+  if (!switch_cubic(mask, i, k0, k1, h, g)) return false;
+  const double g0 = g[0], g1 = g[1], g2 = g[2], g3 = g[3];
   // Stationary points: 3 g3 s^2 + 2 g2 s + g1 = 0.
   double roots[2];
   const int nr = quadratic_roots(3.0 * g3, 2.0 * g2, g1, h, roots);
