@@ -80,7 +80,8 @@ std::vector<double> find_roots(const std::function<double(double)>& f, std::vect
     const auto br = boost::math::tools::toms748_solve(g, s[i], s[i + 1], fs[i], fs[i + 1], tol, iters);
     const double fa = g(br.first), fb = g(br.second);
     // A sign change across a jump of f (a closing gained or lost) is not a root.
-    if (std::min(std::abs(fa), std::abs(fb)) <= accept) roots.push_back(std::abs(fa) <= std::abs(fb) ? br.first : br.second);
+    if (std::min(std::abs(fa), std::abs(fb)) <= accept)
+      roots.push_back(std::abs(fa) <= std::abs(fb) ? br.first : br.second);
   }
   if (fs[n - 1] == 0.0) roots.push_back(s[n - 1]);
   std::sort(roots.begin(), roots.end());

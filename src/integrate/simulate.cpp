@@ -56,9 +56,6 @@ int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
   return n;
 }
 
-/// Solves the symmetric positive definite system A x = b of a small state (r <= 3) by
-/// Cholesky on the stack: the probe steps of event location have a new step length, so a
-/// new effective stiffness, each time. Returns false where A is not positive definite.
 /// The first point on the violated side of a crossing of f in (lo, hi], f(lo) > 0 > f(hi):
 /// a point c with f(c) <= 0 no further than tol past the crossing. From `guess` (the
 /// step's cubic interpolant's crossing, or NaN for regula falsi) a Newton step with `slope`
@@ -104,6 +101,9 @@ double locate_crossing(F&& f, double lo, double hi, double flo, double fhi, doub
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+/// Solves the symmetric positive definite system A x = b of a small state (r <= 3) by
+/// Cholesky on the stack: the probe steps of event location have a new step length, so a
+/// new effective stiffness, each time. Returns false where A is not positive definite.
 bool solve_small_spd(const Mat& A, const Vec& b, Vec& x) {
   const int r = static_cast<int>(A.rows());
   double L[3][3] = {};
@@ -259,7 +259,9 @@ struct DeckExtremes {
     min = std::min(min, x);
     if (std::abs(x) > peak) peak = std::abs(x), t_peak = t;
   }
-  void to(RunResult& r) const { r.deck_max_x_m = max, r.deck_min_x_m = min, r.deck_peak_abs_x_m = peak, r.deck_peak_time_s = t_peak; }
+  void to(RunResult& r) const {
+    r.deck_max_x_m = max, r.deck_min_x_m = min, r.deck_peak_abs_x_m = peak, r.deck_peak_time_s = t_peak;
+  }
 };
 
 class Engine {
