@@ -43,6 +43,25 @@ TEST(ExactIntegrator, FreeVibrationToRoundingAtAnyStep) {
   }
 }
 
+TEST(ExactIntegrator, GapClosesAtTheClosedFormTime) {
+  // The undamped deck leaves x = 0 at v0 towards its right gap g: x = (v0 / w) sin(w t), so
+  // the gap closes at t* = asin(g w / v0) / w. The exact integrator's steps are exact, so the
+  // located closing is t* to the location's own precision, at a coarse step and a fine one.
+  auto b = example_bridge();
+  b.pier_damping_ratio = 0.0;
+  b.initial_deck_velocity_m_s = 0.3;
+  const auto m = bp::model::build_model(b, bp::model::ModelKind::kGapSpring);
+  const double w = std::sqrt(4.93e7 / 8.0e5), t_star = std::asin(0.025 * w / 0.3) / w;
+  for (double dt : {0.01, 0.001}) {
+    const auto r = run_with(m, quiet(0.5, 0.01), dt, IntegratorKind::kExact);
+    ASSERT_FALSE(r.events.empty());
+    const auto& e = r.events.front();
+    EXPECT_EQ(e.kind, bp::integrate::EventKind::kClose);
+    BP_MEASURED("exact integrator at dt %g: first closing at %.15f s, closed form %.15f s", dt, e.t_s, t_star);
+    EXPECT_NEAR(e.t_s, t_star, 1e-12) << dt;
+  }
+}
+
 /// Chopra's Table 5.2.1 recurrence (Nigam-Jennings): exact for a load linear between
 /// samples; written here from the textbook, apart from the library.
 std::vector<double> nigam_jennings(double m, double k, double zeta, const std::vector<double>& p, double dt) {
