@@ -4,7 +4,6 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
-#include <boost/math/tools/toms748_solve.hpp>
 #include <fmt/format.h>
 #include <cmath>
 #include <cstdint>
@@ -1839,17 +1838,25 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
   const int dd = m_.deck;
   if (s_.integrator == model::IntegratorKind::kExact) {
     // The exact trajectory's extreme: where the deck's velocity changes sign in the step,
-    // found by TOMS 748 on exact sub-steps.
-    if (!(k0.v(dd) * k1.v(dd) < 0.0)) return;
+    // located on exact sub-steps from the guess of the velocity's quadratic (a linear in
+    // the step). Near the extreme x is flat, x* - |a| (s - s*)^2 / 2, so s* to 1e-10 h puts
+    // x* below its rounding (and the peak's time that close).
+    const double v0 = k0.v(dd), v1 = k1.v(dd);
+    if (!(v0 * v1 < 0.0)) return;
+    const double sign = v0 > 0.0 ? 1.0 : -1.0;  // f = sign v falls through zero
     Kin p;
     auto f = [&](double tau) {
       step(mask, k0, t, tau, p, false);
-      return p.v(dd);
+      return sign * p.v(dd);
     };
-    std::uintmax_t iters = 100;
-    const auto tol = [h](double a, double b) { return std::abs(b - a) <= 4e-16 * h; };
-    const auto r = boost::math::tools::toms748_solve(f, 0.0, h, k0.v(dd), k1.v(dd), tol, iters);
-    const double tau = 0.5 * (r.first + r.second);
+    double guess = std::numeric_limits<double>::quiet_NaN(), slope = guess;
+    double roots[2];
+    const double a0 = k0.a(dd), a1 = k1.a(dd);
+    const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
+    for (int i = 0; i < nr; ++i)
+      if (roots[i] > 0.0 && roots[i] < h) guess = roots[i], slope = sign * (a0 + (a1 - a0) * roots[i] / h);
+    double tau = locate_crossing(f, 0.0, h, sign * v0, sign * v1, 1e-10 * h, guess, slope, 100);
+    if (!(tau >= 0.0)) tau = guess >= 0.0 ? guess : 0.5 * h;  // not closed: the best estimate
     step(mask, k0, t, tau, p, false);
     note_peak(p.x(dd), t + tau, out);
     return;
