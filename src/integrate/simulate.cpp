@@ -1669,7 +1669,8 @@ RunResult Engine::run() {
       double tau_first = h;
       for (int i = 0; i < nsw; ++i) {
         double end = h;  // the bracket's far end: the step end, or an interior dip
-        if (switch_value(mask, i, trial, t + h) >= -tolerance(mask, i)) {
+        const double at_end = switch_value(mask, i, trial, t + h);
+        if (at_end >= -tolerance(mask, i)) {
           // Valid at both ends; a grazing crossing may still dip inside the step.
           if (!s_.locate_events || !interior_dip(mask, i, k, trial, h, end)) continue;
         }
@@ -1682,7 +1683,8 @@ RunResult Engine::run() {
           step(mask, k, t, tau, probe, false);
           return switch_value(mask, i, probe, t + tau) - offset;
         };
-        double f0 = switch_value(mask, i, k, t) - offset, fh = f(end);
+        // At the step's end the trial step is that probe already (end < h: an interior dip).
+        double f0 = switch_value(mask, i, k, t) - offset, fh = end == h ? at_end - offset : f(end);
         double lo = 0.0, hi = 0.0;
         // The step's cubic for this function, where it is one: first guesses, no steps.
         double g[4];
