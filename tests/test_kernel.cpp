@@ -54,8 +54,9 @@ TEST_P(Kernel, AgreesWithTheGeneralStepToRounding) {
   EXPECT_EQ(fast.impacts_left, slow.impacts_left);
   EXPECT_EQ(fast.impacts_right, slow.impacts_right);
   ASSERT_EQ(fast.events.size(), slow.events.size());
-  // An event's time is as well defined as its switching function's slope allows: a grazing
-  // impact (closing at micrometres per second) moves by the state's rounding over that speed.
+  // An event's time is as well defined as its switching function's slope allows: an impact
+  // moves by the state's rounding over its closing speed, so a touch at zero closing speed
+  // (the end of a plastic chatter) is not defined in time at all (seen: 5e-8 s).
   double tol_t = 1e-9;
   for (std::size_t i = 0; i < fast.events.size(); ++i) {
     const auto& ev = slow.events[i];
