@@ -67,6 +67,7 @@ int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
 template <class F>
 double locate_crossing(F&& f, double lo, double hi, double flo, double fhi, double tol, double guess, double slope,
                        int max_evals) {
+  if (hi - lo <= tol) return hi;  // (a bracket that narrow has no room for the clamp below)
   double xp = 0.0, fp = 0.0;
   bool has_prev = false;
   double c = guess > lo && guess < hi ? guess : hi - fhi * ((hi - lo) / (fhi - flo));
