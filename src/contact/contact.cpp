@@ -40,7 +40,8 @@ const char* stiffness_key(ContactLaw law) { return is_hertzian(law) ? "hertz_sti
 const char* stiffness_unit(ContactLaw law) { return is_hertzian(law) ? "N/m^1.5" : "N/m"; }
 
 double kelvin_voigt_damping_ratio(double e) {
-  if (e <= 0.0) return 1.0;  // the limit of the formula: critical damping
+  if (!(e > 0.0)) return 1.0;  // the limit of the formula: critical damping
+  if (e >= 1.0) return 0.0;
   const double l = std::log(e);
   return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/integrate/simulate.hpp"
 #include "bridgepound/run/run.hpp"
@@ -785,12 +786,7 @@ std::string python(const Plan& p) {
 
 }  // namespace
 
-double kelvin_damping_ratio(double e) {
-  if (!(e > 0.0)) return 1.0;
-  if (e >= 1.0) return 0.0;
-  const double l = std::log(e);
-  return -l / std::sqrt(kPi * kPi + l * l);
-}
+double kelvin_damping_ratio(double e) { return contact::kelvin_voigt_damping_ratio(e); }
 
 double contact_stiffness(const model::BridgeSpec& b, const Options& options) {
   if (options.contact_stiffness_N_per_m > 0.0) return options.contact_stiffness_N_per_m;

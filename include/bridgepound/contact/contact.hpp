@@ -56,7 +56,7 @@ const char* stiffness_key(ContactLaw law);
 /// The unit of that stiffness: "N/m" or "N/m^1.5".
 const char* stiffness_unit(ContactLaw law);
 
-/// Anagnostopoulos (1988): xi = -ln e / sqrt(pi^2 + ln^2 e); 1 at e = 0. 0 <= e <= 1.
+/// Anagnostopoulos (1988): xi = -ln e / sqrt(pi^2 + ln^2 e); 1 at e <= 0, 0 at e >= 1.
 double kelvin_voigt_damping_ratio(double e);
 /// Ye, Li and Zhu (2009): xi_bar = 8 (1 - e) / (5 e). e > 0.
 double hertzdamp_ye_coefficient(double e);

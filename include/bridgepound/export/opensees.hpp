@@ -71,7 +71,7 @@ std::string script(const model::BridgeSpec& bridge, model::ModelKind kind,
 
 /// Damping ratio of a linear spring-dashpot contact that gives the restitution e for two
 /// free masses with tension allowed (Anagnostopoulos 1988; literature.md 1.3):
-/// xi = -ln e / sqrt(pi^2 + ln^2 e); xi(0) = 1, xi(1) = 0.
+/// xi = -ln e / sqrt(pi^2 + ln^2 e); xi(0) = 1, xi(1) = 0 (contact::kelvin_voigt_damping_ratio).
 double kelvin_damping_ratio(double restitution);
 
 /// The contact stiffness model 2's script uses for `bridge` (see Options).
