@@ -890,6 +890,35 @@ class Engine {
   template <bool Exact, bool Combine, bool Damp>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                      RunResult& out);
+  /// A kernel's reduced state z = (q, q', q''), r values each, in full coordinates.
+  void expand_reduced(const StateSystem& sys, int r, const double* z, Kin& k) const {
+    k.x.resize(n_), k.v.resize(n_), k.a.resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      const int j = sys.group[i];
+      k.x(i) = z[j] + sys.s0(i), k.v(i) = z[r + j], k.a(i) = z[2 * r + j];
+    }
+  }
+  /// A kernel's state z and energy sums back into k and energy_ (kinetic and strain from k).
+  void kernel_write_back(std::uint32_t mask, int r, const double* z, double e_in, double e_dash, double e_damp,
+                         double max_res, double max_in, Kin& k, RunResult& out) {
+    energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
+    max_residual_ = max_res, out.max_abs_input_J = max_in;
+    expand_reduced(systems_[mask], r, z, k);
+    energy_.kinetic_J = kinetic(k.v);
+    energy_.strain_J = strain(mask, k.x);
+  }
+  /// The exact integrator's kernels: a step from z0 to z1 over [t, t + h] in which the
+  /// deck's velocity changes sign (rare: twice a period) has its extreme found by root
+  /// finding through the general path, the kernel's extremes handed over and back.
+  void kernel_interior_peak(std::uint32_t mask, int r, const double* z0, const double* z1, double t, double h,
+                            DeckExtremes& ext, RunResult& out) {
+    Kin k0, k1;
+    expand_reduced(systems_[mask], r, z0, k0);
+    expand_reduced(systems_[mask], r, z1, k1);
+    ext.to(out);
+    interior_peak(mask, k0, k1, t, h, out);
+    ext = DeckExtremes(out);
+  }
 };
 
 bool Engine::try_stick(std::uint32_t& mask, int i, Kin& k, double t) {
@@ -1340,23 +1369,8 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   double max_res = max_residual_, max_in = out.max_abs_input_J;
   DeckExtremes ext(out);
   auto note = [&](double x, double at) { ext.note(x, at); };
-  auto peaks_to_out = [&] { ext.to(out); };
-  auto peaks_from_out = [&] { ext = DeckExtremes(out); };
   Power p0 = power(y + R, ag0);
-  auto to_kin = [&](const double* z, Kin& to) {  // reduced (q, q', q'') to full coordinates
-    to.x.resize(n_), to.v.resize(n_), to.a.resize(n_);
-    for (int i = 0; i < n_; ++i) {
-      const int j = sys.group[i];
-      to.x(i) = z[j] + sys.s0(i), to.v(i) = z[R + j], to.a(i) = z[2 * R + j];
-    }
-  };
-  auto write_back = [&] {
-    energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
-    max_residual_ = max_res, out.max_abs_input_J = max_in;
-    to_kin(y, k);
-    energy_.kinetic_J = kinetic(k.v);
-    energy_.strain_J = strain(mask, k.x);
-  };
+  auto write_back = [&] { kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out); };
   for (; n + m <= n_end; n += m) {
     const double t1 = static_cast<double>(n + m) * hf;
     const double ag1 = ag_(t1);
@@ -1412,15 +1426,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
         e_dash += f.node_weight[nd] * pn.dash;
         e_damp += f.node_weight[nd] * pn.damp;
       }
-      if (y[R + f.deck] * y1[R + f.deck] < 0.0) {
-        // Rare (twice a period): the exact extreme by root finding, through the general path.
-        Kin k0, k1;
-        to_kin(y, k0);
-        to_kin(y1, k1);
-        peaks_to_out();
-        interior_peak(mask, k0, k1, t1 - h, h, out);
-        peaks_from_out();
-      }
+      if (y[R + f.deck] * y1[R + f.deck] < 0.0) kernel_interior_peak(mask, R, y, y1, t1 - h, h, ext, out);
     }
     note(xd, t1);
     // Kinetic (diagonal in q') plus strain energy (q's block of Q, diagonal in model 2).
@@ -1448,7 +1454,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     }
   }
   write_back();
-  peaks_to_out();
+  ext.to(out);
   return n;
 }
 
@@ -1521,12 +1527,8 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
   auto write_back = [&] {
-    energy_.input_J = e[0], energy_.damping_J = e[1], energy_.equivalent_damper_J = e_damp;
-    max_residual_ = max_res, out.max_abs_input_J = max_in;
-    k.x.resize(n_), k.v.resize(n_), k.a.resize(n_);
-    for (int i = 0; i < n_; ++i) k.x(i) = xv[0] + sys.s0(i), k.v(i) = xv[1], k.a(i) = a;
-    energy_.kinetic_J = kinetic(k.v);
-    energy_.strain_J = strain(mask, k.x);
+    const double z[3] = {xv[0], xv[1], a};
+    kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_res, max_in, k, out);
   };
   for (; n + m <= n_end; n += m) {
     const double t1 = static_cast<double>(n + m) * hf;
@@ -1583,17 +1585,8 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     }
     if constexpr (Exact) {
       if (v * v1 < 0.0) {
-        // Rare (twice a period): the exact extreme by root finding, through the general path.
-        Kin k0, k1;
-        auto to_kin = [&](double xs, double vs, double as, Kin& to) {
-          to.x.resize(n_), to.v.resize(n_), to.a.resize(n_);
-          for (int i = 0; i < n_; ++i) to.x(i) = xs + sys.s0(i), to.v(i) = vs, to.a(i) = as;
-        };
-        to_kin(x, v, a, k0);
-        to_kin(x1, v1, a1, k1);
-        ext.to(out);
-        interior_peak(mask, k0, k1, t1 - h, h, out);
-        ext = DeckExtremes(out);
+        const double z0[3] = {x, v, a}, z1[3] = {x1, v1, a1};
+        kernel_interior_peak(mask, 1, z0, z1, t1 - h, h, ext, out);
       }
     }
     note(xd, t1);
