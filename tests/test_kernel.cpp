@@ -105,4 +105,58 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Model3SubSteppedExact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 6e7}),
     [](const auto& info) { return std::string(info.param.name); });
 
+/// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes): the
+/// same operations lane by lane as the kernel that runs without AVX, so the same results to
+/// the last bit, every field.
+class WideVectors : public ::testing::TestWithParam<Case> {};
+
+TEST_P(WideVectors, SameResultsToTheLastBit) {
+  const auto g = record_10s();
+  auto run_with = [&](bool wide) {
+    auto b = example_bridge();
+    for (auto* side : {&b.left, &b.right}) side->restitution = GetParam().restitution;
+    bp::integrate::SolverSettings s;
+    s.integrator = GetParam().integrator;
+    s.dt_s = 0.005;
+    s.record_history = true;
+    s.wide_vectors = wide;
+    return bp::integrate::simulate(bp::model::build_model(b, GetParam().model), g, s);
+  };
+  const auto wide = run_with(true), narrow = run_with(false);
+  EXPECT_EQ(narrow.wide_kernel_steps, 0);
+  if (wide.wide_kernel_steps == 0) GTEST_SKIP() << "this CPU has no AVX: the lane kernel is not used";
+  // Most steps by the lanes, not a token few.
+  EXPECT_GT(wide.wide_kernel_steps, wide.steps / 2);
+  EXPECT_EQ(wide.kernel_steps, narrow.kernel_steps);
+  ASSERT_EQ(wide.events.size(), narrow.events.size());
+  for (std::size_t i = 0; i < wide.events.size(); ++i) {
+    EXPECT_EQ(wide.events[i].kind, narrow.events[i].kind);
+    EXPECT_EQ(wide.events[i].t_s, narrow.events[i].t_s);
+    EXPECT_EQ(wide.events[i].closing_speed_m_s, narrow.events[i].closing_speed_m_s);
+  }
+  EXPECT_EQ(wide.deck_peak_abs_x_m, narrow.deck_peak_abs_x_m);
+  EXPECT_EQ(wide.deck_peak_time_s, narrow.deck_peak_time_s);
+  EXPECT_EQ(wide.deck_max_x_m, narrow.deck_max_x_m);
+  EXPECT_EQ(wide.deck_min_x_m, narrow.deck_min_x_m);
+  EXPECT_EQ(wide.max_abs_input_J, narrow.max_abs_input_J);
+  EXPECT_EQ(wide.balance_error_rel, narrow.balance_error_rel);
+  EXPECT_EQ(wide.energy.input_J, narrow.energy.input_J);
+  EXPECT_EQ(wide.energy.damping_J, narrow.energy.damping_J);
+  EXPECT_EQ(wide.energy.impact_dissipated_J, narrow.energy.impact_dissipated_J);
+  EXPECT_EQ(wide.energy.kinetic_J, narrow.energy.kinetic_J);
+  EXPECT_EQ(wide.energy.strain_J, narrow.energy.strain_J);
+  EXPECT_EQ(wide.history.x_m, narrow.history.x_m);
+  EXPECT_EQ(wide.history.v_m_s, narrow.history.v_m_s);
+  EXPECT_EQ(wide.history.deck_energy_J, narrow.history.deck_energy_J);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Model2, WideVectors,
+    ::testing::Values(Case{"Wilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.6, 0.0},
+                      Case{"Newmark", ModelKind::kClassicalImpact, IntegratorKind::kNewmark, 0.6, 0.0},
+                      Case{"Exact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.6, 0.0},
+                      Case{"PlasticWilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.0, 0.0},
+                      Case{"PlasticExact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.0, 0.0}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 }  // namespace

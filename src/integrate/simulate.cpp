@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
+#include <array>
 #include <fmt/format.h>
 #include <cmath>
 #include <cstdint>
@@ -194,6 +195,17 @@ inline constexpr int kFastMaxN = 3 * kFastMaxR;
 inline constexpr int kFastMaxSwitches = 8;
 inline constexpr int kFastMaxNodes = 12;    ///< Gauss nodes of an exact step's energy sums
 
+#if defined(__x86_64__) || defined(__i386__)
+#define BRIDGEPOUND_AVX_LANES 1
+/// The CPU (and its operating system) runs AVX: fast_run_lanes' wide build may be used.
+bool cpu_has_avx() {
+  static const bool has = __builtin_cpu_supports("avx");
+  return has;
+}
+#else
+#define BRIDGEPOUND_AVX_LANES 0
+#endif
+
 /// An affine function w . y + w_ag a_g + g0 of the reduced state y = (q, q', q'') of one
 /// contact state and the ground acceleration at the same instant.
 struct Form {
@@ -210,6 +222,21 @@ struct FastSwitch {
   Combine combine = Combine::kNone;
   bool dip = false;        ///< a is a displacement (weights on q only): the step's cubic may dip
   double clear = 0.0;      ///< the step is the kernel's only while the value stays above this
+};
+
+using Lane4 = double __attribute__((vector_size(32)));  ///< four lanes (GCC/Clang vector extension)
+
+/// A decoupled state's recurrence by lanes, for fast_run_lanes: lane j is reduced dof j;
+/// unused lanes are zero. Row block r (0 q, 1 q', 2 q'') of a step
+/// is C[r] + B0[r] a_g0 + B1[r] a_g1 + sum_c K[r][c] Z_c (Z_0 = q, Z_1 = q', Z_2 = q'').
+struct LaneForm {
+  bool ready = false;
+  Lane4 C[3] = {}, B0[3] = {}, B1[3] = {}, K[3][3] = {};
+  Lane4 QL = {}, QX = {}, QV = {};  ///< stored energy: sum_l (QL + QX q) q + (QV q') q'
+  /// Exact integrator: q' at Gauss node nd = NM[nd][0] a_g0 + [1] a_g1 + [2] + [3] q + [4] q'.
+  Lane4 NM[kFastMaxNodes][5] = {};
+  double sw_w[kFastMaxR][2] = {};  ///< the two switches' weights on each lane's q
+  double pw[kFastMaxR][2] = {};    ///< each lane's (mass, ground dashpot)
 };
 
 /// One contact state's step as a linear recurrence (docs/theory.md, "The recurrence
@@ -246,6 +273,7 @@ struct Recurrence {
   int nodes = 0;
   double node_frac[kFastMaxNodes] = {}, node_weight[kFastMaxNodes] = {};
   double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR] = {};  ///< [node][column][velocity]
+  LaneForm lanes;  ///< the same by lanes, where fast_run_lanes takes the state
 };
 
 /// The deck's extremes as the kernels keep them, in locals: a store through the RunResult
@@ -311,6 +339,7 @@ class Engine {
   void set_step(double dt_s, int output_stride) {
     s_.dt_s = dt_s;
     s_.output_stride = output_stride;
+    grid_first_ = -kGridBlock;
   }
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
   /// A switching function linear in the displacements on the step's cubic interpolant from
@@ -861,6 +890,19 @@ class Engine {
 
   const model::Model& m_;
   motion::Excitation ag_;
+  /// The record on the engine's step grid, a block at a time, for the kernels: grid_[j]
+  /// = ag_((grid_first_ + j) dt), so a kernel step reads one value instead of
+  /// interpolating the record (the same value: Excitation::sample).
+  static constexpr long kGridBlock = 1024;
+  std::array<double, kGridBlock> grid_{};
+  long grid_first_ = -kGridBlock;
+  double ag_step(long n) {
+    if (static_cast<unsigned long>(n - grid_first_) >= static_cast<unsigned long>(kGridBlock)) {
+      grid_first_ = n;
+      ag_.sample(s_.dt_s, n, kGridBlock, grid_.data());
+    }
+    return grid_[n - grid_first_];
+  }
   SolverSettings s_;
   int n_;
   double duration_;
@@ -887,6 +929,15 @@ class Engine {
   template <int R, int S, bool E>
   long fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                 RunResult& out);
+  void build_lanes(Recurrence& f);
+  template <int R, bool Exact, int Deck>
+  long fast_run_lanes(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                      RunResult& out);
+#if BRIDGEPOUND_AVX_LANES
+  template <int R, bool Exact, int Deck>
+  [[gnu::target("avx")]] long fast_lanes_avx(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
+                      RunResult& out);
+#endif
   template <bool Exact, bool Combine, bool Damp>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                      RunResult& out);
@@ -1226,6 +1277,30 @@ void Engine::build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool 
     }
   }
   f.status = Recurrence::Status::kReady;
+  build_lanes(f);
+}
+
+void Engine::build_lanes(Recurrence& f) {
+  const int r = f.r, N = 3 * r;
+  LaneForm& L = f.lanes;
+  L.ready = (r == 2 || r == 3) && f.decoupled && f.strain_diagonal && !f.has_dampers && f.nsw == 2;
+  for (int i = 0; i < f.nsw; ++i)
+    L.ready = L.ready && f.sw[i].dip && f.sw[i].combine == FastSwitch::Combine::kNone;
+  if (!L.ready) return;
+  for (int j = 0; j < r; ++j) {
+    for (int b = 0; b < 3; ++b) {
+      L.C[b][j] = f.c[b * r + j], L.B0[b][j] = f.b0[b * r + j], L.B1[b][j] = f.b1[b * r + j];
+      for (int c = 0; c < 3; ++c) L.K[b][c][j] = f.At[c * r + j][b * r + j];
+    }
+    L.QL[j] = f.l[j], L.QX[j] = f.Q[j][j], L.QV[j] = f.Q[r + j][r + j];
+    for (int nd = 0; nd < f.nodes; ++nd) {
+      const auto& mv = f.node_v[nd];
+      L.NM[nd][0][j] = mv[N][j], L.NM[nd][1][j] = mv[N + 1][j], L.NM[nd][2][j] = mv[N + 2][j];
+      L.NM[nd][3][j] = mv[j][j], L.NM[nd][4][j] = mv[r + j][j];
+    }
+    L.sw_w[j][0] = f.sw[0].a.w[j], L.sw_w[j][1] = f.sw[1].a.w[j];
+    L.pw[j][0] = f.mr[j], L.pw[j][1] = f.dash[j];
+  }
 }
 
 long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
@@ -1275,6 +1350,22 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
     BRIDGEPOUND_FAST_1DOF(false);
 #undef BRIDGEPOUND_FAST_1DOF
   }
+#if BRIDGEPOUND_AVX_LANES
+  if (f.lanes.ready && s_.wide_vectors && cpu_has_avx()) {
+    // Model 2 between impacts: the dofs side by side in AVX lanes.
+#define BRIDGEPOUND_LANES(R, D)                                                       \
+  return exact ? fast_lanes_avx<R, true, D>(f, m, mask, k, t, n, n_end, out) \
+               : fast_lanes_avx<R, false, D>(f, m, mask, k, t, n, n_end, out)
+    switch (f.r * 4 + f.deck) {
+      case 12 + 0: BRIDGEPOUND_LANES(3, 0);
+      case 12 + 1: BRIDGEPOUND_LANES(3, 1);
+      case 12 + 2: BRIDGEPOUND_LANES(3, 2);
+      case 8 + 0: BRIDGEPOUND_LANES(2, 0);
+      default: BRIDGEPOUND_LANES(2, 1);
+    }
+#undef BRIDGEPOUND_LANES
+  }
+#endif
 #define BRIDGEPOUND_FAST(R, S)                                                   \
   return exact ? fast_run<R, S, true>(f, m, mask, k, t, n, n_end, out) \
                : fast_run<R, S, false>(f, m, mask, k, t, n, n_end, out)
@@ -1373,7 +1464,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   auto write_back = [&] { kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out); };
   for (; n + m <= n_end; n += m) {
     const double t1 = static_cast<double>(n + m) * hf;
-    const double ag1 = ag_(t1);
+    const double ag1 = ag_step(n + m);
     double y1[N];
     for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
     // (The exact step does not depend on q'': its columns of A are zero and skipped.)
@@ -1506,7 +1597,9 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   auto power = [&](double v, double ag) { return pw * d2{v, v} * d2{-ag, v}; };
   const double damp = f.D[0][0];
   const double deck_off = f.deck_off;
-  const double l = f.l[0], qxx = f.Q[0][0], qvv = f.Q[1][1], e0 = f.e0;
+  // Stored energy e0 + (l + qxx x) x + qvv v v, the two terms as a pair.
+  const d2 q_lin = {f.l[0], 0.0}, q_sq = {f.Q[0][0], f.Q[1][1]};
+  const double e0 = f.e0;
   // The exact integrator's Gauss nodes (one panel: three) for its ledger.
   const bool three_nodes = Exact && f.nodes == 3;
   d2 n01[6] = {}, frac01 = {}, w01 = {};
@@ -1516,6 +1609,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     frac01 = d2{f.node_frac[0], f.node_frac[1]}, frac2 = f.node_frac[2];
     w01 = d2{f.node_weight[0], f.node_weight[1]}, w2 = f.node_weight[2];
   }
+  const long n_start = n;
   double ag0 = ag_(t);
   d2 sw0 = switches(xv, a, ag0), cw0 = sw_wabs * std::abs(a);
   d2 p0 = power(xv[1], ag0);
@@ -1523,16 +1617,19 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   d2 e = {energy_.input_J, energy_.damping_J};
   double e_damp = energy_.equivalent_damper_J;
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
-  double max_res = max_residual_, max_in = out.max_abs_input_J;
+  // (max |input|, max |residual|)
+  d2 max_in_res = {out.max_abs_input_J, max_residual_};
+  using i2 = long long __attribute__((vector_size(16)));
+  const i2 no_sign = {std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max()};
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
   auto write_back = [&] {
     const double z[3] = {xv[0], xv[1], a};
-    kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_res, max_in, k, out);
+    kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out);
   };
   for (; n + m <= n_end; n += m) {
-    const double t1 = static_cast<double>(n + m) * hf;
-    const double ag1 = ag_(t1);
+    // (The step's end time, where needed: t1 = (n + m) hf.)
+    const double ag1 = ag_step(n + m);
     const double x = xv[0], v = xv[1];
     d2 xv1 = c_xv + b0_xv * ag0 + b1_xv * ag1;
     double a1 = c_a + b0_a * ag0 + b1_a * ag1;
@@ -1553,7 +1650,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
       e += h6 * (p0 + 4.0 * pm + p1);
       if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
       if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
-        cubic_extremes(x + deck_off, v, a, a1, t1 - h, h, note);
+        cubic_extremes(x + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h, note);
     } else if (three_nodes) {
       // The velocities at nodes 0 and 1 as a pair, node 2 alone; the sums in node order.
       d2 vn = n01[3] * ag0 + n01[4] * ag1 + n01[5];
@@ -1586,27 +1683,176 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     if constexpr (Exact) {
       if (v * v1 < 0.0) {
         const double z0[3] = {x, v, a}, z1[3] = {x1, v1, a1};
-        kernel_interior_peak(mask, 1, z0, z1, t1 - h, h, ext, out);
+        kernel_interior_peak(mask, 1, z0, z1, static_cast<double>(n + m) * hf - h, h, ext, out);
       }
     }
-    note(xd, t1);
-    const double stored = e0 + ((l + qxx * x1) * x1 + qvv * v1 * v1);
+    ext.max = std::max(ext.max, xd);
+    ext.min = std::min(ext.min, xd);
+    if (std::abs(xd) > ext.peak) ext.peak = std::abs(xd), ext.t_peak = static_cast<double>(n + m) * hf;
+    const d2 sq = (q_lin + q_sq * xv1) * xv1;
+    const double stored = e0 + (sq[0] + sq[1]);
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
-    max_in = std::max(max_in, std::abs(e[0]));
-    max_res = std::max(max_res, std::abs(residual));
+    // std::max(m, |r|) lane by lane: a NaN leaves m as it is.
+    const d2 in_res = (d2)((i2)d2{e[0], residual} & no_sign);
+    max_in_res = max_in_res < in_res ? in_res : max_in_res;
     xv = xv1, a = a1;
     sw0 = sw1, cw0 = cw1, p0 = p1, damp0 = damp1;
     ag0 = ag1;
-    t = t1;
     if (history && (n + m) % stride == 0) {
+      t = static_cast<double>(n + m) * hf;
       write_back();
       record(k, t, out);
     }
   }
+  if (n > n_start) t = static_cast<double>(n) * hf;
   write_back();
   ext.to(out);
   return n;
 }
+
+/// fast_run for a decoupled state of two or three reduced dofs with two displacement
+/// switches and no damper (model 2 between impacts), for CPUs with AVX: the dofs advance
+/// side by side in the lanes of a four-wide vector (f.lanes). Each lane's operations are
+/// fast_run's for that dof, in the same order, the sums over the dofs in fast_run's order,
+/// and no FMA: the results are fast_run's to the last bit, which is what runs without AVX
+/// (there a four-wide operation would be two, and fast_run is faster).
+template <int R, bool Exact, int Deck>
+[[gnu::always_inline]] inline long Engine::fast_run_lanes(const Recurrence& f, int m, std::uint32_t mask, Kin& k,
+                                                          double& t, long n, long n_end, RunResult& out) {
+  using d4 = Lane4;
+  using d2 = double __attribute__((vector_size(16)));
+  using i2 = long long __attribute__((vector_size(16)));
+  constexpr int N = 3 * R;
+  const LaneForm& L = f.lanes;
+  const StateSystem& sys = systems_[mask];
+  const double hf = s_.dt_s, h = m * hf;
+  const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;
+  const bool history = s_.record_history;
+  const long stride = s_.output_stride;
+  const long n_start = n;
+  d4 X = {}, V = {}, A = {};
+  for (int l = 0; l < R; ++l) {
+    const int i = sys.master[l];
+    X[l] = k.x(i), V[l] = k.v(i), A[l] = k.a(i);
+  }
+  const d2 sw_g = {f.sw[0].a.g0, f.sw[1].a.g0}, sw_clear = {f.sw[0].clear, f.sw[1].clear};
+  d2 sw_w[R];
+  for (int l = 0; l < R; ++l) sw_w[l] = d2{L.sw_w[l][0], L.sw_w[l][1]};
+  const i2 no_sign = {std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max()};
+  const double e0 = f.e0, deck_off = f.deck_off;
+  constexpr int deck = Deck;  // (a constant lane: f.deck, dispatched on)
+  // (input, dashpot) power at the lanes' velocities: (-(sum m v) a_g, sum (c v) v), the
+  // pairs (m v, (c v) v) of lanes 0, 1, 2 interleaved from the two products.
+  const d4 MR = {L.pw[0][0], L.pw[1][0], L.pw[2][0], 0.0}, DASH = {L.pw[0][1], L.pw[1][1], L.pw[2][1], 0.0};
+  auto power = [&](const d4& v, double ag) {
+    const d4 mv = MR * v, cvv = (DASH * v) * v;
+    const d4 lo = __builtin_shufflevector(mv, cvv, 0, 4, 2, 6), hi = __builtin_shufflevector(mv, cvv, 1, 5, 3, 7);
+    d2 p = d2{0.0, 0.0} + __builtin_shufflevector(lo, lo, 0, 1);
+    p += __builtin_shufflevector(hi, hi, 0, 1);
+    if constexpr (R == 3) p += __builtin_shufflevector(lo, lo, 2, 3);
+    return p * d2{-ag, 1.0};
+  };
+  // The two switches' values g0 + w . q, and their curvatures |w . q''|.
+  auto switches = [&](const d4& x) {
+    d2 g = sw_g;
+    for (int l = 0; l < R; ++l) g += sw_w[l] * d2{x[l], x[l]};
+    return g;
+  };
+  auto curvatures = [&](const d4& a) {
+    d2 c = {0.0, 0.0};
+    for (int l = 0; l < R; ++l) c += sw_w[l] * d2{a[l], a[l]};
+    return (d2)((i2)c & no_sign);
+  };
+  auto reduced = [&](const d4& x, const d4& v, const d4& a, double* z) {
+    for (int l = 0; l < R; ++l) z[l] = x[l], z[R + l] = v[l], z[2 * R + l] = a[l];
+  };
+  double ag0 = ag_(t);
+  d2 sw0 = switches(X), cw0 = curvatures(A);
+  d2 p0 = power(V, ag0);
+  d2 e = {energy_.input_J, energy_.damping_J};
+  const double e_damp = energy_.equivalent_damper_J;
+  const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
+  d2 max_in_res = {out.max_abs_input_J, max_residual_};  // (max |input|, max |residual|)
+  DeckExtremes ext(out);
+  auto note = [&](double xn, double at) { ext.note(xn, at); };
+  auto write_back = [&] {
+    double z[N];
+    reduced(X, V, A, z);
+    kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out);
+  };
+  for (; n + m <= n_end; n += m) {
+    const double ag1 = ag_step(n + m);
+    d4 Z1[3];
+    for (int r = 0; r < 3; ++r) {
+      Z1[r] = L.C[r] + L.B0[r] * ag0 + L.B1[r] * ag1;
+      Z1[r] += L.K[r][0] * X;
+      Z1[r] += L.K[r][1] * V;
+      if constexpr (!Exact) Z1[r] += L.K[r][2] * A;  // (the exact step does not read q'')
+    }
+    const d4 &X1 = Z1[0], &V1 = Z1[1], &A1 = Z1[2];
+    const d2 sw1 = switches(X1), cw1 = curvatures(A1);
+    // Clear at the end, and inside: |g''| <= max(|g''(0)|, |g''(h)|) (linear acceleration).
+    const d2 margin = (sw0 < sw1 ? sw0 : sw1) - hh8 * (cw0 > cw1 ? cw0 : cw1) - sw_clear;
+    const double xd = X1[deck] + deck_off;
+    if (!(margin[0] > 0.0) || !(margin[1] > 0.0) || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
+
+    const d2 p1 = power(V1, ag1);
+    if constexpr (!Exact) {
+      const d4 VM = V + h8 * (3.0 * A + A1);
+      const d2 pm = power(VM, 0.5 * (ag0 + ag1));
+      e += h6 * (p0 + 4.0 * pm + p1);
+      // The deck's extremes inside the step, on the cubic: only where its velocity can vanish.
+      const double v = V[deck], v1 = V1[deck], a = A[deck], a1 = A1[deck];
+      if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
+        cubic_extremes(X[deck] + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h, note);
+    } else {
+      const double dag = ag1 - ag0;
+      for (int nd = 0; nd < f.nodes; ++nd) {
+        const d4(&M)[5] = L.NM[nd];
+        d4 VN = M[0] * ag0 + M[1] * ag1 + M[2];
+        VN += M[3] * X;
+        VN += M[4] * V;
+        e += f.node_weight[nd] * power(VN, ag0 + dag * f.node_frac[nd]);
+      }
+      if (V[deck] * V1[deck] < 0.0) {
+        double z0[N], z1[N];
+        reduced(X, V, A, z0);
+        reduced(X1, V1, A1, z1);
+        kernel_interior_peak(mask, R, z0, z1, static_cast<double>(n + m) * hf - h, h, ext, out);
+      }
+    }
+    ext.max = std::max(ext.max, xd);
+    ext.min = std::min(ext.min, xd);
+    if (std::abs(xd) > ext.peak) ext.peak = std::abs(xd), ext.t_peak = static_cast<double>(n + m) * hf;
+    const d4 S = (L.QL + L.QX * X1) * X1 + (L.QV * V1) * V1;
+    double stored = e0;
+    for (int l = 0; l < R; ++l) stored += S[l];
+    const double residual = fixed + e[0] - (stored + e[1] + e_damp);
+    const d2 in_res = (d2)((i2)d2{e[0], residual} & no_sign);
+    max_in_res = max_in_res < in_res ? in_res : max_in_res;  // std::max lane by lane
+    X = X1, V = V1, A = A1;
+    sw0 = sw1, cw0 = cw1, p0 = p1;
+    ag0 = ag1;
+    if (history && (n + m) % stride == 0) {
+      t = static_cast<double>(n + m) * hf;
+      write_back();
+      record(k, t, out);
+    }
+  }
+  if (n > n_start) t = static_cast<double>(n) * hf;
+  out.wide_kernel_steps += n - n_start;
+  write_back();
+  ext.to(out);
+  return n;
+}
+
+#if BRIDGEPOUND_AVX_LANES
+template <int R, bool Exact, int Deck>
+[[gnu::target("avx")]] long Engine::fast_lanes_avx(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t,
+                                                   long n, long n_end, RunResult& out) {
+  return fast_run_lanes<R, Exact, Deck>(f, m, mask, k, t, n, n_end, out);
+}
+#endif
 
 RunResult Engine::run() {
   RunResult out;
@@ -1651,7 +1897,11 @@ RunResult Engine::run() {
   for (long n = 0; n < nsteps; ++n) {
     // Whole steps clear of every event by the state's recurrence; the general step below
     // takes the step it stops at (an event, a close call, or the last step).
-    if (fast && n + 1 < nsteps) n = fast_steps(mask, k, t, n, nsteps - 1, out);
+    if (fast && n + 1 < nsteps) {
+      const long n0 = n;
+      n = fast_steps(mask, k, t, n, nsteps - 1, out);
+      out.kernel_steps += n - n0;
+    }
     const double t_next = n + 1 == nsteps ? T : static_cast<double>(n + 1) * dt;
     impacts_this_step_ = 0;
     int events = 0;

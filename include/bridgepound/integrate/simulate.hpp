@@ -48,6 +48,9 @@ struct SolverSettings {
   /// false: every step by the general path, none by a contact state's recurrence (for the
   /// proof that the recurrence kernel changes results only at rounding level).
   bool recurrence_kernel = true;
+  /// false: the recurrence kernels' SSE2 build even where the CPU has AVX (the results are
+  /// the same to the last bit; for the test that shows it).
+  bool wide_vectors = true;
 };
 
 /// Sub-steps keep h <= T_min / 20 and h <= m/c of the stiffest state.
@@ -122,6 +125,10 @@ struct RunResult {
   double shortest_period_s = 0.0;   ///< over every contact state
   double shortest_damping_time_s = 0.0;  ///< 1 / largest eigenvalue of M^-1 C, every state
   int substeps_per_step = 1;        ///< equal sub-steps each step of dt was split into
+  /// Of the engine's (sub-)steps, those a contact state's recurrence kernel took, and of
+  /// these the ones its AVX lanes took (model 2 between impacts, on a CPU with AVX).
+  long kernel_steps = 0;
+  long wide_kernel_steps = 0;
 };
 
 /// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).

@@ -89,6 +89,11 @@ class Excitation {
     const double f = s - static_cast<double>(i);
     return a_[i] + f * (a_[i + 1] - a_[i]);
   }
+  /// out[j] = (*this)(static_cast<double>(first + j) * h), j < count: the record on a
+  /// step grid, value for value what the call gives at those times.
+  void sample(double h, long first, long count, double* out) const {
+    for (long j = 0; j < count; ++j) out[j] = (*this)(static_cast<double>(first + j) * h);
+  }
   double dt_s() const { return dt_; }
 
  private:
