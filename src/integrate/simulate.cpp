@@ -949,14 +949,18 @@ class Engine {
       k.x(i) = z[j] + sys.s0(i), k.v(i) = z[r + j], k.a(i) = z[2 * r + j];
     }
   }
-  /// A kernel's state z and energy sums back into k and energy_ (kinetic and strain from k).
+  /// A kernel's state z and energy sums back into k and energy_; for a history row also
+  /// the kinetic and strain energy from k (on leaving the kernel the general step's
+  /// track() sets them before anything reads them).
   void kernel_write_back(std::uint32_t mask, int r, const double* z, double e_in, double e_dash, double e_damp,
-                         double max_res, double max_in, Kin& k, RunResult& out) {
+                         double max_res, double max_in, Kin& k, RunResult& out, bool for_record) {
     energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
     max_residual_ = max_res, out.max_abs_input_J = max_in;
     expand_reduced(systems_[mask], r, z, k);
-    energy_.kinetic_J = kinetic(k.v);
-    energy_.strain_J = strain(mask, k.x);
+    if (for_record) {
+      energy_.kinetic_J = kinetic(k.v);
+      energy_.strain_J = strain(mask, k.x);
+    }
   }
   /// The exact integrator's kernels: a step from z0 to z1 over [t, t + h] in which the
   /// deck's velocity changes sign (rare: twice a period) has its extreme found by root
@@ -1461,7 +1465,9 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   DeckExtremes ext(out);
   auto note = [&](double x, double at) { ext.note(x, at); };
   Power p0 = power(y + R, ag0);
-  auto write_back = [&] { kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out); };
+  auto write_back = [&](bool for_record) {
+    kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out, for_record);
+  };
   for (; n + m <= n_end; n += m) {
     const double t1 = static_cast<double>(n + m) * hf;
     const double ag1 = ag_step(n + m);
@@ -1540,11 +1546,11 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     p0 = p1;
     t = t1;
     if (history && (n + m) % stride == 0) {
-      write_back();
+      write_back(true);
       record(k, t, out);
     }
   }
-  write_back();
+  write_back(false);
   ext.to(out);
   return n;
 }
@@ -1623,9 +1629,9 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   const i2 no_sign = {std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max()};
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
-  auto write_back = [&] {
+  auto write_back = [&](bool for_record) {
     const double z[3] = {xv[0], xv[1], a};
-    kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out);
+    kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
   };
   for (; n + m <= n_end; n += m) {
     // (The step's end time, where needed: t1 = (n + m) hf.)
@@ -1700,12 +1706,12 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
     ag0 = ag1;
     if (history && (n + m) % stride == 0) {
       t = static_cast<double>(n + m) * hf;
-      write_back();
+      write_back(true);
       record(k, t, out);
     }
   }
   if (n > n_start) t = static_cast<double>(n) * hf;
-  write_back();
+  write_back(false);
   ext.to(out);
   return n;
 }
@@ -1775,10 +1781,10 @@ template <int R, bool Exact, int Deck>
   d2 max_in_res = {out.max_abs_input_J, max_residual_};  // (max |input|, max |residual|)
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
-  auto write_back = [&] {
+  auto write_back = [&](bool for_record) {
     double z[N];
     reduced(X, V, A, z);
-    kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out);
+    kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
   };
   for (; n + m <= n_end; n += m) {
     const double ag1 = ag_step(n + m);
@@ -1835,13 +1841,13 @@ template <int R, bool Exact, int Deck>
     ag0 = ag1;
     if (history && (n + m) % stride == 0) {
       t = static_cast<double>(n + m) * hf;
-      write_back();
+      write_back(true);
       record(k, t, out);
     }
   }
   if (n > n_start) t = static_cast<double>(n) * hf;
   out.wide_kernel_steps += n - n_start;
-  write_back();
+  write_back(false);
   ext.to(out);
   return n;
 }

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <tuple>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -265,7 +266,8 @@ namespace {
 
 struct Prepared {
   model::BridgeSpec bridge;
-  const motion::GroundMotion* record = nullptr;
+  const motion::GroundMotion* record = nullptr;  ///< as read
+  const motion::GroundMotion* motion = nullptr;  ///< scaled and cut as the case asks
 };
 
 }  // namespace
@@ -305,8 +307,9 @@ std::string run_study(const StudySpec& s, const Options& options) {
     pc.bridge = parsed[t]->instantiate(o);
     (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
   });
-  // Each record is read once.
+  // Each record is read once, and scaled and cut once for each (scale, duration) of it.
   std::map<std::string, motion::GroundMotion> records;
+  std::map<std::tuple<const motion::GroundMotion*, double, double>, motion::GroundMotion> motions;
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
     const auto& mr = pc.bridge.motion;
@@ -315,6 +318,17 @@ std::string run_study(const StudySpec& s, const Options& options) {
     auto it = records.find(key);
     if (it == records.end()) it = records.emplace(key, run::read_record(pc.bridge)).first;
     pc.record = &it->second;
+    const auto mkey = std::make_tuple(pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s);
+    auto mt = motions.find(mkey);
+    if (mt == motions.end()) {
+      try {
+        mt = motions.emplace(mkey, motion::prepare(*pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s))
+                 .first;
+      } catch (const InputError& e) {
+        throw run::with_origin(pc.bridge, e);
+      }
+    }
+    pc.motion = &mt->second;
   }
 
   // Run in parallel; each case writes only its own row.
@@ -340,7 +354,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
       try {
         const Case& c = all[i];
         const Prepared& pc = prepared[i];
-        run::Analysis a;
+        integrate::RunResult r;
         std::string calib;
         if (s.calibrate && c.model == model::ModelKind::kEquivalentDamper) {
           auto cal = calibrate::calibrate(pc.bridge, *pc.record);
@@ -348,12 +362,18 @@ std::string run_study(const StudySpec& s, const Options& options) {
                               cal.zeta_deck_on_pier, cal.zeta_deck_on_pier_and_abutment, cal.reached,
                               cal.target_deck_loss_J, cal.agreement.peak_ratio, cal.agreement.rms_error_rel,
                               cal.agreement.correlation);
-          a = std::move(cal.model3);
+          r = std::move(cal.model3.result);
         } else {
-          a = run::analyze(pc.bridge, c.model, *pc.record, false);
+          // run::analyze's analysis without its copies of the bridge and the record.
+          try {
+            auto settings = run::solver_settings(pc.bridge, *pc.motion);
+            settings.record_history = false;
+            r = integrate::simulate(model::build_model(pc.bridge, c.model), *pc.motion, settings);
+          } catch (const InputError& e) {
+            throw run::with_origin(pc.bridge, e);
+          }
           if (s.calibrate) calib = ",,,,,,,,,";
         }
-        const auto& r = a.result;
         const auto& e = r.energy;
         std::string row = fmt::format("{},{},{}", i, csv_field(pc.record->source), model::model_name(c.model));
         for (std::size_t p = 0; p < s.vary.size(); ++p) {
