@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "support.hpp"
 
@@ -105,9 +106,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Model3SubSteppedExact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 6e7}),
     [](const auto& info) { return std::string(info.param.name); });
 
-/// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes): the
-/// same operations lane by lane as the kernel that runs without AVX, so the same results to
-/// the last bit, every field.
+/// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes; not
+/// when recording history): the same operations lane by lane as the kernel that runs
+/// without AVX, so the same results to the last bit, every field.
 class WideVectors : public ::testing::TestWithParam<Case> {};
 
 TEST_P(WideVectors, SameResultsToTheLastBit) {
@@ -118,7 +119,7 @@ TEST_P(WideVectors, SameResultsToTheLastBit) {
     bp::integrate::SolverSettings s;
     s.integrator = GetParam().integrator;
     s.dt_s = 0.005;
-    s.record_history = true;
+    s.record_history = false;
     s.wide_vectors = wide;
     return bp::integrate::simulate(bp::model::build_model(b, GetParam().model), g, s);
   };
@@ -145,9 +146,7 @@ TEST_P(WideVectors, SameResultsToTheLastBit) {
   EXPECT_EQ(wide.energy.impact_dissipated_J, narrow.energy.impact_dissipated_J);
   EXPECT_EQ(wide.energy.kinetic_J, narrow.energy.kinetic_J);
   EXPECT_EQ(wide.energy.strain_J, narrow.energy.strain_J);
-  EXPECT_EQ(wide.history.x_m, narrow.history.x_m);
-  EXPECT_EQ(wide.history.v_m_s, narrow.history.v_m_s);
-  EXPECT_EQ(wide.history.deck_energy_J, narrow.history.deck_energy_J);
+  EXPECT_EQ(wide.final_deck_energy_J, narrow.final_deck_energy_J);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -158,5 +157,40 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"PlasticWilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.0, 0.0},
                       Case{"PlasticExact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.0, 0.0}),
     [](const auto& info) { return std::string(info.param.name); });
+
+/// The record sampled once on the step grid (SolverSettings::sampled_ag, what a study and
+/// a calibration share among their analyses) gives the results the engine's own sampling
+/// gives, to the last bit; one sampled at another dt is not used.
+TEST(SampledRecord, SameResultsToTheLastBit) {
+  const auto g = record_10s();
+  const double dt = 0.005;
+  const std::vector<double> grid = bp::integrate::sample_record(g, dt);
+  const std::vector<double> other = bp::integrate::sample_record(g, 2.0 * dt);
+  EXPECT_EQ(grid.size(), static_cast<std::size_t>(std::ceil(g.analysis_end_s() / dt - 1e-9)) + 1);
+  for (auto kind : {ModelKind::kGapSpring, ModelKind::kClassicalImpact, ModelKind::kEquivalentDamper})
+    for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kExact}) {
+      const auto m = bp::model::build_model(example_bridge(), kind);
+      auto run_with = [&](const std::vector<double>* sampled, double sampled_dt) {
+        bp::integrate::SolverSettings s;
+        s.integrator = integrator;
+        s.dt_s = dt;
+        s.record_history = true;
+        if (sampled) s.sampled_ag = *sampled, s.sampled_dt_s = sampled_dt;
+        return bp::integrate::simulate(m, g, s);
+      };
+      const auto own = run_with(nullptr, 0.0), shared = run_with(&grid, dt), wrong = run_with(&other, dt * 2.0);
+      SCOPED_TRACE(bp::model::model_name(kind));
+      SCOPED_TRACE(bp::model::integrator_name(integrator));
+      ASSERT_GT(own.kernel_steps, own.steps / 2);
+      for (const auto* r : {&shared, &wrong}) {
+        EXPECT_EQ(r->events.size(), own.events.size());
+        EXPECT_EQ(r->deck_peak_abs_x_m, own.deck_peak_abs_x_m);
+        EXPECT_EQ(r->deck_peak_time_s, own.deck_peak_time_s);
+        EXPECT_EQ(r->energy.input_J, own.energy.input_J);
+        EXPECT_EQ(r->balance_error_rel, own.balance_error_rel);
+        EXPECT_EQ(r->history.x_m, own.history.x_m);
+      }
+    }
+}
 
 }  // namespace

@@ -107,6 +107,9 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   const motion::GroundMotion& motion = r.model2.motion;
   integrate::SolverSettings settings = r.model2.settings;
   settings.record_history = false;
+  const std::vector<double> grid = integrate::sample_record(motion, settings.dt_s);  // for every run
+  settings.sampled_ag = grid;
+  settings.sampled_dt_s = settings.dt_s;
   std::atomic<int> runs{0};
   auto loss = [&](double c) {
     ++runs;

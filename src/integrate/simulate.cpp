@@ -339,7 +339,7 @@ class Engine {
   void set_step(double dt_s, int output_stride) {
     s_.dt_s = dt_s;
     s_.output_stride = output_stride;
-    grid_first_ = -kGridBlock;
+    grid_[0].stride = grid_[1].stride = 0;  // the blocks are for the former step
   }
   void accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
   /// A switching function linear in the displacements on the step's cubic interpolant from
@@ -890,18 +890,33 @@ class Engine {
 
   const model::Model& m_;
   motion::Excitation ag_;
-  /// The record on the engine's step grid, a block at a time, for the kernels: grid_[j]
-  /// = ag_((grid_first_ + j) dt), so a kernel step reads one value instead of
-  /// interpolating the record (the same value: Excitation::sample).
+  /// The record on the kernels' step grid: p[j] = ag_((n + j m) dt) for j < avail, so a
+  /// kernel step reads one value instead of interpolating the record (the same values:
+  /// Excitation::sample). From the caller's sampled record (SolverSettings::sampled_ag)
+  /// where it is for this dt, else from one of the engine's two blocks (steps of dt, and
+  /// macro steps), each filled with up to kGridBlock values at a time, as far as `last`.
   static constexpr long kGridBlock = 1024;
-  std::array<double, kGridBlock> grid_{};
-  long grid_first_ = -kGridBlock;
-  double ag_step(long n) {
-    if (static_cast<unsigned long>(n - grid_first_) >= static_cast<unsigned long>(kGridBlock)) {
-      grid_first_ = n;
-      ag_.sample(s_.dt_s, n, kGridBlock, grid_.data());
+  struct GridBlock {
+    std::array<double, kGridBlock> ag{};
+    long first = 0, stride = 0, count = 0;  ///< stride 0: empty
+  };
+  GridBlock grid_[2];
+  const double* grid_from(long n, long m, long last, long& avail) {
+    const auto& shared = s_.sampled_ag;
+    if (m == 1 && s_.sampled_dt_s == s_.dt_s && n < static_cast<long>(shared.size())) {
+      avail = static_cast<long>(shared.size()) - n;
+      return shared.data() + n;
     }
-    return grid_[n - grid_first_];
+    GridBlock& b = grid_[m == 1 ? 0 : 1];
+    const long j = n - b.first;
+    if (m != b.stride || j < 0 || j % m != 0 || j / m >= b.count) {
+      b.first = n, b.stride = m, b.count = std::min(kGridBlock, std::max(1L, (last - n) / m + 1));
+      ag_.sample(s_.dt_s, n, m, b.count, b.ag.data());
+      avail = b.count;
+      return b.ag.data();
+    }
+    avail = b.count - j / m;
+    return b.ag.data() + j / m;
   }
   SolverSettings s_;
   int n_;
@@ -1355,8 +1370,9 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
 #undef BRIDGEPOUND_FAST_1DOF
   }
 #if BRIDGEPOUND_AVX_LANES
-  if (f.lanes.ready && s_.wide_vectors && cpu_has_avx()) {
-    // Model 2 between impacts: the dofs side by side in AVX lanes.
+  if (f.lanes.ready && s_.wide_vectors && !s_.record_history && cpu_has_avx()) {
+    // Model 2 between impacts: the dofs side by side in AVX lanes. (Not with history: a
+    // history row's calls from the AVX loop cost more than the lanes save.)
 #define BRIDGEPOUND_LANES(R, D)                                                       \
   return exact ? fast_lanes_avx<R, true, D>(f, m, mask, k, t, n, n_end, out) \
                : fast_lanes_avx<R, false, D>(f, m, mask, k, t, n, n_end, out)
@@ -1432,6 +1448,8 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     return s.combine == FastSwitch::Combine::kMin ? std::min(a, b) : std::max(a, b);
   };
   double ag0 = ag_(t);
+  long grid_left = 0;  // the record on the kernel's step grid: grid_from
+  const double* grid = nullptr;
   // Switching values and their second derivatives w . q'' at the step's start and end.
   // (Fixed-length copies rather than swapped pointers, so they can stay in registers.)
   constexpr int kCopy = S >= 0 ? S : kFastMaxSwitches;
@@ -1470,7 +1488,9 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   };
   for (; n + m <= n_end; n += m) {
     const double t1 = static_cast<double>(n + m) * hf;
-    const double ag1 = ag_step(n + m);
+    if (grid_left == 0) grid = grid_from(n + m, m, n_end, grid_left);
+    const double ag1 = *grid++;
+    --grid_left;
     double y1[N];
     for (int i = 0; i < N; ++i) y1[i] = f.c[i] + f.b0[i] * ag0 + f.b1[i] * ag1;
     // (The exact step does not depend on q'': its columns of A are zero and skipped.)
@@ -1617,6 +1637,8 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   }
   const long n_start = n;
   double ag0 = ag_(t);
+  long grid_left = 0;  // the record on the kernel's step grid: grid_from
+  const double* grid = nullptr;
   d2 sw0 = switches(xv, a, ag0), cw0 = sw_wabs * std::abs(a);
   d2 p0 = power(xv[1], ag0);
   double damp0 = Damp ? damp * xv[1] * xv[1] : 0.0;
@@ -1635,7 +1657,9 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   };
   for (; n + m <= n_end; n += m) {
     // (The step's end time, where needed: t1 = (n + m) hf.)
-    const double ag1 = ag_step(n + m);
+    if (grid_left == 0) grid = grid_from(n + m, m, n_end, grid_left);
+    const double ag1 = *grid++;
+    --grid_left;
     const double x = xv[0], v = xv[1];
     d2 xv1 = c_xv + b0_xv * ag0 + b1_xv * ag1;
     double a1 = c_a + b0_a * ag0 + b1_a * ag1;
@@ -1773,6 +1797,8 @@ template <int R, bool Exact, int Deck>
     for (int l = 0; l < R; ++l) z[l] = x[l], z[R + l] = v[l], z[2 * R + l] = a[l];
   };
   double ag0 = ag_(t);
+  long grid_left = 0;  // the record on the kernel's step grid: grid_from
+  const double* grid = nullptr;
   d2 sw0 = switches(X), cw0 = curvatures(A);
   d2 p0 = power(V, ag0);
   d2 e = {energy_.input_J, energy_.damping_J};
@@ -1787,7 +1813,9 @@ template <int R, bool Exact, int Deck>
     kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
   };
   for (; n + m <= n_end; n += m) {
-    const double ag1 = ag_step(n + m);
+    if (grid_left == 0) grid = grid_from(n + m, m, n_end, grid_left);
+    const double ag1 = *grid++;
+    --grid_left;
     d4 Z1[3];
     for (int r = 0; r < 3; ++r) {
       Z1[r] = L.C[r] + L.B0[r] * ag0 + L.B1[r] * ag1;
@@ -2267,6 +2295,14 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
   r.substeps_per_step = n;
   r.steps = (r.steps + n - 1) / n;
   return r;
+}
+
+std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s) {
+  if (!(dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
+  const long nsteps = std::max(1L, static_cast<long>(std::ceil(motion.analysis_end_s() / dt_s - 1e-9)));
+  std::vector<double> out(static_cast<std::size_t>(nsteps + 1));
+  motion::Excitation(motion).sample(dt_s, 0, 1, nsteps + 1, out.data());
+  return out;
 }
 
 double shortest_period(const model::Model& model) { return time_scales(model).first; }

@@ -268,6 +268,7 @@ struct Prepared {
   model::BridgeSpec bridge;
   const motion::GroundMotion* record = nullptr;  ///< as read
   const motion::GroundMotion* motion = nullptr;  ///< scaled and cut as the case asks
+  integrate::SolverSettings settings;            ///< with the motion sampled on its step grid
 };
 
 }  // namespace
@@ -330,6 +331,18 @@ std::string run_study(const StudySpec& s, const Options& options) {
     }
     pc.motion = &mt->second;
   }
+  // ... and sampled once on each step grid its cases use.
+  std::map<std::pair<const motion::GroundMotion*, double>, std::vector<double>> grids;
+  for (const Case& c : all) {
+    Prepared& pc = prepared[c.index];
+    pc.settings = run::solver_settings(pc.bridge, *pc.motion);
+    pc.settings.record_history = false;
+    const auto gkey = std::make_pair(pc.motion, pc.settings.dt_s);
+    auto gt = grids.find(gkey);
+    if (gt == grids.end()) gt = grids.emplace(gkey, integrate::sample_record(*pc.motion, pc.settings.dt_s)).first;
+    pc.settings.sampled_ag = gt->second;
+    pc.settings.sampled_dt_s = pc.settings.dt_s;
+  }
 
   // Run in parallel; each case writes only its own row.
   std::vector<std::string> rows(all.size());
@@ -366,9 +379,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
         } else {
           // run::analyze's analysis without its copies of the bridge and the record.
           try {
-            auto settings = run::solver_settings(pc.bridge, *pc.motion);
-            settings.record_history = false;
-            r = integrate::simulate(model::build_model(pc.bridge, c.model), *pc.motion, settings);
+            r = integrate::simulate(model::build_model(pc.bridge, c.model), *pc.motion, pc.settings);
           } catch (const InputError& e) {
             throw run::with_origin(pc.bridge, e);
           }

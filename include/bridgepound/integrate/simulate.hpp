@@ -9,6 +9,7 @@
 /// there, the state switched (or Newton's impact law applied) and the integration restarted
 /// with accelerations from equilibrium.
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,16 @@ struct SolverSettings {
   /// false: the recurrence kernels' SSE2 build even where the CPU has AVX (the results are
   /// the same to the last bit; for the test that shows it).
   bool wide_vectors = true;
+  /// The record sampled on the step grid, a_g(k sampled_dt_s) for k = 0, 1, ...
+  /// (sample_record), for the kernels to read instead of interpolating; used where
+  /// sampled_dt_s is the engine's step. A study's analyses on one record and dt share one.
+  std::span<const double> sampled_ag;
+  double sampled_dt_s = 0.0;
 };
+
+/// The motion sampled on the step grid of dt_s over its whole length, for
+/// SolverSettings::sampled_ag: the values the engine would interpolate itself.
+std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s);
 
 /// Sub-steps keep h <= T_min / 20 and h <= m/c of the stiffest state.
 inline constexpr double kMaxStepOverPeriod = 0.05;

@@ -89,10 +89,10 @@ class Excitation {
     const double f = s - static_cast<double>(i);
     return a_[i] + f * (a_[i + 1] - a_[i]);
   }
-  /// out[j] = (*this)(static_cast<double>(first + j) * h), j < count: the record on a
-  /// step grid, value for value what the call gives at those times.
-  void sample(double h, long first, long count, double* out) const {
-    for (long j = 0; j < count; ++j) out[j] = (*this)(static_cast<double>(first + j) * h);
+  /// out[j] = (*this)(static_cast<double>(first + j * stride) * h), j < count: the record
+  /// on a step grid, value for value what the call gives at those times.
+  void sample(double h, long first, long stride, long count, double* out) const {
+    for (long j = 0; j < count; ++j) out[j] = (*this)(static_cast<double>(first + j * stride) * h);
   }
   double dt_s() const { return dt_; }
 
