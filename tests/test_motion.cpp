@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -637,6 +638,33 @@ TEST(Excitation, MidpointsOfTheSyntheticRecord) {
     const double mid = (static_cast<double>(i) + 0.5) * m.dt_s;
     EXPECT_NEAR(a(mid), 0.5 * (m.accel_m_s2[i] + m.accel_m_s2[i + 1]), 1e-12);
   }
+}
+
+// The record on a step grid (what the integrator's kernels read) is the call's value at
+// each grid time to the last bit: four at a time where the CPU has AVX2, with the groups
+// at t <= 0 and past the record's end, and every stride and start, the scalar way.
+TEST(Excitation, SampleIsTheCallToTheLastBit) {
+  const auto m = bm::builtin_motion("synthetic");
+  const bm::Excitation a(m);
+  const long past_end = static_cast<long>(m.points()) * 5;  // steps of dt/4 well past the end
+  for (const double h : {m.dt_s, m.dt_s / 4.0, m.dt_s / 7.0, 0.3 * m.dt_s, 2.5 * m.dt_s})
+    for (const long stride : {1L, 3L, 14L})
+      for (const long first : {0L, 1L, 5L, 777L}) {
+        const long count = std::max(1L, std::min(3001L, (past_end - first) / stride));
+        std::vector<double> out(static_cast<std::size_t>(count), -1.0);
+        a.sample(h, first, stride, count, out.data());
+        long wrong = 0;
+        for (long j = 0; j < count; ++j)
+          if (std::bit_cast<std::uint64_t>(out[j]) !=
+              std::bit_cast<std::uint64_t>(a(static_cast<double>(first + j * stride) * h)))
+            ++wrong;
+        EXPECT_EQ(wrong, 0) << "h " << h << ", stride " << stride << ", first " << first;
+      }
+  // A count that is no multiple of four, and none at all.
+  std::vector<double> three(3);
+  a.sample(m.dt_s, 10, 1, 3, three.data());
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(three[j], m.accel_m_s2[10 + j]);
+  a.sample(m.dt_s, 0, 1, 0, nullptr);
 }
 
 // ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------

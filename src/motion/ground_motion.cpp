@@ -3,6 +3,7 @@
 
 #include "bridgepound/motion/ground_motion.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -17,7 +18,68 @@
 
 #include "bridgepound/core/error.hpp"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define BRIDGEPOUND_AVX2_SAMPLE 1
+#else
+#define BRIDGEPOUND_AVX2_SAMPLE 0
+#endif
+
 namespace bridgepound::motion {
+
+#if BRIDGEPOUND_AVX2_SAMPLE
+namespace {
+
+/// Excitation::sample four values at a time: k = first + j stride as int32 (exact in a
+/// double), t = k h, s = t / dt as t * (1 / dt), i = trunc(s), f = s - i, a[i] + f (a[i+1] -
+/// a[i]), each the scalar operation; a group with a time <= 0, past the record or beyond
+/// int32 is left to the scalar path (returns its first j).
+[[gnu::target("avx2")]] long sample_avx2(const double* a, std::size_t n, double inv_dt, double h, long first,
+                                         long stride, long count, double* out) {
+  const long limit = std::numeric_limits<int>::max();
+  if (n < 2 || first < 0 || stride <= 0 || first + (count + 4) * stride >= limit) return 0;
+  const __m256d hv = _mm256_set1_pd(h), inv = _mm256_set1_pd(inv_dt), zero = _mm256_setzero_pd();
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));  // gather every lane
+  const __m128i last = _mm_set1_epi32(static_cast<int>(n - 1));
+  const __m128i steps = _mm_setr_epi32(0, static_cast<int>(stride), static_cast<int>(2 * stride),
+                                       static_cast<int>(3 * stride));
+  long j = 0;
+  for (; j + 4 <= count; j += 4) {
+    const __m128i k = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(first + j * stride)), steps);
+    const __m256d t = _mm256_mul_pd(_mm256_cvtepi32_pd(k), hv);
+    const __m256d s = _mm256_mul_pd(t, inv);
+    const __m128i i = _mm256_cvttpd_epi32(s);
+    // Every t > 0 and every i + 1 < n (i < n - 1), else the scalar path takes over.
+    const int positive = _mm256_movemask_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ));
+    const int inside = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmplt_epi32(i, last)));
+    if (positive != 0xf || inside != 0xf) break;
+    const __m256d f = _mm256_sub_pd(s, _mm256_cvtepi32_pd(i));
+    const __m256d a0 = _mm256_mask_i32gather_pd(zero, a, i, all, 8);
+    const __m256d a1 = _mm256_mask_i32gather_pd(zero, a + 1, i, all, 8);
+    _mm256_storeu_pd(out + j, _mm256_add_pd(a0, _mm256_mul_pd(f, _mm256_sub_pd(a1, a0))));
+  }
+  return j;
+}
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+}  // namespace
+#endif
+
+void Excitation::sample(double h, long first, long stride, long count, double* out) const {
+  long j = 0;
+  while (j < count) {
+#if BRIDGEPOUND_AVX2_SAMPLE
+    if (cpu_has_avx2()) j += sample_avx2(a_, n_, inv_dt_, h, first + j * stride, stride, count - j, out + j);
+#endif
+    // The group the fast path stopped at (or the last few) the scalar way.
+    for (const long end = std::min(count, j + 4); j < end; ++j)
+      out[j] = (*this)(static_cast<double>(first + j * stride) * h);
+  }
+}
 
 // Defined in readers.cpp.
 namespace detail {

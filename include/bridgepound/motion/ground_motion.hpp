@@ -90,10 +90,9 @@ class Excitation {
     return a_[i] + f * (a_[i + 1] - a_[i]);
   }
   /// out[j] = (*this)(static_cast<double>(first + j * stride) * h), j < count: the record
-  /// on a step grid, value for value what the call gives at those times.
-  void sample(double h, long first, long stride, long count, double* out) const {
-    for (long j = 0; j < count; ++j) out[j] = (*this)(static_cast<double>(first + j * stride) * h);
-  }
+  /// on a step grid, value for value what the call gives at those times (four at a time
+  /// with AVX2 gathers where the CPU has them: the same operations, no FMA).
+  void sample(double h, long first, long stride, long count, double* out) const;
   double dt_s() const { return dt_; }
 
  private:
