@@ -179,10 +179,37 @@ TEST(Calibration, UnreachableTargetIsFlaggedWithTheClosestValue) {
 TEST(Calibration, NoImpactsNeedNoDamper) {
   auto b = example_bridge();
   b.left.gap_m = b.right.gap_m = 1.0;
-  const auto c = bp::calibrate::calibrate(b, record_10s());
-  EXPECT_TRUE(c.reached);
-  EXPECT_EQ(c.c_eq_N_s_per_m, 0.0);
-  EXPECT_EQ(c.target_deck_loss_J, 0.0);
+  for (const int jobs : {1, 2}) {
+    bp::calibrate::Settings s;
+    s.jobs = jobs;
+    const auto c = bp::calibrate::calibrate(b, record_10s(), s);
+    EXPECT_TRUE(c.reached);
+    EXPECT_EQ(c.c_eq_N_s_per_m, 0.0);
+    EXPECT_EQ(c.target_deck_loss_J, 0.0);
+    // On two threads the scan ran beside the model-2 run, and is not used or counted.
+    EXPECT_TRUE(c.scan.empty()) << jobs;
+    EXPECT_EQ(c.model3_runs, 1) << jobs;
+  }
+}
+
+TEST(Calibration, ThreadsChangeNothing) {
+  // On more threads the model-2 run and the scan run side by side: the same calibration.
+  auto b = example_bridge();
+  b.analysis.dt_s = 0.005;
+  const auto g = record_10s();
+  bp::calibrate::Settings s;
+  const auto one = bp::calibrate::calibrate(b, g, s);
+  for (const int jobs : {2, 3}) {
+    s.jobs = jobs;
+    const auto c = bp::calibrate::calibrate(b, g, s);
+    EXPECT_EQ(c.c_eq_N_s_per_m, one.c_eq_N_s_per_m) << jobs;
+    EXPECT_EQ(c.roots, one.roots) << jobs;
+    EXPECT_EQ(c.model3_runs, one.model3_runs) << jobs;
+    EXPECT_EQ(c.target_deck_loss_J, one.target_deck_loss_J) << jobs;
+    ASSERT_EQ(c.scan.size(), one.scan.size()) << jobs;
+    for (std::size_t i = 0; i < c.scan.size(); ++i) EXPECT_EQ(c.scan[i].deck_loss_J, one.scan[i].deck_loss_J);
+    EXPECT_EQ(c.model2.result.history.x_m, one.model2.result.history.x_m) << jobs;
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -90,33 +91,76 @@ std::vector<double> find_roots(const std::function<double(double)>& f, std::vect
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
   Result r;
-  r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
-  const double target = r.model2.result.energy.deck_impact_loss_J;
-  r.target_deck_loss_J = target;
-  if (!(bridge.right.stiffness_N_per_m > 0.0))
+  if (!(bridge.right.stiffness_N_per_m > 0.0)) {
+    r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);  // its errors first
     throw InputError({bridge.file, 0, "abutments.right.stiffness", "0",
                       "the calibration's range is set in damping ratios of the deck on the abutment "
                       "spring; expected an abutment stiffness > 0"});
+  }
   const double c_unit = 2.0 * std::sqrt(bridge.right.stiffness_N_per_m * bridge.deck_mass_kg);
   r.c_min_N_s_per_m = s.zeta_min * c_unit;
   r.c_max_N_s_per_m = s.zeta_max * c_unit;
 
   // Every model-3 run differs only in the dampers' coefficient: the model, the prepared
-  // motion and the solver settings are made once and the coefficient set in a copy.
+  // motion (the model-2 run's) and the solver settings are made once and the coefficient
+  // set in a copy.
   const model::Model base = model::build_model(with_damper(bridge, 0.0), model::ModelKind::kEquivalentDamper);
-  const motion::GroundMotion& motion = r.model2.motion;
-  integrate::SolverSettings settings = r.model2.settings;
+  motion::GroundMotion motion;
+  try {
+    motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+  } catch (const InputError& e) {
+    throw run::with_origin(bridge, e);
+  }
+  integrate::SolverSettings settings = run::solver_settings(bridge, motion);
   settings.record_history = false;
   const std::vector<double> grid = integrate::sample_record(motion, settings.dt_s);  // for every run
   settings.sampled_ag = grid;
   settings.sampled_dt_s = settings.dt_s;
   std::atomic<int> runs{0};
-  auto loss = [&](double c) {
-    ++runs;
+  auto damper_loss = [&](double c) {
     model::Model m = base;
     for (auto& g : m.gaps) g.damping_N_s_per_m = c;
     return integrate::simulate(m, motion, settings).energy.equivalent_damper_J;
   };
+  auto loss = [&](double c) {
+    ++runs;
+    return damper_loss(c);
+  };
+
+  // The model-2 run (the target) and the scan's points are independent: on more than one
+  // thread they are spread over the threads asked for, model 2 first and then the stiffest
+  // dampers (sub-stepped, so they cost the most; taking them early leaves the cheap ones to
+  // even out the threads at the end), the scan used, its runs counted and its errors
+  // reported only where the target asks for a damper. On one thread the scan waits for
+  // the target and is not run where none is needed.
+  const double s0 = std::log(r.c_min_N_s_per_m), s1 = std::log(r.c_max_N_s_per_m);
+  const int n = std::max(3, s.scan_points);
+  std::vector<double> sv(n), fv(n), l3(n);
+  std::vector<std::exception_ptr> scan_failed(n);
+  for (int i = 0; i < n; ++i) sv[i] = s0 + (s1 - s0) * i / (n - 1);
+  auto scan_point = [&](int i) {
+    try {
+      l3[i] = damper_loss(std::exp(sv[i]));
+    } catch (...) {
+      scan_failed[i] = std::current_exception();
+    }
+  };
+  const int threads = core::thread_count(s.jobs, static_cast<std::size_t>(n) + 1);
+  if (threads > 1) {
+    core::for_each_index(static_cast<std::size_t>(n) + 1, threads, [&](std::size_t j, int) {
+      if (j == 0) {
+        r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
+      } else {
+        scan_point(n - static_cast<int>(j));
+      }
+    });
+  } else {
+    r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
+    if (r.model2.result.energy.deck_impact_loss_J > 0.0)
+      for (int i = n - 1; i >= 0; --i) scan_point(i);
+  }
+  const double target = r.model2.result.energy.deck_impact_loss_J;
+  r.target_deck_loss_J = target;
 
   if (target <= 0.0) {
     // No impact took energy from the deck: no damper is needed.
@@ -124,19 +168,9 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     r.roots = {0.0};
     r.c_eq_N_s_per_m = 0.0;
   } else {
-    const double s0 = std::log(r.c_min_N_s_per_m), s1 = std::log(r.c_max_N_s_per_m);
-    const int n = std::max(3, s.scan_points);
-    std::vector<double> sv(n), fv(n);
-    std::vector<double> l3(n);
-    for (int i = 0; i < n; ++i) sv[i] = s0 + (s1 - s0) * i / (n - 1);
-    // The scan's points are independent: spread over the threads asked for, the stiffest
-    // dampers first (they are sub-stepped, so they cost the most, and taking them early
-    // leaves the cheap ones to even out the threads at the end).
-    core::for_each_index(static_cast<std::size_t>(n), core::thread_count(s.jobs, static_cast<std::size_t>(n)),
-                         [&](std::size_t j, int) {
-                           const int i = n - 1 - static_cast<int>(j);
-                           l3[i] = loss(std::exp(sv[i]));
-                         });
+    for (int i = n - 1; i >= 0; --i)
+      if (scan_failed[i]) std::rethrow_exception(scan_failed[i]);  // the stiffest failing damper
+    runs += n;
     for (int i = 0; i < n; ++i) {
       r.scan.push_back({std::exp(sv[i]), l3[i]});
       fv[i] = l3[i] - target;

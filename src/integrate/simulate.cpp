@@ -302,6 +302,11 @@ class Engine {
       if (m.ground_springs[i].is_bilinear()) switches_.push_back({SwitchKind::kSoil, i});
     for (int i = 0; i < static_cast<int>(m.impacts.size()); ++i) switches_.push_back({SwitchKind::kStick, i});
     if (switches_.size() > 12) throw NumericalError("too many switching elements", 0.0);
+    bit_of_[static_cast<int>(SwitchKind::kGap)].assign(m.gaps.size(), -1);
+    bit_of_[static_cast<int>(SwitchKind::kSoil)].assign(m.ground_springs.size(), -1);
+    bit_of_[static_cast<int>(SwitchKind::kStick)].assign(m.impacts.size(), -1);
+    for (int i = 0; i < static_cast<int>(switches_.size()); ++i)
+      bit_of_[static_cast<int>(switches_[i].kind)][switches_[i].index] = i;
     systems_.resize(std::size_t{1} << switches_.size());
     for (std::uint32_t mask = 0; mask < systems_.size(); ++mask) build_system(mask, systems_[mask]);
     fast_.resize(systems_.size());
@@ -374,11 +379,8 @@ class Engine {
   // ---- assembly -------------------------------------------------------------------
   bool bit(std::uint32_t mask, int i) const { return (mask >> i) & 1u; }
 
-  int switch_bit(SwitchKind kind, int index) const {
-    for (int i = 0; i < static_cast<int>(switches_.size()); ++i)
-      if (switches_[i].kind == kind && switches_[i].index == index) return i;
-    return -1;
-  }
+  /// The bit of element `index` of a kind (-1: it has none, a linear soil spring).
+  int switch_bit(SwitchKind kind, int index) const { return bit_of_[static_cast<int>(kind)][index]; }
 
   void build_system(std::uint32_t mask, StateSystem& sys) const {
     sys.n = n_;
@@ -922,6 +924,7 @@ class Engine {
   int n_;
   double duration_;
   std::vector<Switch> switches_;
+  std::vector<int> bit_of_[3];  ///< switch_bit's table, by SwitchKind
   std::vector<StateSystem> systems_;
   Vec mass_;
   double force_tol_ = 0.0;
