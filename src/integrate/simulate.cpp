@@ -235,6 +235,9 @@ struct LaneForm {
   Lane4 QL = {}, QX = {}, QV = {};  ///< stored energy: sum_l (QL + QX q) q + (QV q') q'
   /// Exact integrator: q' at Gauss node nd = NM[nd][0] a_g0 + [1] a_g1 + [2] + [3] q + [4] q'.
   Lane4 NM[kFastMaxNodes][5] = {};
+  /// ... and for one panel (three nodes) by nodes: lane nd of ND[j][c] is NM[nd][c][j], with
+  /// the nodes' fractions of the step and weights.
+  Lane4 ND[kFastMaxR][5] = {}, node_frac = {}, node_weight = {};
   double sw_w[kFastMaxR][2] = {};  ///< the two switches' weights on each lane's q
   double pw[kFastMaxR][2] = {};    ///< each lane's (mass, ground dashpot)
 };
@@ -1319,8 +1322,12 @@ void Engine::build_lanes(Recurrence& f) {
       const auto& mv = f.node_v[nd];
       L.NM[nd][0][j] = mv[N][j], L.NM[nd][1][j] = mv[N + 1][j], L.NM[nd][2][j] = mv[N + 2][j];
       L.NM[nd][3][j] = mv[j][j], L.NM[nd][4][j] = mv[r + j][j];
+      if (f.nodes == 3)
+        for (int c = 0; c < 5; ++c) L.ND[j][c][nd] = L.NM[nd][c][j];
     }
     L.sw_w[j][0] = f.sw[0].a.w[j], L.sw_w[j][1] = f.sw[1].a.w[j];
+    if (j == 0 && f.nodes == 3)
+      for (int nd = 0; nd < 3; ++nd) L.node_frac[nd] = f.node_frac[nd], L.node_weight[nd] = f.node_weight[nd];
     L.pw[j][0] = f.mr[j], L.pw[j][1] = f.dash[j];
   }
 }
@@ -1844,12 +1851,31 @@ template <int R, bool Exact, int Deck>
         cubic_extremes(X[deck] + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h, note);
     } else {
       const double dag = ag1 - ag0;
-      for (int nd = 0; nd < f.nodes; ++nd) {
-        const d4(&M)[5] = L.NM[nd];
-        d4 VN = M[0] * ag0 + M[1] * ag1 + M[2];
-        VN += M[3] * X;
-        VN += M[4] * V;
-        e += f.node_weight[nd] * power(VN, ag0 + dag * f.node_frac[nd]);
+      if (f.nodes == 3) {
+        // One panel: the three nodes side by side in the lanes, dof by dof; the sums over
+        // the dofs and then over the nodes in fast_run's order.
+        const d4 agn = ag0 + dag * L.node_frac;
+        d4 mv = {}, cvv = {};
+        for (int j = 0; j < R; ++j) {
+          const d4(&M)[5] = L.ND[j];
+          d4 vn = M[0] * ag0 + M[1] * ag1 + M[2];
+          vn += M[3] * X[j];
+          vn += M[4] * V[j];
+          mv += L.pw[j][0] * vn;
+          cvv += (L.pw[j][1] * vn) * vn;
+        }
+        const d4 w_in = L.node_weight * (-mv * agn), w_dash = L.node_weight * cvv;
+        e += __builtin_shufflevector(w_in, w_dash, 0, 4);
+        e += __builtin_shufflevector(w_in, w_dash, 1, 5);
+        e += __builtin_shufflevector(w_in, w_dash, 2, 6);
+      } else {
+        for (int nd = 0; nd < f.nodes; ++nd) {
+          const d4(&M)[5] = L.NM[nd];
+          d4 VN = M[0] * ag0 + M[1] * ag1 + M[2];
+          VN += M[3] * X;
+          VN += M[4] * V;
+          e += f.node_weight[nd] * power(VN, ag0 + dag * f.node_frac[nd]);
+        }
       }
       if (V[deck] * V1[deck] < 0.0) {
         double z0[N], z1[N];
