@@ -446,7 +446,7 @@ int main(int argc, char** argv) {
   cal->add_option("--scan-points", cal_settings.scan_points, "Log-spaced points of the bracketing scan")
       ->capture_default_str();
   cal_settings.jobs = 0;
-  cal->add_option("--jobs", cal_settings.jobs, "Threads for the scan (0: every core); the result does not depend on it")
+  cal->add_option("--jobs", cal_settings.jobs, "Threads for the model-2 run and the scan (0: every core); the result does not depend on it")
       ->capture_default_str();
   cal_opt.add_to(cal);
 

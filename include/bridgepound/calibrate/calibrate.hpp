@@ -25,7 +25,7 @@ struct Settings {
   double zeta_max = 10.0;
   int scan_points = 13;             ///< log-spaced, ends included (2.4 a decade, and the refinement)
   double loss_rel_tol = 1e-9;       ///< |L3 - L2| / L2 at which a root is accepted
-  int jobs = 1;                     ///< threads for the scan (0: every core); results do not depend on it
+  int jobs = 1;                     ///< threads for the model-2 run and the scan (0: every core); results do not depend on it
 };
 
 struct ScanPoint {
