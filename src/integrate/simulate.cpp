@@ -1326,10 +1326,10 @@ void Engine::build_lanes(Recurrence& f) {
         for (int c = 0; c < 5; ++c) L.ND[j][c][nd] = L.NM[nd][c][j];
     }
     L.sw_w[j][0] = f.sw[0].a.w[j], L.sw_w[j][1] = f.sw[1].a.w[j];
-    if (j == 0 && f.nodes == 3)
-      for (int nd = 0; nd < 3; ++nd) L.node_frac[nd] = f.node_frac[nd], L.node_weight[nd] = f.node_weight[nd];
     L.pw[j][0] = f.mr[j], L.pw[j][1] = f.dash[j];
   }
+  if (f.nodes == 3)
+    for (int nd = 0; nd < 3; ++nd) L.node_frac[nd] = f.node_frac[nd], L.node_weight[nd] = f.node_weight[nd];
 }
 
 long Engine::fast_steps(std::uint32_t mask, Kin& k, double& t, long n, long n_end, RunResult& out) {
@@ -1767,9 +1767,7 @@ template <int R, bool Exact, int Deck>
   const StateSystem& sys = systems_[mask];
   const double hf = s_.dt_s, h = m * hf;
   const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;
-  const bool history = s_.record_history;
-  const long stride = s_.output_stride;
-  const long n_start = n;
+  const long n_start = n;  // (never with history: fast_shape)
   d4 X = {}, V = {}, A = {};
   for (int l = 0; l < R; ++l) {
     const int i = sys.master[l];
@@ -1810,18 +1808,13 @@ template <int R, bool Exact, int Deck>
   long grid_left = 0;  // the record on the kernel's step grid: grid_from
   const double* grid = nullptr;
   d2 sw0 = switches(X), cw0 = curvatures(A);
-  d2 p0 = power(V, ag0);
+  d2 p0 = Exact ? d2{} : power(V, ag0);  // (Simpson's; the exact ledger is at its nodes)
   d2 e = {energy_.input_J, energy_.damping_J};
   const double e_damp = energy_.equivalent_damper_J;
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   d2 max_in_res = {out.max_abs_input_J, max_residual_};  // (max |input|, max |residual|)
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
-  auto write_back = [&](bool for_record) {
-    double z[N];
-    reduced(X, V, A, z);
-    kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
-  };
   for (; n + m <= n_end; n += m) {
     if (grid_left == 0) grid = grid_from(n + m, m, n_end, grid_left);
     const double ag1 = *grid++;
@@ -1840,8 +1833,9 @@ template <int R, bool Exact, int Deck>
     const double xd = X1[deck] + deck_off;
     if (!(margin[0] > 0.0) || !(margin[1] > 0.0) || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
 
-    const d2 p1 = power(V1, ag1);
+    d2 p1 = {};
     if constexpr (!Exact) {
+      p1 = power(V1, ag1);
       const d4 VM = V + h8 * (3.0 * A + A1);
       const d2 pm = power(VM, 0.5 * (ag0 + ag1));
       e += h6 * (p0 + 4.0 * pm + p1);
@@ -1896,15 +1890,12 @@ template <int R, bool Exact, int Deck>
     X = X1, V = V1, A = A1;
     sw0 = sw1, cw0 = cw1, p0 = p1;
     ag0 = ag1;
-    if (history && (n + m) % stride == 0) {
-      t = static_cast<double>(n + m) * hf;
-      write_back(true);
-      record(k, t, out);
-    }
   }
   if (n > n_start) t = static_cast<double>(n) * hf;
   out.wide_kernel_steps += n - n_start;
-  write_back(false);
+  double z[N];
+  reduced(X, V, A, z);
+  kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, false);
   ext.to(out);
   return n;
 }

@@ -331,7 +331,10 @@ std::string run_study(const StudySpec& s, const Options& options) {
     }
     pc.motion = &mt->second;
   }
-  // ... and sampled once on each step grid its cases use.
+  // ... and sampled once on each step grid its cases use, up to kSampledBudget values in
+  // all (beyond it a case's engine samples the record itself as it goes).
+  constexpr std::size_t kSampledBudget = std::size_t{8} << 20;  // 64 MB of doubles
+  std::size_t sampled = 0;
   std::map<std::pair<const motion::GroundMotion*, double>, std::vector<double>> grids;
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
@@ -339,7 +342,12 @@ std::string run_study(const StudySpec& s, const Options& options) {
     pc.settings.record_history = false;
     const auto gkey = std::make_pair(pc.motion, pc.settings.dt_s);
     auto gt = grids.find(gkey);
-    if (gt == grids.end()) gt = grids.emplace(gkey, integrate::sample_record(*pc.motion, pc.settings.dt_s)).first;
+    if (gt == grids.end()) {
+      const double steps = std::ceil(pc.motion->analysis_end_s() / pc.settings.dt_s) + 1.0;
+      if (!(steps > 0.0) || steps > static_cast<double>(kSampledBudget - sampled)) continue;
+      gt = grids.emplace(gkey, integrate::sample_record(*pc.motion, pc.settings.dt_s)).first;
+      sampled += gt->second.size();
+    }
     pc.settings.sampled_ag = gt->second;
     pc.settings.sampled_dt_s = pc.settings.dt_s;
   }

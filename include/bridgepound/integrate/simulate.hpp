@@ -54,7 +54,8 @@ struct SolverSettings {
   bool wide_vectors = true;
   /// The record sampled on the step grid, a_g(k sampled_dt_s) for k = 0, 1, ...
   /// (sample_record), for the kernels to read instead of interpolating; used where
-  /// sampled_dt_s is the engine's step. A study's analyses on one record and dt share one.
+  /// sampled_dt_s is the engine's step. A study's analyses on one record and dt share one;
+  /// it must outlive the analyses that read it.
   std::span<const double> sampled_ag;
   double sampled_dt_s = 0.0;
 };
