@@ -102,8 +102,8 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   r.c_max_N_s_per_m = s.zeta_max * c_unit;
 
   // Every model-3 run differs only in the dampers' coefficient: the model, the prepared
-  // motion (the model-2 run's) and the solver settings are made once and the coefficient
-  // set in a copy.
+  // motion (prepared as the model-2 run prepares it) and the solver settings are made once
+  // and the coefficient set in a copy.
   const model::Model base = model::build_model(with_damper(bridge, 0.0), model::ModelKind::kEquivalentDamper);
   motion::GroundMotion motion;
   try {
