@@ -167,30 +167,33 @@ TEST(SampledRecord, SameResultsToTheLastBit) {
   const std::vector<double> grid = bp::integrate::sample_record(g, dt);
   const std::vector<double> other = bp::integrate::sample_record(g, 2.0 * dt);
   EXPECT_EQ(grid.size(), static_cast<std::size_t>(std::ceil(g.analysis_end_s() / dt - 1e-9)) + 1);
+  // (With history and without: model 2's AVX lanes run only without.)
   for (auto kind : {ModelKind::kGapSpring, ModelKind::kClassicalImpact, ModelKind::kEquivalentDamper})
-    for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kExact}) {
-      const auto m = bp::model::build_model(example_bridge(), kind);
-      auto run_with = [&](const std::vector<double>* sampled, double sampled_dt) {
-        bp::integrate::SolverSettings s;
-        s.integrator = integrator;
-        s.dt_s = dt;
-        s.record_history = true;
-        if (sampled) s.sampled_ag = *sampled, s.sampled_dt_s = sampled_dt;
-        return bp::integrate::simulate(m, g, s);
-      };
-      const auto own = run_with(nullptr, 0.0), shared = run_with(&grid, dt), wrong = run_with(&other, dt * 2.0);
-      SCOPED_TRACE(bp::model::model_name(kind));
-      SCOPED_TRACE(bp::model::integrator_name(integrator));
-      ASSERT_GT(own.kernel_steps, own.steps / 2);
-      for (const auto* r : {&shared, &wrong}) {
-        EXPECT_EQ(r->events.size(), own.events.size());
-        EXPECT_EQ(r->deck_peak_abs_x_m, own.deck_peak_abs_x_m);
-        EXPECT_EQ(r->deck_peak_time_s, own.deck_peak_time_s);
-        EXPECT_EQ(r->energy.input_J, own.energy.input_J);
-        EXPECT_EQ(r->balance_error_rel, own.balance_error_rel);
-        EXPECT_EQ(r->history.x_m, own.history.x_m);
+    for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kExact})
+      for (const bool history : {true, false}) {
+        const auto m = bp::model::build_model(example_bridge(), kind);
+        auto run_with = [&](const std::vector<double>* sampled, double sampled_dt) {
+          bp::integrate::SolverSettings s;
+          s.integrator = integrator;
+          s.dt_s = dt;
+          s.record_history = history;
+          if (sampled) s.sampled_ag = *sampled, s.sampled_dt_s = sampled_dt;
+          return bp::integrate::simulate(m, g, s);
+        };
+        const auto own = run_with(nullptr, 0.0), shared = run_with(&grid, dt), wrong = run_with(&other, dt * 2.0);
+        SCOPED_TRACE(bp::model::model_name(kind));
+        SCOPED_TRACE(bp::model::integrator_name(integrator));
+        SCOPED_TRACE(history ? "history" : "no history");
+        ASSERT_GT(own.kernel_steps, own.steps / 2);
+        for (const auto* r : {&shared, &wrong}) {
+          EXPECT_EQ(r->events.size(), own.events.size());
+          EXPECT_EQ(r->deck_peak_abs_x_m, own.deck_peak_abs_x_m);
+          EXPECT_EQ(r->deck_peak_time_s, own.deck_peak_time_s);
+          EXPECT_EQ(r->energy.input_J, own.energy.input_J);
+          EXPECT_EQ(r->balance_error_rel, own.balance_error_rel);
+          EXPECT_EQ(r->history.x_m, own.history.x_m);
+        }
       }
-    }
 }
 
 }  // namespace
