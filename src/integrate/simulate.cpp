@@ -295,6 +295,17 @@ struct DeckExtremes {
   }
 };
 
+using Pair = double __attribute__((vector_size(16)));  ///< two lanes (GCC/Clang vector extension)
+
+/// |x| lane by lane (the sign bits cleared).
+inline Pair abs_lanes(Pair x) {
+  using Bits = long long __attribute__((vector_size(16)));
+  constexpr long long kNoSign = std::numeric_limits<long long>::max();
+  return (Pair)((Bits)x & Bits{kNoSign, kNoSign});
+}
+/// std::max(m, x) lane by lane: a NaN in x leaves m as it is.
+inline Pair max_lanes(Pair m, Pair x) { return m < x ? x : m; }
+
 class Engine {
  public:
   Engine(const model::Model& m, const motion::GroundMotion& motion, const SolverSettings& s)
@@ -373,9 +384,9 @@ class Engine {
     }
   }
   void note_peak(double x, double t, RunResult& out) const {
-    out.deck_max_x_m = std::max(out.deck_max_x_m, x);
-    out.deck_min_x_m = std::min(out.deck_min_x_m, x);
-    if (std::abs(x) > out.deck_peak_abs_x_m) out.deck_peak_abs_x_m = std::abs(x), out.deck_peak_time_s = t;
+    DeckExtremes e(out);
+    e.note(x, t);
+    e.to(out);
   }
 
  private:
@@ -879,9 +890,7 @@ class Engine {
     const double x = k.x(m_.deck);
     if (!std::isfinite(x) || !std::isfinite(k.v(m_.deck)))
       throw NumericalError("the deck's state is no longer finite", t);
-    out.deck_max_x_m = std::max(out.deck_max_x_m, x);
-    out.deck_min_x_m = std::min(out.deck_min_x_m, x);
-    if (std::abs(x) > out.deck_peak_abs_x_m) out.deck_peak_abs_x_m = std::abs(x), out.deck_peak_time_s = t;
+    note_peak(x, t, out);
     energy_.kinetic_J = kinetic(k.v);
     energy_.strain_J = strain(mask, k.x);
     out.max_abs_input_J = std::max(out.max_abs_input_J, std::abs(energy_.input_J));
@@ -1596,7 +1605,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
 template <bool Exact, bool Combine, bool Damp>
 long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                            RunResult& out) {
-  using d2 = double __attribute__((vector_size(16)));
+  using d2 = Pair;
   const StateSystem& sys = systems_[mask];
   const double hf = s_.dt_s, h = m * hf;
   const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;
@@ -1657,8 +1666,6 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   // (max |input|, max |residual|)
   d2 max_in_res = {out.max_abs_input_J, max_residual_};
-  using i2 = long long __attribute__((vector_size(16)));
-  const i2 no_sign = {std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max()};
   DeckExtremes ext(out);
   auto note = [&](double xn, double at) { ext.note(xn, at); };
   auto write_back = [&](bool for_record) {
@@ -1726,15 +1733,11 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
         kernel_interior_peak(mask, 1, z0, z1, static_cast<double>(n + m) * hf - h, h, ext, out);
       }
     }
-    ext.max = std::max(ext.max, xd);
-    ext.min = std::min(ext.min, xd);
-    if (std::abs(xd) > ext.peak) ext.peak = std::abs(xd), ext.t_peak = static_cast<double>(n + m) * hf;
+    ext.note(xd, static_cast<double>(n + m) * hf);
     const d2 sq = (q_lin + q_sq * xv1) * xv1;
     const double stored = e0 + (sq[0] + sq[1]);
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
-    // std::max(m, |r|) lane by lane: a NaN leaves m as it is.
-    const d2 in_res = (d2)((i2)d2{e[0], residual} & no_sign);
-    max_in_res = max_in_res < in_res ? in_res : max_in_res;
+    max_in_res = max_lanes(max_in_res, abs_lanes(d2{e[0], residual}));
     xv = xv1, a = a1;
     sw0 = sw1, cw0 = cw1, p0 = p1, damp0 = damp1;
     ag0 = ag1;
@@ -1760,8 +1763,7 @@ template <int R, bool Exact, int Deck>
 [[gnu::always_inline]] inline long Engine::fast_run_lanes(const Recurrence& f, int m, std::uint32_t mask, Kin& k,
                                                           double& t, long n, long n_end, RunResult& out) {
   using d4 = Lane4;
-  using d2 = double __attribute__((vector_size(16)));
-  using i2 = long long __attribute__((vector_size(16)));
+  using d2 = Pair;
   constexpr int N = 3 * R;
   const LaneForm& L = f.lanes;
   const StateSystem& sys = systems_[mask];
@@ -1776,7 +1778,6 @@ template <int R, bool Exact, int Deck>
   const d2 sw_g = {f.sw[0].a.g0, f.sw[1].a.g0}, sw_clear = {f.sw[0].clear, f.sw[1].clear};
   d2 sw_w[R];
   for (int l = 0; l < R; ++l) sw_w[l] = d2{L.sw_w[l][0], L.sw_w[l][1]};
-  const i2 no_sign = {std::numeric_limits<long long>::max(), std::numeric_limits<long long>::max()};
   const double e0 = f.e0, deck_off = f.deck_off;
   constexpr int deck = Deck;  // (a constant lane: f.deck, dispatched on)
   // (input, dashpot) power at the lanes' velocities: (-(sum m v) a_g, sum (c v) v), the
@@ -1799,7 +1800,7 @@ template <int R, bool Exact, int Deck>
   auto curvatures = [&](const d4& a) {
     d2 c = {0.0, 0.0};
     for (int l = 0; l < R; ++l) c += sw_w[l] * d2{a[l], a[l]};
-    return (d2)((i2)c & no_sign);
+    return abs_lanes(c);
   };
   auto reduced = [&](const d4& x, const d4& v, const d4& a, double* z) {
     for (int l = 0; l < R; ++l) z[l] = x[l], z[R + l] = v[l], z[2 * R + l] = a[l];
@@ -1878,15 +1879,12 @@ template <int R, bool Exact, int Deck>
         kernel_interior_peak(mask, R, z0, z1, static_cast<double>(n + m) * hf - h, h, ext, out);
       }
     }
-    ext.max = std::max(ext.max, xd);
-    ext.min = std::min(ext.min, xd);
-    if (std::abs(xd) > ext.peak) ext.peak = std::abs(xd), ext.t_peak = static_cast<double>(n + m) * hf;
+    ext.note(xd, static_cast<double>(n + m) * hf);
     const d4 S = (L.QL + L.QX * X1) * X1 + (L.QV * V1) * V1;
     double stored = e0;
     for (int l = 0; l < R; ++l) stored += S[l];
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
-    const d2 in_res = (d2)((i2)d2{e[0], residual} & no_sign);
-    max_in_res = max_in_res < in_res ? in_res : max_in_res;  // std::max lane by lane
+    max_in_res = max_lanes(max_in_res, abs_lanes(d2{e[0], residual}));
     X = X1, V = V1, A = A1;
     sw0 = sw1, cw0 = cw1, p0 = p1;
     ag0 = ag1;
