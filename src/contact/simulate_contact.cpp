@@ -479,7 +479,7 @@ ContactResult Integrator::run() {
   const double dt_out = s_.output_dt_s > 0.0 ? s_.output_dt_s : dt_rec;
   if (!(T > 0.0) || !(dt_out > 0.0)) throw std::invalid_argument("simulate_contact: empty motion or output step");
   // Every step ends at the record's samples and at the output grid: both lists, merged.
-  const long nout = std::max(1L, static_cast<long>(std::ceil(T / dt_out - 1e-9)));
+  const long nout = integrate::step_count(T, dt_out);
   const long nrec = static_cast<long>(std::ceil(T / dt_rec - 1e-9));
   if (nout > 50'000'000 || nrec > 50'000'000) throw std::invalid_argument("simulate_contact: too many steps");
   std::vector<double> breaks;

@@ -529,7 +529,7 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   p.end_s = mo.analysis_end_s();
   p.nsub = integrate::substeps_needed(ops, s.dt_s);
   p.h = s.dt_s / p.nsub;
-  p.nsteps = std::max(1L, static_cast<long>(std::ceil(p.end_s / p.h - 1e-9)));
+  p.nsteps = integrate::step_count(p.end_s, p.h);
   p.values = mo.accel_m_s2;
   p.record_dt = mo.dt_s;
   p.factor = b.motion_scale;

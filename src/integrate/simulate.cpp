@@ -1911,7 +1911,7 @@ RunResult Engine::run() {
   out.history.dof = n_;
   const double T = duration_;
   const double dt = s_.dt_s;
-  const long nsteps = std::max(1L, static_cast<long>(std::ceil(T / dt - 1e-9)));
+  const long nsteps = step_count(T, dt);
   out.duration_s = T;
   out.steps = nsteps;
 
@@ -2315,9 +2315,13 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
   return r;
 }
 
+long step_count(double duration_s, double dt_s) {
+  return std::max(1L, static_cast<long>(std::ceil(duration_s / dt_s - 1e-9)));
+}
+
 std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s) {
   if (!(dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
-  const long nsteps = std::max(1L, static_cast<long>(std::ceil(motion.analysis_end_s() / dt_s - 1e-9)));
+  const long nsteps = step_count(motion.analysis_end_s(), dt_s);
   std::vector<double> out(static_cast<std::size_t>(nsteps + 1));
   motion::Excitation(motion).sample(dt_s, 0, 1, nsteps + 1, out.data());
   return out;

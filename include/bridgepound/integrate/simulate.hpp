@@ -60,6 +60,11 @@ struct SolverSettings {
   double sampled_dt_s = 0.0;
 };
 
+/// The steps an analysis of duration_s takes at dt_s: ceil(duration / dt) less 1e-9 of a
+/// step for rounding, at least 1; the last ends at duration_s (shorter where dt does not
+/// divide it). The engine, the sampled record and the OpenSees export count alike.
+long step_count(double duration_s, double dt_s);
+
 /// The motion sampled on the step grid of dt_s over its whole length, for
 /// SolverSettings::sampled_ag: the values the engine would interpolate itself.
 std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s);
