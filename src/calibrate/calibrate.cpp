@@ -91,8 +91,9 @@ std::vector<double> find_roots(const std::function<double(double)>& f, std::vect
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
   Result r;
+  auto run_model2 = [&] { r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true); };
   if (!(bridge.right.stiffness_N_per_m > 0.0)) {
-    r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);  // its errors first
+    run_model2();  // its errors first
     throw InputError({bridge.file, 0, "abutments.right.stiffness", "0",
                       "the calibration's range is set in damping ratios of the deck on the abutment "
                       "spring; expected an abutment stiffness > 0"});
@@ -149,13 +150,13 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   if (threads > 1) {
     core::for_each_index(static_cast<std::size_t>(n) + 1, threads, [&](std::size_t j, int) {
       if (j == 0) {
-        r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
+        run_model2();
       } else {
         scan_point(n - static_cast<int>(j));
       }
     });
   } else {
-    r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true);
+    run_model2();
     if (r.model2.result.energy.deck_impact_loss_J > 0.0)
       for (int i = n - 1; i >= 0; --i) scan_point(i);
   }

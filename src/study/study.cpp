@@ -343,8 +343,9 @@ std::string run_study(const StudySpec& s, const Options& options) {
     const auto gkey = std::make_pair(pc.motion, pc.settings.dt_s);
     auto gt = grids.find(gkey);
     if (gt == grids.end()) {
-      const double steps = std::ceil(pc.motion->analysis_end_s() / pc.settings.dt_s) + 1.0;
-      if (!(steps > 0.0) || steps > static_cast<double>(kSampledBudget - sampled)) continue;
+      const long steps = integrate::step_count(pc.motion->analysis_end_s(), pc.settings.dt_s);
+      const auto values = static_cast<std::size_t>(steps) + 1;
+      if (values > kSampledBudget - sampled) continue;
       gt = grids.emplace(gkey, integrate::sample_record(*pc.motion, pc.settings.dt_s)).first;
       sampled += gt->second.size();
     }
