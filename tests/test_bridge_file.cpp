@@ -902,6 +902,52 @@ TEST(BridgeCases, EachCaseEqualsAFreshParseAndLeavesNothingBehind) {
   EXPECT_EQ(last.right.mass_kg, 2.0e5);
 }
 
+/// The overrides every case of a sweep shares ([set], the duration, a single motion) are
+/// applied once, when the parsed file is made: a case is then a fresh parse of the shared
+/// overrides followed by its own, quoting the shared ones as written where they are wrong.
+TEST(BridgeCases, SharedOverridesComeBeforeEachCasesOwn) {
+  const std::vector<io::Override> shared = {{"analysis.dt=0.001", "study: [set] analysis.dt = 0.001"},
+                                            {"abutments.gap=0.03", "study: [set] abutments.gap = 0.03"}};
+  io::BridgeCases cases(kBase, kName, ".", shared);
+  const std::vector<std::vector<io::Override>> own = {
+      {{"abutments.left.restitution=0.4", "vary"}}, {}, {{"abutments.left.gap=0.02", "vary"}}};
+  for (const auto& o : own) {
+    std::vector<io::Override> all = shared;
+    all.insert(all.end(), o.begin(), o.end());
+    const auto fresh = io::parse_bridge(kBase, kName, all);
+    const auto b = cases.instantiate(o);
+    EXPECT_EQ(b.analysis.dt_s, 0.001);
+    EXPECT_EQ(b.left.gap_m, fresh.left.gap_m);
+    EXPECT_EQ(b.right.gap_m, 0.03);
+    EXPECT_EQ(*b.left.restitution, *fresh.left.restitution);
+    ASSERT_EQ(b.origins.size(), fresh.origins.size());
+    for (const auto& [key, where] : fresh.origins) {
+      ASSERT_TRUE(b.origins.count(key)) << key;
+      EXPECT_EQ(b.origins.at(key).file, where.file) << key;
+      EXPECT_EQ(b.origins.at(key).line, where.line) << key;
+    }
+  }
+  EXPECT_EQ(cases.instantiate({}).left.gap_m, 0.03) << "a case's own override was taken back, not the shared one";
+  // A wrong shared value: rejected as it is applied, with the text the study gave.
+  const std::vector<io::Override> wrong = {{"analysis.dt=-1", "study: [set] analysis.dt = -1"}};
+  InputErrorInfo fresh;
+  try {
+    (void)io::parse_bridge(kBase, kName, wrong);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    fresh = e.info();
+  }
+  try {
+    io::BridgeCases bad(kBase, kName, ".", wrong);
+    (void)bad.instantiate({});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.info().file, fresh.file);
+    EXPECT_EQ(e.info().key, "analysis.dt");
+    EXPECT_EQ(e.info().value, "-1");
+  }
+}
+
 TEST(BridgeCases, ErrorsNameTheBridgeFilesLineAfterEarlierCases) {
   const std::string text = bptest::replace_once(kBase, "stiffness = 150000000.0", "stiffness = \"3 furlongs\"");
   InputErrorInfo fresh;

@@ -36,16 +36,30 @@ std::string join(const std::set<std::string>& keys) {
 
 /// The text of each parsed source by its name (the file, or "--set KEY=VALUE"), so that
 /// messages can quote a value as the user wrote it ("0.05", not "0.050000000000000003").
-using SourceTexts = std::map<std::string, std::string>;
+/// A sweep's case adds its own overrides' texts to those of the file and the overrides all
+/// its cases share, which it looks up without copying them (`base`).
+class SourceTexts {
+ public:
+  explicit SourceTexts(const SourceTexts* base = nullptr) : base_(base) {}
+  void add(const std::string& name, std::string text) { own_[name] = std::move(text); }
+  const std::string* find(const std::string& name) const {
+    if (const auto it = own_.find(name); it != own_.end()) return &it->second;
+    return base_ ? base_->find(name) : nullptr;
+  }
+
+ private:
+  const SourceTexts* base_;
+  std::map<std::string, std::string> own_;
+};
 
 /// The characters of the source that `n` was parsed from, or "" if unknown.
 std::string written_text(const toml::node& n, const SourceTexts& texts) {
   const auto& src = n.source();
   if (!src.path || src.begin.line == 0 || src.begin.line != src.end.line || src.end.column <= src.begin.column)
     return {};
-  const auto it = texts.find(*src.path);
-  if (it == texts.end()) return {};
-  const std::string& text = it->second;
+  const std::string* found = texts.find(*src.path);
+  if (!found) return {};
+  const std::string& text = *found;
   std::size_t pos = 0;
   for (toml::source_index l = 1; l < src.begin.line; ++l) {
     pos = text.find('\n', pos);
@@ -216,7 +230,7 @@ void apply_override(toml::table& root, const Override& o, SourceTexts& texts, Un
                         "expected KEY=VALUE with KEY a dotted bridge-file key, e.g. abutments.left.gap=0.03"});
     }
   }
-  texts[where] = snippet_text;
+  texts.add(where, snippet_text);
   // Merge: walk the dotted path, replacing the leaf.
   std::function<void(toml::table&, toml::table&, const std::string&)> merge =
       [&](toml::table& dst, toml::table& src, const std::string& prefix) {
@@ -332,23 +346,29 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
                                const std::vector<Override>& overrides,
                                const std::string& base_dir) {
   toml::table root = parse_toml(text, name);
-  SourceTexts texts{{name, text}};
+  SourceTexts texts;
+  texts.add(name, text);
   for (const auto& o : overrides) apply_override(root, o, texts);
   return read_bridge(root, texts, name, base_dir);
 }
 
 struct BridgeCases::Impl {
-  std::string text, name, base_dir;
-  toml::table root;
+  std::string name, base_dir;
+  toml::table root;  ///< as parsed, with the shared overrides applied
+  SourceTexts texts;  ///< the file's and the shared overrides'
 };
 
-BridgeCases::BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir)
-    : impl_(std::make_unique<Impl>(Impl{text, name, base_dir, parse_toml(text, name)})) {}
+BridgeCases::BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir,
+                         const std::vector<Override>& shared)
+    : impl_(std::make_unique<Impl>(Impl{name, base_dir, parse_toml(text, name), SourceTexts()})) {
+  impl_->texts.add(name, text);
+  for (const auto& o : shared) apply_override(impl_->root, o, impl_->texts);
+}
 BridgeCases::~BridgeCases() = default;
 
 model::BridgeSpec BridgeCases::instantiate(const std::vector<Override>& overrides) {
-  SourceTexts texts{{impl_->name, impl_->text}};
-  UndoLog undo;  // the table is back as parsed when this returns or throws
+  SourceTexts texts(&impl_->texts);
+  UndoLog undo;  // the table is back as it was when this returns or throws
   for (const auto& o : overrides) apply_override(impl_->root, o, texts, &undo);
   return read_bridge(impl_->root, texts, impl_->name, impl_->base_dir);
 }

@@ -285,21 +285,26 @@ std::string run_study(const StudySpec& s, const Options& options) {
 
   // Every case's bridge is built (and so checked) before anything runs: in parallel, each
   // case its own bridge, the first failing case (in case order) reported. Each thread
-  // applies the case's overrides to its own copy of the parsed bridge file.
+  // applies the case's overrides to its own copy of the parsed bridge file, on which the
+  // overrides every case shares ([set], the duration, a single motion) are applied once.
   const std::vector<Case> all = cases(s);
   std::vector<Prepared> prepared(all.size());
   const int jobs = core::thread_count(options.jobs, all.size());
+  auto motion_override = [&](std::size_t m) {
+    return io::Override{"motion.source=" + as_toml(toml::value<std::string>(s.motions[m])),
+                        s.file + ": motions = " + s.motions[m]};
+  };
+  std::vector<io::Override> shared;
+  for (const auto& [k, v] : s.set) shared.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
+  if (s.motions.size() == 1) shared.push_back(motion_override(0));
+  if (s.duration_s > 0.0) shared.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
   std::vector<std::unique_ptr<io::BridgeCases>> parsed;  // one per thread
-  for (int t = 0; t < jobs; ++t) parsed.push_back(std::make_unique<io::BridgeCases>(bridge_text, s.bridge_file, base_dir));
-  std::vector<io::Override> fixed;  // the same for every case: [set]
-  for (const auto& [k, v] : s.set) fixed.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
+  for (int t = 0; t < jobs; ++t)
+    parsed.push_back(std::make_unique<io::BridgeCases>(bridge_text, s.bridge_file, base_dir, shared));
   core::for_each_index(all.size(), jobs, [&](std::size_t i, int t) {
     const Case& c = all[i];
-    std::vector<io::Override> o = fixed;
-    if (!s.motions.empty())
-      o.push_back({"motion.source=" + as_toml(toml::value<std::string>(s.motions[c.motion])),
-                   s.file + ": motions = " + s.motions[c.motion]});
-    if (s.duration_s > 0.0) o.push_back({"motion.duration=" + number_text(s.duration_s), s.file + ": duration"});
+    std::vector<io::Override> o;
+    if (s.motions.size() > 1) o.push_back(motion_override(c.motion));
     for (std::size_t p = 0; p < s.vary.size(); ++p) {
       const std::string& v = s.vary[p].values[c.values[p]];
       o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});

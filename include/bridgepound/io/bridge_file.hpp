@@ -32,13 +32,16 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
                                const std::string& base_dir = ".");
 
 /// One bridge file for many cases that differ only in their overrides (a sweep): the text
-/// is parsed once, and instantiate(o) equals parse_bridge(text, name, o, base_dir), error
-/// messages and their line numbers included. Each case's overrides are applied to the
-/// parsed table and taken back afterwards, so an object serves one thread at a time.
+/// is parsed and the overrides every case shares are applied once, and instantiate(o)
+/// equals parse_bridge(text, name, shared followed by o, base_dir), error messages and
+/// their line numbers included. Each case's own overrides are applied to the table and
+/// taken back afterwards, so an object serves one thread at a time.
 class BridgeCases {
  public:
-  /// Throws InputError for a file that is not valid TOML, as parse_bridge does.
-  BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir = ".");
+  /// Throws InputError for a file that is not valid TOML, or a shared override that
+  /// parse_bridge would reject as it applies it.
+  BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir = ".",
+              const std::vector<Override>& shared = {});
   ~BridgeCases();
   BridgeCases(const BridgeCases&) = delete;
   BridgeCases& operator=(const BridgeCases&) = delete;
