@@ -488,7 +488,8 @@ class Engine {
   void equilibrium_with(std::uint32_t mask, Kin& k, double ag) const {
     const StateSystem& sys = systems_[mask];
     const Vec q = reduce(sys, k.x), qd = reduce(sys, k.v);
-    const Vec rhs = sys.fr - sys.mr * ag - sys.Cr * qd - sys.Kr * q;
+    // (Coefficient-wise products: a general matrix-vector kernel costs more than a 3 x 3.)
+    const Vec rhs = sys.fr - sys.mr * ag - sys.Cr.lazyProduct(qd) - sys.Kr.lazyProduct(q);
     Vec qdd(sys.r);
     for (int j = 0; j < sys.r; ++j) qdd(j) = rhs(j) / sys.mr(j);
     expand(sys, q, qd, qdd, k);
@@ -771,7 +772,7 @@ class Engine {
   double contact_force_with(std::uint32_t mask, const Kin& k, double ag, int pair) const {
     const StateSystem& sys = systems_[mask];
     // residual r = M a + C v + K x - f + M 1 a_g = G lambda, G columns e_b - e_a.
-    Vec res = sys.C * k.v + sys.K * k.x - sys.f;
+    Vec res = sys.C.lazyProduct(k.v) + sys.K.lazyProduct(k.x) - sys.f;
     for (int i = 0; i < n_; ++i) res(i) += mass_[i] * (k.a(i) + ag);
     int idx[kMaxDof];
     int ns = 0;
@@ -781,6 +782,11 @@ class Engine {
         if (i == pair) self = ns;
         idx[ns++] = i;
       }
+    if (ns == 1) {
+      // One stuck pair: G = e_b - e_a, G^T G = 2 (a pair joins two distinct dofs).
+      const auto& p = m_.impacts[pair];
+      return 0.5 * (res(p.b) - res(p.a));
+    }
     Mat G = Mat::Zero(n_, ns);
     for (int j = 0; j < ns; ++j) {
       G(m_.impacts[idx[j]].a, j) -= 1.0;
@@ -911,7 +917,7 @@ class Engine {
   /// macro steps), each filled with up to kGridBlock values at a time, as far as `last`.
   static constexpr long kGridBlock = 1024;
   struct GridBlock {
-    std::array<double, kGridBlock> ag{};
+    std::array<double, kGridBlock> ag;  ///< (not cleared: only the first `count` are read)
     long first = 0, stride = 0, count = 0;  ///< stride 0: empty
   };
   GridBlock grid_[2];
@@ -2215,8 +2221,10 @@ namespace bridgepound::integrate {
 
 namespace {
 
-/// Largest eigenvalue of a small symmetric matrix.
+/// Largest eigenvalue of a small symmetric matrix (of a diagonal one, as every state of
+/// models 1 to 3 has, its largest diagonal entry without a solver).
 double largest_eigenvalue(const Mat& a) {
+  if (a.isDiagonal(0.0)) return a.diagonal().maxCoeff();
   const Eigen::MatrixXd m = a;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m, Eigen::EigenvaluesOnly);
   return eig.eigenvalues().maxCoeff();
