@@ -314,6 +314,30 @@ TEST(Model2ElCentro, PeakConvergesAndFirstImpactTimesAgree) {
   }
 }
 
+TEST(Model2Events, AFreeDecksImpactIsLocatedToRounding) {
+  // Without a pier the deck coasts at v0 (every integrator is exact for it) and hits the
+  // right abutment at g / v0. Location stops at the rounding of the separation (4 eps of
+  // the positions, over |d'| = v0, about 1.5e-16 s here), not at a bracket 4e-16 h wide
+  // that rounding cannot resolve.
+  auto b = example_bridge();
+  b.pier_stiffness_N_per_m = 0.0;
+  b.pier_damping_ratio.reset();
+  b.pier_damping_N_s_per_m.reset();
+  const double v0 = 0.3;
+  b.initial_deck_velocity_m_s = v0;
+  const auto m = bp::model::build_model(b, bp::model::ModelKind::kClassicalImpact);
+  const double t_star = b.right.gap_m / v0;
+  for (double dt : {0.01, 0.0037, 0.001}) {
+    const auto r = run(m, quiet(0.2, 0.01), dt);
+    ASSERT_FALSE(r.events.empty());
+    const auto& e = r.events.front();
+    EXPECT_EQ(e.kind, EventKind::kImpact);
+    BP_MEASURED("free deck at dt %g: impact at %.17g s, g / v0 = %.17g s", dt, e.t_s, t_star);
+    EXPECT_NEAR(e.t_s, t_star, 1e-15) << dt;
+    EXPECT_NEAR(e.closing_speed_m_s, v0, 1e-13 * v0) << dt;  // (the sub-step's own rounding)
+  }
+}
+
 TEST(Model2Events, WithoutLocationImpactsConvergeOnlyAtFirstOrder) {
   // The proof that locating each impact inside the step matters.
   const auto b = example_bridge();

@@ -57,20 +57,24 @@ int quadratic_roots(double A, double B, double C, double h, double roots[2]) {
 }
 
 /// The first point on the violated side of a crossing of f in (lo, hi], f(lo) > 0 > f(hi):
-/// a point c with f(c) <= 0 no further than tol past the crossing. From `guess` (the
-/// step's cubic interpolant's crossing, or NaN for regula falsi) a Newton step with `slope`
-/// (the cubic's f' there, or NaN), then secant steps through the latest two evaluations,
-/// kept inside the bracket. It ends when the bracket is no wider than tol, or when a
-/// step falls below tol/2 from a point on the violated side (from the valid side, the next
-/// evaluation is tol/2 across); a bracket that has not halved in four evaluations is
-/// bisected. (Near a grazing crossing f is rounding noise: the secant's steps fall below
-/// tol there too, where a bracket would close only by chance.) NaN after max_evals.
+/// a point c with f(c) <= 0 no further than tol past the crossing, or, where f is known
+/// only to its rounding `noise` (> 0), as far past it as that noise allows. From `guess`
+/// (the step's cubic interpolant's crossing, or NaN for regula falsi) a Newton step with
+/// `slope` (the cubic's f' there, or NaN), then secant steps through the latest two
+/// evaluations, kept inside the bracket. It ends when the bracket is no wider than tol,
+/// when a step falls below tol/2 from a point on the violated side (from the valid side,
+/// the next evaluation is tol/2 across), or at a point on the violated side with |f| <=
+/// noise (from a point on the valid side with f <= noise, the next evaluation is
+/// 2 noise / |f'| across, and ends there if on the violated side); a bracket that has not
+/// halved in four evaluations is bisected. (Near a grazing crossing f is rounding noise:
+/// the secant's steps fall below tol there too, where a bracket would close only by
+/// chance.) NaN after max_evals.
 template <class F>
 double locate_crossing(F&& f, double lo, double hi, double flo, double fhi, double tol, double guess, double slope,
-                       int max_evals) {
+                       int max_evals, double noise = 0.0) {
   if (hi - lo <= tol) return hi;  // (a bracket that narrow has no room for the clamp below)
   double xp = 0.0, fp = 0.0;
-  bool has_prev = false;
+  bool has_prev = false, across = false;
   double c = guess > lo && guess < hi ? guess : hi - fhi * ((hi - lo) / (fhi - flo));
   double width = hi - lo;
   for (int evals = 0, since = 0; evals < max_evals; ++evals) {
@@ -84,6 +88,18 @@ double locate_crossing(F&& f, double lo, double hi, double flo, double fhi, doub
       return c;  // on the boundary itself
     }
     if (hi - lo <= tol) return hi;
+    if (fc < 0.0 && (across || fc >= -noise)) return c;  // at the crossing to its rounding
+    if (fc > 0.0 && fc <= noise) {
+      // The crossing is within the noise of c: one evaluation across it.
+      const double drop = (flo - fhi) / (hi - lo);  // |f'|, from the bracket
+      double next = c + std::max(0.5 * tol, 2.0 * noise / drop);
+      if (!(next < hi)) next = 0.5 * (c + hi);
+      across = true;
+      xp = c, fp = fc, has_prev = true;
+      c = next;
+      continue;
+    }
+    across = false;
     double next = has_prev && fc != fp ? c - fc * ((c - xp) / (fc - fp))
                   : slope < 0.0        ? c - fc / slope
                                        : hi - fhi * ((hi - lo) / (fhi - flo));
@@ -817,6 +833,40 @@ class Engine {
     }
     return 0.0;
   }
+  /// The rounding of switch i's function on states k0 and k1: 4 eps times the magnitudes
+  /// it is the difference of (positions, and a compression-only damper's velocity term);
+  /// 0 (none known) for a stuck pair's contact force.
+  double switch_noise(std::uint32_t mask, int i, const Kin& k0, const Kin& k1) const {
+    const Switch& sw = switches_[i];
+    constexpr double kEps4 = 4.0 * std::numeric_limits<double>::epsilon();
+    auto size = [](const Vec& y, int a, int b) {
+      return (a != kGround ? std::abs(y(a)) : 0.0) + (b != kGround ? std::abs(y(b)) : 0.0);
+    };
+    auto pair = [&](int a, int b, double gap) {
+      return kEps4 * (std::max(size(k0.x, a, b), size(k1.x, a, b)) + std::abs(gap));
+    };
+    switch (sw.kind) {
+      case SwitchKind::kGap: {
+        const auto& g = m_.gaps[sw.index];
+        double noise = pair(g.a, g.b, g.gap_m);
+        if (g.compression_only) {
+          // min(u, u + (c/k) u'), or min(u, u') for a damper without a spring.
+          const double w = g.stiffness_N_per_m > 0.0 ? g.damping_N_s_per_m / g.stiffness_N_per_m
+                           : g.damping_N_s_per_m > 0.0 ? 1.0 : 0.0;
+          noise += kEps4 * w * std::max(size(k0.v, g.a, g.b), size(k1.v, g.a, g.b));
+        }
+        return noise;
+      }
+      case SwitchKind::kSoil:
+        return pair(m_.ground_springs[sw.index].dof, kGround, 0.0);
+      case SwitchKind::kStick: {
+        if (bit(mask, i)) return 0.0;
+        const auto& p = m_.impacts[sw.index];
+        return pair(p.a, p.b, p.gap_m);
+      }
+    }
+    return 0.0;
+  }
   double tolerance(std::uint32_t mask, int i) const {
     const Switch& sw = switches_[i];
     if (sw.kind == SwitchKind::kStick && bit(mask, i)) return force_tol_;
@@ -1119,9 +1169,10 @@ void Engine::apply_switch(std::uint32_t& mask, int i, Kin& k, double t, RunResul
       const auto& g = m_.gaps[sw.index];
       const bool engaging = !bit(mask, i);
       // A compression-only damper that goes slack while compressed drops its spring
-      // energy (and takes it back when it re-engages): booked to the damper.
+      // energy (and takes it back when it re-engages): booked to the damper. Without
+      // damping it goes slack at u = 0, where the located state's u is rounding only.
       const double u = gap_u(g, k.x) - g.gap_m;
-      if (g.compression_only && u > 0.0) {
+      if (g.compression_only && g.damping_N_s_per_m > 0.0 && u > 0.0) {
         const double es = 0.5 * g.stiffness_N_per_m * u * u;
         energy_.equivalent_damper_J += engaging ? -es : es;
       }
@@ -2034,7 +2085,7 @@ RunResult Engine::run() {
             }
             guess = s, slope = g[1] + s * (2.0 * g[2] + 3.0 * s * g[3]);
           }
-          hi = locate_crossing(f, lo, end, f0, fh, 4e-16 * h, guess, slope, 200);
+          hi = locate_crossing(f, lo, end, f0, fh, 4e-16 * h, guess, slope, 200, switch_noise(mask, i, k, trial));
           if (!(hi >= 0.0)) throw NumericalError("an event could not be located within its step", t);
         } else if (fh >= 0.0) {
           continue;  // violated only within rounding of the bracket: not an event
