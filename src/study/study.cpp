@@ -316,9 +316,20 @@ std::string run_study(const StudySpec& s, const Options& options) {
   // Each record is read once, and scaled and cut once for each (scale, duration) of it.
   std::map<std::string, motion::GroundMotion> records;
   std::map<std::tuple<const motion::GroundMotion*, double, double>, motion::GroundMotion> motions;
+  const Prepared* previous = nullptr;  // most cases ask for the motion the case before them did
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
     const auto& mr = pc.bridge.motion;
+    if (previous) {
+      const auto& pm = previous->bridge.motion;
+      if (mr.source == pm.source && mr.format == pm.format && mr.units == pm.units && mr.dt_s == pm.dt_s &&
+          pc.bridge.motion_scale == previous->bridge.motion_scale &&
+          pc.bridge.motion_duration_s == previous->bridge.motion_duration_s) {
+        pc.record = previous->record, pc.motion = previous->motion;
+        continue;
+      }
+    }
+    previous = &pc;
     const std::string key = fmt::format("{}\n{}\n{}\n{}", mr.source, static_cast<int>(mr.format),
                                         static_cast<int>(mr.units), mr.dt_s);
     auto it = records.find(key);
@@ -412,6 +423,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
                            r.impacts_right, e.input_J, e.impact_dissipated_J, e.deck_impact_loss_J,
                            e.equivalent_damper_J, e.damping_J, r.balance_error_rel);
         rows[i] = row + calib + "\n";
+        prepared[i].bridge = {};  // done with: freed here, in parallel, not all at the end
         if (options.on_row) options.on_row(i, rows[i]);
       } catch (...) {
         errors[i] = std::current_exception();
