@@ -514,6 +514,23 @@ class Engine {
   /// One step of length h from `k0` at t in state `mask`, by the chosen integrator.
   void step(std::uint32_t mask, const Kin& k0, double t, double h, Kin& k1, bool nominal) {
     const StateSystem& sys = systems_[mask];
+    if (sys.diagonal && s_.integrator == model::IntegratorKind::kWilsonTheta) {
+      // wilson_step's diagonal branch straight from and to full coordinates (most of
+      // event location's probe steps: a free model 2, and every one-dof state).
+      const WilsonCoef c(s_.theta, h);
+      const double ag0 = ag_(t), ag_theta = ag0 + s_.theta * (ag_(t + h) - ag0);
+      double z[3][kMaxDof];
+      for (int j = 0; j < sys.r; ++j) {
+        const int i = sys.master[j];
+        wilson_dof(sys, j, c, ag_theta, sys.fr(j), k0.x(i), k0.v(i), k0.a(i), z[0][j], z[1][j], z[2][j]);
+      }
+      k1.x.resize(n_), k1.v.resize(n_), k1.a.resize(n_);
+      for (int i = 0; i < n_; ++i) {
+        const int j = sys.group[i];
+        k1.x(i) = z[0][j] + sys.s0(i), k1.v(i) = z[1][j], k1.a(i) = z[2][j];
+      }
+      return;
+    }
     Vec q1, qd1, qdd1;
     reduced_step(mask, sys.fr, reduce(sys, k0.x), reduce(sys, k0.v), reduce(sys, k0.a), ag_(t), ag_(t + h), h,
                  nominal, q1, qd1, qdd1);
@@ -713,6 +730,17 @@ class Engine {
     return (B * h).exp();
   }
 
+  /// Reduced dof j of a diagonal state's Wilson step (Khat diagonal: dof by dof).
+  static void wilson_dof(const StateSystem& sys, int j, const WilsonCoef& c, double ag_theta, double fr, double q,
+                         double qd, double qdd, double& q1, double& qd1, double& qdd1) {
+    const double k = sys.Kr(j, j), cj = sys.Cr(j, j), m = sys.mr(j);
+    const double rhs = fr - m * ag_theta - k * q + m * (c.a2 * qd + 2.0 * qdd) + cj * (2.0 * qd + c.a3 * qdd);
+    const double d = rhs / (k + c.a1 * cj + c.a0 * m);
+    qdd1 = c.a4 * d + c.a5 * qd + c.a6 * qdd;
+    qd1 = qd + c.a7 * (qdd1 + qdd);
+    q1 = q + c.h * qd + c.a8 * (qdd1 + 2.0 * qdd);
+  }
+
   /// One Wilson-theta step of length h (total form).
   void wilson_step(std::uint32_t mask, const Vec& fr, const Vec& q, const Vec& qd, const Vec& qdd, double ag0,
                    double ag1, double h, bool nominal, Vec& q1, Vec& qd1, Vec& qdd1) {
@@ -723,15 +751,8 @@ class Engine {
       // The same equations, one dof at a time (Khat is diagonal).
       const int r = sys.r;
       q1.resize(r), qd1.resize(r), qdd1.resize(r);
-      for (int j = 0; j < r; ++j) {
-        const double k = sys.Kr(j, j), cj = sys.Cr(j, j), m = sys.mr(j);
-        const double rhs = fr(j) - m * ag_theta - k * q(j) + m * (c.a2 * qd(j) + 2.0 * qdd(j)) +
-                           cj * (2.0 * qd(j) + c.a3 * qdd(j));
-        const double d = rhs / (k + c.a1 * cj + c.a0 * m);
-        qdd1(j) = c.a4 * d + c.a5 * qd(j) + c.a6 * qdd(j);
-        qd1(j) = qd(j) + c.a7 * (qdd1(j) + qdd(j));
-        q1(j) = q(j) + h * qd(j) + c.a8 * (qdd1(j) + 2.0 * qdd(j));
-      }
+      for (int j = 0; j < r; ++j)
+        wilson_dof(sys, j, c, ag_theta, fr(j), q(j), qd(j), qdd(j), q1(j), qd1(j), qdd1(j));
       return;
     }
     // The total form solved for its increment d = q(t + theta h) - q(t):
