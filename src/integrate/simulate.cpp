@@ -519,16 +519,13 @@ class Engine {
       // event location's probe steps: a free model 2, and every one-dof state).
       const WilsonCoef c(s_.theta, h);
       const double ag0 = ag_(t), ag_theta = ag0 + s_.theta * (ag_(t + h) - ag0);
-      double z[3][kMaxDof];
-      for (int j = 0; j < sys.r; ++j) {
+      const int r = sys.r;
+      double z[3 * kMaxDof];  // (q, q', q''), r values each
+      for (int j = 0; j < r; ++j) {
         const int i = sys.master[j];
-        wilson_dof(sys, j, c, ag_theta, sys.fr(j), k0.x(i), k0.v(i), k0.a(i), z[0][j], z[1][j], z[2][j]);
+        wilson_dof(sys, j, c, ag_theta, sys.fr(j), k0.x(i), k0.v(i), k0.a(i), z[j], z[r + j], z[2 * r + j]);
       }
-      k1.x.resize(n_), k1.v.resize(n_), k1.a.resize(n_);
-      for (int i = 0; i < n_; ++i) {
-        const int j = sys.group[i];
-        k1.x(i) = z[0][j] + sys.s0(i), k1.v(i) = z[1][j], k1.a(i) = z[2][j];
-      }
+      expand_reduced(sys, r, z, k1);
       return;
     }
     Vec q1, qd1, qdd1;
