@@ -295,6 +295,20 @@ struct Recurrence {
   LaneForm lanes;  ///< the same by lanes, where fast_run_lanes takes the state
 };
 
+/// Within a step the method's displacement is the cubic
+///   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
+/// which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
+template <class Note>
+void cubic_extremes(double x0, double v0, double a0, double a1, double t, double h, Note&& note) {
+  double roots[2];
+  const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
+  for (int i = 0; i < nr; ++i) {
+    const double s = roots[i];
+    if (!(s > 0.0 && s < h)) continue;
+    note(x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h))), t + s);
+  }
+}
+
 /// The deck's extremes as the kernels keep them, in locals: a store through the RunResult
 /// each step would make the compiler reload the recurrence after it (they might alias).
 struct DeckExtremes {
@@ -305,6 +319,16 @@ struct DeckExtremes {
     max = std::max(max, x);
     min = std::min(min, x);
     if (std::abs(x) > peak) peak = std::abs(x), t_peak = t;
+  }
+  /// The step's cubic (cubic_extremes) at its interior extremes. Where its reach,
+  /// |x(s) - x0| <= h |v0| + h^2 (|a0|/2 + |a1 - a0|/6), with a margin far above the
+  /// rounding of its evaluation, keeps it strictly between min and max, no point of it can
+  /// change the extremes (|x| < max(|min|, |max|) <= peak too), and none is computed.
+  void note_cubic(double x0, double v0, double a0, double a1, double t, double h) {
+    const double reach = h * (std::abs(v0) + h * (0.5 * std::abs(a0) + std::abs(a1 - a0) / 6.0));
+    const double bound = reach + 1e-12 * (std::abs(x0) + reach);
+    if (x0 + bound < max && x0 - bound > min) return;
+    cubic_extremes(x0, v0, a0, a1, t, h, [this](double x, double at) { note(x, at); });
   }
   void to(RunResult& r) const {
     r.deck_max_x_m = max, r.deck_min_x_m = min, r.deck_peak_abs_x_m = peak, r.deck_peak_time_s = t_peak;
@@ -386,19 +410,6 @@ class Engine {
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
   void cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const;
-  /// Within a step the method's displacement is the cubic
-  ///   x(s) = x0 + v0 s + a0 s^2/2 + (a1 - a0) s^3 / (6h),
-  /// which meets the step's end values exactly; its extremes where v(s) = 0 are the peaks.
-  template <class Note>
-  static void cubic_extremes(double x0, double v0, double a0, double a1, double t, double h, Note&& note) {
-    double roots[2];
-    const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
-    for (int i = 0; i < nr; ++i) {
-      const double s = roots[i];
-      if (!(s > 0.0 && s < h)) continue;
-      note(x0 + s * (v0 + s * (0.5 * a0 + s * (a1 - a0) / (6.0 * h))), t + s);
-    }
-  }
   void note_peak(double x, double t, RunResult& out) const {
     DeckExtremes e(out);
     e.note(x, t);
@@ -1620,7 +1631,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
       const double v0 = y[R + f.deck], v1 = y1[R + f.deck];
       const double a0 = y[2 * R + f.deck], a1 = y1[2 * R + f.deck];
       if (!(v0 * v1 > 0.0 && std::min(std::abs(v0), std::abs(v1)) > h8 * std::abs(a1 - a0)))
-        cubic_extremes(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h, note);
+        ext.note_cubic(y[f.deck] + f.deck_off, v0, a0, a1, t1 - h, h);
     } else {
       for (int nd = 0; nd < f.nodes; ++nd) {
         const auto& m = f.node_v[nd];
@@ -1742,7 +1753,6 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   // (max |input|, max |residual|)
   d2 max_in_res = {out.max_abs_input_J, max_residual_};
   DeckExtremes ext(out);
-  auto note = [&](double xn, double at) { ext.note(xn, at); };
   auto write_back = [&](bool for_record) {
     const double z[3] = {xv[0], xv[1], a};
     kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
@@ -1772,7 +1782,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
       e += h6 * (p0 + 4.0 * pm + p1);
       if constexpr (Damp) e_damp += h6 * (damp0 + 4.0 * (damp * vm * vm) + damp1);
       if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
-        cubic_extremes(x + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h, note);
+        ext.note_cubic(x + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h);
     } else if (three_nodes) {
       // The velocities at nodes 0 and 1 as a pair, node 2 alone; the sums in node order.
       d2 vn = n01[3] * ag0 + n01[4] * ag1 + n01[5];
@@ -1890,7 +1900,6 @@ template <int R, bool Exact, int Deck>
   const double fixed = energy_.initial_J - energy_.impact_dissipated_J;
   d2 max_in_res = {out.max_abs_input_J, max_residual_};  // (max |input|, max |residual|)
   DeckExtremes ext(out);
-  auto note = [&](double xn, double at) { ext.note(xn, at); };
   for (; n + m <= n_end; n += m) {
     if (grid_left == 0) grid = grid_from(n + m, m, n_end, grid_left);
     const double ag1 = *grid++;
@@ -1918,7 +1927,7 @@ template <int R, bool Exact, int Deck>
       // The deck's extremes inside the step, on the cubic: only where its velocity can vanish.
       const double v = V[deck], v1 = V1[deck], a = A[deck], a1 = A1[deck];
       if (!(v * v1 > 0.0 && std::min(std::abs(v), std::abs(v1)) > h8 * std::abs(a1 - a)))
-        cubic_extremes(X[deck] + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h, note);
+        ext.note_cubic(X[deck] + deck_off, v, a, a1, static_cast<double>(n + m) * hf - h, h);
     } else {
       const double dag = ag1 - ag0;
       if (f.nodes == 3) {
@@ -2151,8 +2160,7 @@ RunResult Engine::run() {
 
 bool Engine::switch_cubic(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double g[4],
                           bool stretch) const {
-  double c[kMaxDof];
-  for (int j = 0; j < n_; ++j) c[j] = 0.0;
+  double c[kMaxDof] = {};  // (fixed length: zeroed by a few stores, not a call)
   const Switch& sw = switches_[i];
   const bool on = bit(mask, i);
   switch (sw.kind) {
@@ -2192,10 +2200,14 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
   double g[4];
   if (!switch_cubic(mask, i, k0, k1, h, g)) return false;
   const double g0 = g[0], g1 = g[1], g2 = g[2], g3 = g[3];
+  const double tol = tolerance(mask, i);
+  // |g(s) - g0| <= h |g1| + h^2 |g2| + h^3 |g3|: where that reach (with a margin far above
+  // the rounding of g's evaluation) cannot take g below -tol, no stationary point can.
+  const double reach = h * (std::abs(g1) + h * (std::abs(g2) + h * std::abs(g3)));
+  if (g0 - reach - 1e-12 * (std::abs(g0) + reach) >= -tol) return false;
   // Stationary points: 3 g3 s^2 + 2 g2 s + g1 = 0.
   double roots[2];
   const int nr = quadratic_roots(3.0 * g3, 2.0 * g2, g1, h, roots);
-  const double tol = tolerance(mask, i);
   for (int r = 0; r < nr; ++r) {
     const double s = roots[r];
     if (!(s > 0.0 && s < h)) continue;
@@ -2238,7 +2250,9 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
 }
 
 void Engine::cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const {
-  cubic_extremes(x0, v0, a0, a1, t, h, [&](double x, double at) { note_peak(x, at, out); });
+  DeckExtremes e(out);
+  e.note_cubic(x0, v0, a0, a1, t, h);
+  e.to(out);
 }
 
 void Engine::accumulate(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h) {
