@@ -7,6 +7,7 @@
 #include <array>
 #include <fmt/format.h>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -265,6 +266,9 @@ struct LaneForm {
 /// vectors. Everything else a step needs (switching functions, energy powers, the deck's
 /// displacement) is a linear or quadratic form of y, precomputed here too.
 struct Recurrence {
+  /// (User-provided, so that a new one is not zeroed whole first: node_v, most of its
+  /// size, is set only by the exact integrator's build, the only reader.)
+  Recurrence() {}
   enum class Status : std::uint8_t { kReady, kUnusable };
   Status status = Status::kUnusable;
   int r = 0;
@@ -291,7 +295,7 @@ struct Recurrence {
   /// Exact integrator: q' at each Gauss node as a map of (y0, a_g0, a_g1, 1).
   int nodes = 0;
   double node_frac[kFastMaxNodes] = {}, node_weight[kFastMaxNodes] = {};
-  double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR] = {};  ///< [node][column][velocity]
+  double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR];  ///< [node][column][velocity], where nodes > 0
   LaneForm lanes;  ///< the same by lanes, where fast_run_lanes takes the state
 };
 
@@ -1280,6 +1284,7 @@ void Engine::build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool 
     ensure_exact_nodes(sys, h);
     const int panels = exact_panels(h);
     f.nodes = 3 * panels;
+    std::memset(f.node_v, 0, sizeof f.node_v);
     for (int nd = 0; nd < f.nodes; ++nd) {
       f.node_frac[nd] = (nd / 3 + kNode[nd % 3]) / panels;
       f.node_weight[nd] = kWeight[nd % 3] * h / panels;
