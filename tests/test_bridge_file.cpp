@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -946,6 +947,55 @@ TEST(BridgeCases, SharedOverridesComeBeforeEachCasesOwn) {
     EXPECT_EQ(e.info().key, "analysis.dt");
     EXPECT_EQ(e.info().value, "-1");
   }
+}
+
+/// A sweep's values recur from case to case, and BridgeCases keeps each override as parsed
+/// and moves its value in and out of the table: a value used again, the same override twice
+/// in one case, a table the override creates ([abutments.left] is not in the file) and a
+/// rejected value must each give what a fresh parse gives, every time they recur.
+TEST(BridgeCases, RecurringOverridesEqualAFreshParseEachTime) {
+  io::BridgeCases cases(kBase, kName);
+  const io::Override gap{"abutments.gap=0.03", "study: vary abutments.gap"};
+  const io::Override left{"abutments.left.restitution=0.4", "study: vary abutments.left.restitution"};
+  const io::Override wrong{"abutments.left.restitution=1.5", "study: vary abutments.left.restitution"};
+  const std::vector<std::vector<io::Override>> sets = {{gap, left}, {left}, {gap, gap}, {gap, left}, {left, gap},
+                                                       {wrong},     {gap},  {wrong, gap}, {left, left}, {gap, left}};
+  for (std::size_t c = 0; c < sets.size(); ++c) {
+    const auto& o = sets[c];
+    std::optional<bridgepound::model::BridgeSpec> fresh;
+    std::string fresh_error;
+    try {
+      fresh = io::parse_bridge(kBase, kName, o);
+    } catch (const InputError& e) {
+      fresh_error = e.what();
+    }
+    if (!fresh) {
+      try {
+        (void)cases.instantiate(o);
+        ADD_FAILURE() << "case " << c << ": expected an InputError";
+      } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), fresh_error) << "case " << c;
+        EXPECT_NE(fresh_error.find("1.5"), std::string::npos) << fresh_error;
+      }
+      continue;
+    }
+    const auto b = cases.instantiate(o);
+    EXPECT_EQ(b.left.gap_m, fresh->left.gap_m) << "case " << c;
+    EXPECT_EQ(b.right.gap_m, fresh->right.gap_m) << "case " << c;
+    EXPECT_EQ(*b.left.restitution, *fresh->left.restitution) << "case " << c;
+    EXPECT_EQ(*b.right.restitution, *fresh->right.restitution) << "case " << c;
+    ASSERT_EQ(b.origins.size(), fresh->origins.size()) << "case " << c;
+    for (const auto& [key, where] : fresh->origins) {
+      ASSERT_TRUE(b.origins.count(key)) << key;
+      EXPECT_EQ(b.origins.at(key).file, where.file) << "case " << c << ": " << key;
+      EXPECT_EQ(b.origins.at(key).line, where.line) << "case " << c << ": " << key;
+    }
+  }
+  const auto last = cases.instantiate({});
+  EXPECT_EQ(last.left.gap_m, 0.025) << "every override was taken back";
+  EXPECT_EQ(*last.left.restitution, 0.6);
+  EXPECT_EQ(last.origins.count("abutments.left.restitution"), 1u);
+  EXPECT_EQ(last.origins.at("abutments.left.restitution").file, kName);
 }
 
 TEST(BridgeCases, ErrorsNameTheBridgeFilesLineAfterEarlierCases) {

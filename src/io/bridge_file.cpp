@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <array>
+#include <bitset>
 #include <functional>
 #include <limits>
 #include <map>
 #include <memory>
 #include <type_traits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
@@ -23,16 +25,19 @@ namespace {
 namespace fs = std::filesystem;
 using units::Dimension;
 
-const std::set<std::string> kSideKeys = {
+using Keys = std::initializer_list<std::string_view>;
+
+/// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
+constexpr std::array<std::string_view, 10> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
     "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness"};
-const std::set<std::string> kInitialSideKeys = {"abutment_velocity", "abutment_displacement"};
-
-std::string join(const std::set<std::string>& keys) {
-  std::string s;
-  for (const auto& k : keys) s += (s.empty() ? "" : ", ") + k;
-  return s;
+using SideKeys = std::bitset<kSideKeys.size()>;
+constexpr std::size_t side_key(std::string_view k) {
+  for (std::size_t i = 0; i < kSideKeys.size(); ++i)
+    if (kSideKeys[i] == k) return i;
+  throw std::logic_error("not a side key");
 }
+constexpr std::array<std::string_view, 2> kInitialSideKeys = {"abutment_velocity", "abutment_displacement"};
 
 /// The text of each parsed source by its name (the file, or "--set KEY=VALUE"), so that
 /// messages can quote a value as the user wrote it ("0.05", not "0.050000000000000003").
@@ -42,14 +47,19 @@ class SourceTexts {
  public:
   explicit SourceTexts(const SourceTexts* base = nullptr) : base_(base) {}
   void add(const std::string& name, std::string text) { own_[name] = std::move(text); }
+  /// The same for a text that outlives this object (a sweep's cached override), uncopied.
+  void refer(const std::string& name, const std::string& text) { refs_.emplace_back(&name, &text); }
   const std::string* find(const std::string& name) const {
     if (const auto it = own_.find(name); it != own_.end()) return &it->second;
+    for (auto it = refs_.rbegin(); it != refs_.rend(); ++it)
+      if (*it->first == name) return it->second;
     return base_ ? base_->find(name) : nullptr;
   }
 
  private:
   const SourceTexts* base_;
   std::map<std::string, std::string> own_;
+  std::vector<std::pair<const std::string*, const std::string*>> refs_;
 };
 
 /// The characters of the source that `n` was parsed from, or "" if unknown.
@@ -151,15 +161,25 @@ class Reader {
   const SourceTexts& texts_;
 };
 
-void check_keys(const Reader& r, const toml::table& t, const std::string& prefix,
-                const std::set<std::string>& allowed) {
+/// Every key of t is one of `allowed` (or of `more`), else an error that lists them in
+/// alphabetical order.
+template <class Allowed = Keys>
+void check_keys(const Reader& r, const toml::table& t, const std::string& prefix, const Allowed& allowed,
+                Keys more = {}) {
   for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (!allowed.count(key))
-      r.fail(&v, prefix + key,
-             (prefix.empty() ? std::string("unknown key at the top level")
-                             : "unknown key in [" + prefix.substr(0, prefix.size() - 1) + "]") +
-                 "; expected one of: " + join(allowed));
+    const std::string_view key = k.str();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end() ||
+        std::find(more.begin(), more.end(), key) != more.end())
+      continue;
+    std::vector<std::string_view> all(allowed.begin(), allowed.end());
+    all.insert(all.end(), more.begin(), more.end());
+    std::sort(all.begin(), all.end());
+    std::string list;
+    for (const auto a : all) list += (list.empty() ? "" : ", ") + std::string(a);
+    r.fail(&v, prefix + std::string(key),
+           (prefix.empty() ? std::string("unknown key at the top level")
+                           : "unknown key in [" + prefix.substr(0, prefix.size() - 1) + "]") +
+               "; expected one of: " + list);
   }
 }
 
@@ -180,15 +200,19 @@ class UndoLog {
   UndoLog(const UndoLog&) = delete;
   UndoLog& operator=(const UndoLog&) = delete;
   ~UndoLog() { restore(); }
-  /// Before dst[key] is replaced or inserted.
-  void before_assign(toml::table& dst, const toml::key& key) {
-    Entry e{&dst, std::string(key.str()), nullptr};
+  /// Before dst[key] is replaced or inserted; with `from`, the node that replaces it is
+  /// moved from from[key] (a cached override), and restore() moves it back there.
+  void before_assign(toml::table& dst, const toml::key& key, toml::table* from = nullptr) {
+    Entry e{&dst, std::string(key.str()), nullptr, from};
     if (toml::node* n = dst.get(key))
       n->visit([&](auto& x) { e.old = std::make_unique<std::remove_cvref_t<decltype(x)>>(std::move(x)); });
     entries_.push_back(std::move(e));
   }
   void restore() noexcept {
     for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+      if (it->from)
+        if (toml::node* n = it->dst->get(it->key))
+          n->visit([&](auto& x) { it->from->insert_or_assign(it->key, std::move(x)); });
       if (it->old) it->old->visit([&](auto& x) { it->dst->insert_or_assign(it->key, std::move(x)); });
       else it->dst->erase(it->key);
     }
@@ -200,11 +224,20 @@ class UndoLog {
     toml::table* dst;
     std::string key;
     std::unique_ptr<toml::node> old;  ///< null: the key was not there
+    toml::table* from;                ///< where the assigned node goes back to, or null
   };
   std::vector<Entry> entries_;
 };
 
-void apply_override(toml::table& root, const Override& o, SourceTexts& texts, UndoLog* undo = nullptr) {
+/// An override parsed: the one-key table it sets, the text it was parsed from and the name
+/// its values' source regions carry.
+struct ParsedOverride {
+  std::string where, text;
+  toml::table snippet;
+  bool in_use = false;  ///< (BridgeCases' cache) its values are in the table now
+};
+
+ParsedOverride parse_override(const Override& o) {
   const std::string& option = o.assignment;
   const std::string where = o.origin.empty() ? "--set " + option : o.origin;
   const auto eq = option.find('=');
@@ -230,8 +263,16 @@ void apply_override(toml::table& root, const Override& o, SourceTexts& texts, Un
                         "expected KEY=VALUE with KEY a dotted bridge-file key, e.g. abutments.left.gap=0.03"});
     }
   }
-  texts.add(where, snippet_text);
-  // Merge: walk the dotted path, replacing the leaf.
+  return {where, snippet_text, std::move(snippet)};
+}
+
+/// Merges a parsed override into root: walks the dotted path and replaces the leaf, its
+/// node moved out of p.snippet. With `cached`, undo moves it back (p is kept for later
+/// cases) and texts refers to p's text instead of copying it.
+void merge_override(toml::table& root, ParsedOverride& p, SourceTexts& texts, UndoLog* undo, bool cached) {
+  const std::string& where = p.where;
+  if (cached) texts.refer(p.where, p.text);
+  else texts.add(p.where, p.text);
   std::function<void(toml::table&, toml::table&, const std::string&)> merge =
       [&](toml::table& dst, toml::table& src, const std::string& prefix) {
         for (auto& [k, v] : src) {
@@ -248,12 +289,17 @@ void apply_override(toml::table& root, const Override& o, SourceTexts& texts, Un
             }
             merge(*existing->as_table(), *sub, full + ".");
           } else {
-            if (undo) undo->before_assign(dst, k);
+            if (undo) undo->before_assign(dst, k, cached ? &src : nullptr);
             dst.insert_or_assign(k, std::move(v));
           }
         }
       };
-  merge(root, snippet, "");
+  merge(root, p.snippet, "");
+}
+
+void apply_override(toml::table& root, const Override& o, SourceTexts& texts, UndoLog* undo = nullptr) {
+  ParsedOverride p = parse_override(o);
+  merge_override(root, p, texts, undo, false);
 }
 
 motion::Format parse_format(const Reader& r, const toml::node& n) {
@@ -298,13 +344,13 @@ double hertz_stiffness(const Reader& r, const toml::node& n, const std::string& 
 }
 
 void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
-               model::AbutmentSpec& a, std::set<std::string>& given) {
+               model::AbutmentSpec& a, SideKeys& given) {
   auto num = [&](const char* k, Dimension d, auto&& check) -> std::optional<double> {
     const toml::node* n = t.get(k);
     if (!n) return std::nullopt;
     const double v = r.number(*n, prefix + k, d);
     check(n, prefix + k, v);
-    given.insert(k);
+    given.set(side_key(k));
     return v;
   };
   auto non_negative = [&](const toml::node* n, const std::string& key, double v) {
@@ -331,7 +377,7 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     const double v = hertz_stiffness(r, *n, prefix + "hertz_stiffness");
     positive(n, prefix + "hertz_stiffness", v);
     a.hertz_stiffness_N_per_m1_5 = v;
-    given.insert("hertz_stiffness");
+    given.set(side_key("hertz_stiffness"));
   }
   if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
     r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
@@ -356,11 +402,15 @@ struct BridgeCases::Impl {
   std::string name, base_dir;
   toml::table root;  ///< as parsed, with the shared overrides applied
   SourceTexts texts;  ///< the file's and the shared overrides'
+  /// Each case's overrides as parsed, by assignment and origin: a sweep's values recur
+  /// from case to case (a grid's), and parsing is most of applying one.
+  std::map<std::pair<std::string, std::string>, ParsedOverride> parsed;
+  static constexpr std::size_t kMaxParsed = 4096;
 };
 
 BridgeCases::BridgeCases(const std::string& text, const std::string& name, const std::string& base_dir,
                          const std::vector<Override>& shared)
-    : impl_(std::make_unique<Impl>(Impl{name, base_dir, parse_toml(text, name), SourceTexts()})) {
+    : impl_(std::make_unique<Impl>(Impl{name, base_dir, parse_toml(text, name), SourceTexts(), {}})) {
   impl_->texts.add(name, text);
   for (const auto& o : shared) apply_override(impl_->root, o, impl_->texts);
 }
@@ -368,8 +418,30 @@ BridgeCases::~BridgeCases() = default;
 
 model::BridgeSpec BridgeCases::instantiate(const std::vector<Override>& overrides) {
   SourceTexts texts(&impl_->texts);
+  std::vector<ParsedOverride*> in_use;
+  struct Release {  // after the undo log has moved the cached values back
+    std::vector<ParsedOverride*>& p;
+    ~Release() {
+      for (auto* q : p) q->in_use = false;
+    }
+  } release{in_use};
+  std::vector<ParsedOverride> fresh;
+  fresh.reserve(overrides.size());
   UndoLog undo;  // the table is back as it was when this returns or throws
-  for (const auto& o : overrides) apply_override(impl_->root, o, texts, &undo);
+  for (const auto& o : overrides) {
+    auto it = impl_->parsed.find({o.assignment, o.origin});
+    if (it == impl_->parsed.end() && impl_->parsed.size() < Impl::kMaxParsed)
+      it = impl_->parsed.emplace(std::pair{o.assignment, o.origin}, parse_override(o)).first;
+    if (it != impl_->parsed.end() && !it->second.in_use) {
+      it->second.in_use = true;
+      in_use.push_back(&it->second);
+      merge_override(impl_->root, it->second, texts, &undo, true);
+    } else {
+      // Past the cache's size, or the same override twice in one case.
+      fresh.push_back(parse_override(o));
+      merge_override(impl_->root, fresh.back(), texts, &undo, false);
+    }
+  }
   return read_bridge(impl_->root, texts, impl_->name, impl_->base_dir);
 }
 
@@ -422,12 +494,8 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   // [abutments], [abutments.left], [abutments.right]
   const toml::table* ab = table_at(r, root, "abutments", "abutments");
   if (!ab) missing("abutments.gap", "the [abutments] table (gap and stiffness)");
-  {
-    std::set<std::string> allowed = kSideKeys;
-    allowed.insert({"left", "right", "equivalent_damper"});
-    check_keys(r, *ab, "abutments.", allowed);
-  }
-  std::set<std::string> common;
+  check_keys(r, *ab, "abutments.", kSideKeys, {"left", "right", "equivalent_damper"});
+  SideKeys common;
   model::AbutmentSpec both;
   read_side(r, *ab, "abutments.", both, common);
   if (const toml::node* n = ab->get("equivalent_damper")) {
@@ -439,28 +507,28 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   for (const char* side : {"left", "right"}) {
     model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
     a = both;
-    std::set<std::string> given = common;
+    SideKeys given = common;
     const std::string prefix = std::string("abutments.") + side + ".";
-    if (const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side))) {
+    const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+    if (st) {
       check_keys(r, *st, prefix, kSideKeys);
-      std::set<std::string> own;
+      SideKeys own;
       read_side(r, *st, prefix, a, own);
       // A side's damping given one way replaces the common value given the other way.
-      if (own.count("equivalent_damping")) a.equivalent_damping_ratio.reset();
-      if (own.count("equivalent_damping_ratio")) a.equivalent_damping_N_s_per_m = 0.0;
-      given.insert(own.begin(), own.end());
+      if (own[side_key("equivalent_damping")]) a.equivalent_damping_ratio.reset();
+      if (own[side_key("equivalent_damping_ratio")]) a.equivalent_damping_N_s_per_m = 0.0;
+      given |= own;
     }
     // Where each of the side's values was written, for errors found when a model is built.
-    for (const auto& k : kSideKeys) {
-      const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+    for (const std::string_view k : kSideKeys) {
       const toml::node* n = st ? st->get(k) : nullptr;
       if (!n) n = ab->get(k);
-      if (n) b.origins[prefix + k] = r.origin(*n);
+      if (n) b.origins[prefix + std::string(k)] = r.origin(*n);
     }
-    if (!given.count("gap")) missing(prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
-    if (!given.count("stiffness"))
+    if (!given[side_key("gap")]) missing(prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
+    if (!given[side_key("stiffness")])
       missing(prefix + "stiffness", "the abutment stiffness (N/m): give abutments.stiffness or " + prefix + "stiffness");
-    if (!given.count("tension_stiffness")) a.tension_stiffness_N_per_m = a.stiffness_N_per_m;
+    if (!given[side_key("tension_stiffness")]) a.tension_stiffness_N_per_m = a.stiffness_N_per_m;
   }
 
   // Damping derived from a ratio, 2 zeta sqrt(k m), must be finite too: k m overflows past
