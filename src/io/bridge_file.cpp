@@ -1,18 +1,22 @@
 #include "bridgepound/io/bridge_file.hpp"
 
-#include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <algorithm>
 #include <array>
 #include <bitset>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <memory>
 #include <type_traits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
+#include <vector>
 #include <toml++/toml.h>
 
 #include "bridgepound/core/error.hpp"
