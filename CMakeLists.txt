@@ -73,7 +73,7 @@ target_link_libraries(bridgepound
   PRIVATE $<BUILD_INTERFACE:bridgepound_warnings> tomlplusplus::tomlplusplus fmt::fmt Boost::headers)
 # The synthetic record must be identical to the last bit with every compiler: no fused
 # multiply-add contraction in the code that draws it.
-set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/motion/builtin.cpp src/integrate/simulate.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)

@@ -107,46 +107,51 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 /// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes; not
-/// when recording history): the same operations lane by lane as the kernel that runs
-/// without AVX, so the same results to the last bit, every field.
+/// when recording history), built for AVX-512 where the CPU has that: the same operations
+/// lane by lane as the kernel that runs without AVX, so the same results to the last bit,
+/// every field, with each build.
 class WideVectors : public ::testing::TestWithParam<Case> {};
 
 TEST_P(WideVectors, SameResultsToTheLastBit) {
   const auto g = record_10s();
-  auto run_with = [&](bool wide) {
+  auto run_with = [&](bp::integrate::VectorIsa isa) {
     auto b = example_bridge();
     for (auto* side : {&b.left, &b.right}) side->restitution = GetParam().restitution;
     bp::integrate::SolverSettings s;
     s.integrator = GetParam().integrator;
     s.dt_s = 0.005;
     s.record_history = false;
-    s.wide_vectors = wide;
+    s.vector_isa = isa;
     return bp::integrate::simulate(bp::model::build_model(b, GetParam().model), g, s);
   };
-  const auto wide = run_with(true), narrow = run_with(false);
+  const auto narrow = run_with(bp::integrate::VectorIsa::kSse2);
   EXPECT_EQ(narrow.wide_kernel_steps, 0);
-  if (wide.wide_kernel_steps == 0) GTEST_SKIP() << "this CPU has no AVX: the lane kernel is not used";
-  // Most steps by the lanes, not a token few.
-  EXPECT_GT(wide.wide_kernel_steps, wide.steps / 2);
-  EXPECT_EQ(wide.kernel_steps, narrow.kernel_steps);
-  ASSERT_EQ(wide.events.size(), narrow.events.size());
-  for (std::size_t i = 0; i < wide.events.size(); ++i) {
-    EXPECT_EQ(wide.events[i].kind, narrow.events[i].kind);
-    EXPECT_EQ(wide.events[i].t_s, narrow.events[i].t_s);
-    EXPECT_EQ(wide.events[i].closing_speed_m_s, narrow.events[i].closing_speed_m_s);
+  for (const auto isa : {bp::integrate::VectorIsa::kAvx, bp::integrate::VectorIsa::kAvx512}) {
+    const auto wide = run_with(isa);
+    if (wide.wide_kernel_steps == 0) GTEST_SKIP() << "this CPU has no AVX: the lane kernel is not used";
+    SCOPED_TRACE(isa == bp::integrate::VectorIsa::kAvx ? "AVX" : "AVX-512 where the CPU has it, else AVX");
+    // Most steps by the lanes, not a token few.
+    EXPECT_GT(wide.wide_kernel_steps, wide.steps / 2);
+    EXPECT_EQ(wide.kernel_steps, narrow.kernel_steps);
+    ASSERT_EQ(wide.events.size(), narrow.events.size());
+    for (std::size_t i = 0; i < wide.events.size(); ++i) {
+      EXPECT_EQ(wide.events[i].kind, narrow.events[i].kind);
+      EXPECT_EQ(wide.events[i].t_s, narrow.events[i].t_s);
+      EXPECT_EQ(wide.events[i].closing_speed_m_s, narrow.events[i].closing_speed_m_s);
+    }
+    EXPECT_EQ(wide.deck_peak_abs_x_m, narrow.deck_peak_abs_x_m);
+    EXPECT_EQ(wide.deck_peak_time_s, narrow.deck_peak_time_s);
+    EXPECT_EQ(wide.deck_max_x_m, narrow.deck_max_x_m);
+    EXPECT_EQ(wide.deck_min_x_m, narrow.deck_min_x_m);
+    EXPECT_EQ(wide.max_abs_input_J, narrow.max_abs_input_J);
+    EXPECT_EQ(wide.balance_error_rel, narrow.balance_error_rel);
+    EXPECT_EQ(wide.energy.input_J, narrow.energy.input_J);
+    EXPECT_EQ(wide.energy.damping_J, narrow.energy.damping_J);
+    EXPECT_EQ(wide.energy.impact_dissipated_J, narrow.energy.impact_dissipated_J);
+    EXPECT_EQ(wide.energy.kinetic_J, narrow.energy.kinetic_J);
+    EXPECT_EQ(wide.energy.strain_J, narrow.energy.strain_J);
+    EXPECT_EQ(wide.final_deck_energy_J, narrow.final_deck_energy_J);
   }
-  EXPECT_EQ(wide.deck_peak_abs_x_m, narrow.deck_peak_abs_x_m);
-  EXPECT_EQ(wide.deck_peak_time_s, narrow.deck_peak_time_s);
-  EXPECT_EQ(wide.deck_max_x_m, narrow.deck_max_x_m);
-  EXPECT_EQ(wide.deck_min_x_m, narrow.deck_min_x_m);
-  EXPECT_EQ(wide.max_abs_input_J, narrow.max_abs_input_J);
-  EXPECT_EQ(wide.balance_error_rel, narrow.balance_error_rel);
-  EXPECT_EQ(wide.energy.input_J, narrow.energy.input_J);
-  EXPECT_EQ(wide.energy.damping_J, narrow.energy.damping_J);
-  EXPECT_EQ(wide.energy.impact_dissipated_J, narrow.energy.impact_dissipated_J);
-  EXPECT_EQ(wide.energy.kinetic_J, narrow.energy.kinetic_J);
-  EXPECT_EQ(wide.energy.strain_J, narrow.energy.strain_J);
-  EXPECT_EQ(wide.final_deck_energy_J, narrow.final_deck_energy_J);
 }
 
 INSTANTIATE_TEST_SUITE_P(

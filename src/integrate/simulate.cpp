@@ -214,10 +214,13 @@ inline constexpr int kFastMaxNodes = 12;    ///< Gauss nodes of an exact step's 
 
 #if defined(__x86_64__) || defined(__i386__)
 #define BRIDGEPOUND_AVX_LANES 1
-/// The CPU (and its operating system) runs AVX: fast_run_lanes' wide build may be used.
-bool cpu_has_avx() {
-  static const bool has = __builtin_cpu_supports("avx");
-  return has;
+/// The newest of the lane kernel's builds the CPU (and its operating system) runs, up to
+/// `ceiling`.
+VectorIsa lane_isa(VectorIsa ceiling) {
+  static const VectorIsa best = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
+                                    ? VectorIsa::kAvx512
+                                    : __builtin_cpu_supports("avx") ? VectorIsa::kAvx : VectorIsa::kSse2;
+  return std::min(best, ceiling);
 }
 #else
 #define BRIDGEPOUND_AVX_LANES 0
@@ -1054,8 +1057,11 @@ class Engine {
                       RunResult& out);
 #if BRIDGEPOUND_AVX_LANES
   template <int R, bool Exact, int Deck>
-  [[gnu::target("avx")]] long fast_lanes_avx(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
-                      RunResult& out);
+  [[gnu::target("avx")]] long fast_lanes_avx(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t,
+                                             long n, long n_end, RunResult& out);
+  template <int R, bool Exact, int Deck>
+  [[gnu::target("avx512f,avx512vl")]] long fast_lanes_avx512(const Recurrence& f, int m, std::uint32_t mask, Kin& k,
+                                                             double& t, long n, long n_end, RunResult& out);
 #endif
   template <bool Exact, bool Combine, bool Damp>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
@@ -1480,11 +1486,15 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
 #undef BRIDGEPOUND_FAST_1DOF
   }
 #if BRIDGEPOUND_AVX_LANES
-  if (f.lanes.ready && s_.wide_vectors && !s_.record_history && cpu_has_avx()) {
+  const VectorIsa isa = f.lanes.ready && !s_.record_history ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
+  if (isa != VectorIsa::kSse2) {
     // Model 2 between impacts: the dofs side by side in AVX lanes. (Not with history: a
     // history row's calls from the AVX loop cost more than the lanes save.)
-#define BRIDGEPOUND_LANES(R, D)                                                       \
-  return exact ? fast_lanes_avx<R, true, D>(f, m, mask, k, t, n, n_end, out) \
+#define BRIDGEPOUND_LANES(R, D)                                                                   \
+  if (isa == VectorIsa::kAvx512)                                                                  \
+    return exact ? fast_lanes_avx512<R, true, D>(f, m, mask, k, t, n, n_end, out)                 \
+                 : fast_lanes_avx512<R, false, D>(f, m, mask, k, t, n, n_end, out);               \
+  return exact ? fast_lanes_avx<R, true, D>(f, m, mask, k, t, n, n_end, out)                      \
                : fast_lanes_avx<R, false, D>(f, m, mask, k, t, n, n_end, out)
     switch (f.r * 4 + f.deck) {
       case 12 + 0: BRIDGEPOUND_LANES(3, 0);
@@ -1991,6 +2001,14 @@ template <int R, bool Exact, int Deck>
 template <int R, bool Exact, int Deck>
 [[gnu::target("avx")]] long Engine::fast_lanes_avx(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t,
                                                    long n, long n_end, RunResult& out) {
+  return fast_run_lanes<R, Exact, Deck>(f, m, mask, k, t, n, n_end, out);
+}
+/// (AVX-512's 32 registers hold the loop's values without spilling; no FMA contraction in
+/// this file, so its lanes still do the scalar operations.)
+template <int R, bool Exact, int Deck>
+[[gnu::target("avx512f,avx512vl")]] long Engine::fast_lanes_avx512(const Recurrence& f, int m, std::uint32_t mask,
+                                                                   Kin& k, double& t, long n, long n_end,
+                                                                   RunResult& out) {
   return fast_run_lanes<R, Exact, Deck>(f, m, mask, k, t, n, n_end, out);
 }
 #endif

@@ -29,6 +29,9 @@ class HistorySink {
   virtual void row(double t_s, const double* x_m, const double* v_m_s, double deck_energy_J, const Energy& energy) = 0;
 };
 
+/// Instruction sets of the recurrence kernels' builds (SolverSettings::vector_isa).
+enum class VectorIsa { kSse2, kAvx, kAvx512 };
+
 struct SolverSettings {
   model::IntegratorKind integrator = model::IntegratorKind::kWilsonTheta;
   double theta = 1.4;
@@ -49,9 +52,10 @@ struct SolverSettings {
   /// false: every step by the general path, none by a contact state's recurrence (for the
   /// proof that the recurrence kernel changes results only at rounding level).
   bool recurrence_kernel = true;
-  /// false: the recurrence kernels' SSE2 build even where the CPU has AVX (the results are
-  /// the same to the last bit; for the test that shows it).
-  bool wide_vectors = true;
+  /// The newest instruction set model 2's lane kernel may use where the CPU has it: AVX-512
+  /// (its 32 vector registers; still four-wide vectors), AVX, or only the baseline's SSE2.
+  /// The results are the same to the last bit with each (for the test that shows it).
+  VectorIsa vector_isa = VectorIsa::kAvx512;
   /// The record sampled on the step grid, a_g(k sampled_dt_s) for k = 0, 1, ...
   /// (sample_record), for the kernels to read instead of interpolating; used where
   /// sampled_dt_s is the engine's step. A study's analyses on one record and dt share one;
