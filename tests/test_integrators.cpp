@@ -40,6 +40,18 @@ TEST(ExactIntegrator, FreeVibrationToRoundingAtAnyStep) {
     }
     BP_MEASURED("exact integrator, free vibration at dt = T/%.1f: max error / amplitude %.2e", T / dt_r, err);
     EXPECT_LT(err, 1e-10) << dt_r;
+    // The extremes fall inside steps: v = e^(-zeta w t) (v0 cos wd t + Q sin wd t) = 0 first
+    // at wd t = atan(-v0 / Q), the largest x, and half a damped period later the smallest.
+    const double b = (v0 + zeta * w * x0) / wd, Q = -zeta * w * b - x0 * wd;
+    const double t_max = std::atan(-v0 / Q) / wd, t_min = t_max + kPi / wd;
+    auto x_at = [&](double t) { return std::exp(-zeta * w * t) * (x0 * std::cos(wd * t) + b * std::sin(wd * t)); };
+    BP_MEASURED("exact integrator, free vibration at dt = T/%.1f: extremes' errors / amplitude %.1e and %.1e, "
+                "the largest's time %.1e s off",
+                T / dt_r, (r.deck_max_x_m - x_at(t_max)) / amp, (r.deck_min_x_m - x_at(t_min)) / amp,
+                r.deck_peak_time_s - t_max);
+    EXPECT_NEAR(r.deck_max_x_m, x_at(t_max), 1e-13 * amp) << dt_r;
+    EXPECT_NEAR(r.deck_min_x_m, x_at(t_min), 1e-13 * amp) << dt_r;
+    EXPECT_NEAR(r.deck_peak_time_s, t_max, 1e-10 * T) << dt_r;
   }
 }
 

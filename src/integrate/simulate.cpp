@@ -676,6 +676,29 @@ class Engine {
   static void exact_series(const StateSystem& sys, const Vec& fr, const Vec& q, const Vec& qd, double ag0,
                            double ag1, double h, Vec& q1, Vec& qd1, Vec& qdd1) {
     const int r = sys.r;
+    q1.resize(r), qd1.resize(r), qdd1.resize(r);
+    if (sys.diagonal) {
+      // The dofs do not interact: each one's series on its own, in scalars (the same
+      // operations, summed until two of its own terms in a row change nothing).
+      for (int i = 0; i < r; ++i) {
+        const double kd = sys.Kr(i, i), cd = sys.Cr(i, i), m = sys.mr(i);
+        double dq = q(i), dv = qd(i), sq = dq, sv = dv;
+        double scale = 1.0;  // h^k / k!
+        for (int k = 0, unchanged = 0; k < 60 && unchanged < 2; ++k) {
+          double nv = -(kd * dq + cd * dv) / m;
+          if (k == 0) nv += fr(i) / m - ag0;
+          if (k == 1) nv += -(ag1 - ag0) / h;
+          scale *= h / (k + 1);
+          const double oq = sq, ov = sv;
+          sq += scale * dv, sv += scale * nv;
+          unchanged = k >= 1 && sq == oq && sv == ov ? unchanged + 1 : 0;
+          dq = dv, dv = nv;
+        }
+        q1(i) = sq, qd1(i) = sv;
+        qdd1(i) = (fr(i) - m * ag1 - (cd * sv + kd * sq)) / m;
+      }
+      return;
+    }
     double dq[kMaxDof], dv[kMaxDof], nq[kMaxDof], nv[kMaxDof], sq[kMaxDof], sv[kMaxDof];
     for (int j = 0; j < r; ++j) dq[j] = sq[j] = q(j), dv[j] = sv[j] = qd(j);
     double scale = 1.0;  // h^k / k!
@@ -704,7 +727,6 @@ class Engine {
       }
       unchanged = k >= 1 && same ? unchanged + 1 : 0;
     }
-    q1.resize(r), qd1.resize(r), qdd1.resize(r);
     for (int i = 0; i < r; ++i) q1(i) = sq[i], qd1(i) = sv[i];
     for (int i = 0; i < r; ++i) {
       double f = fr(i) - sys.mr(i) * ag1;
@@ -2247,22 +2269,36 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
   if (s_.integrator == model::IntegratorKind::kExact) {
     // The exact trajectory's extreme: where the deck's velocity changes sign in the step,
     // located on exact sub-steps from the guess of the velocity's quadratic (a linear in
-    // the step). Near the extreme x is flat, x* - |a| (s - s*)^2 / 2, so s* to 1e-10 h puts
-    // x* below its rounding (and the peak's time that close).
+    // the step), by Newton's steps with the exact acceleration as v's slope. Once a step
+    // d = v / a is within 1e-6 h, the extreme is x - v d / 2 at s - d, in error by about
+    // |jerk| d^3 / 6 and omega d^2: x* far below its rounding, its time within 1e-12 h.
+    // Where Newton strays, a bracketing search to 1e-10 h (near the extreme x is flat,
+    // x* - |a| (s - s*)^2 / 2, so that too puts x* below its rounding).
     const double v0 = k0.v(dd), v1 = k1.v(dd);
     if (!(v0 * v1 < 0.0)) return;
     const double sign = v0 > 0.0 ? 1.0 : -1.0;  // f = sign v falls through zero
     Kin p;
-    auto f = [&](double tau) {
-      step(mask, k0, t, tau, p, false);
-      return sign * p.v(dd);
-    };
     double guess = std::numeric_limits<double>::quiet_NaN(), slope = guess;
     double roots[2];
     const double a0 = k0.a(dd), a1 = k1.a(dd);
     const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
     for (int i = 0; i < nr; ++i)
       if (roots[i] > 0.0 && roots[i] < h) guess = roots[i], slope = sign * (a0 + (a1 - a0) * roots[i] / h);
+    double s = guess;  // (a NaN guess: no Newton step)
+    for (int it = 0; it < 8 && s > 0.0 && s < h; ++it) {
+      step(mask, k0, t, s, p, false);
+      const double v = p.v(dd), d = v / p.a(dd);
+      if (std::abs(d) <= 1e-6 * h) {
+        if (!(s - d > 0.0 && s - d < h)) break;
+        note_peak(p.x(dd) - 0.5 * v * d, t + (s - d), out);
+        return;
+      }
+      s -= d;
+    }
+    auto f = [&](double tau) {
+      step(mask, k0, t, tau, p, false);
+      return sign * p.v(dd);
+    };
     double tau = locate_crossing(f, 0.0, h, sign * v0, sign * v1, 1e-10 * h, guess, slope, 100);
     if (!(tau >= 0.0)) tau = guess >= 0.0 ? guess : 0.5 * h;  // not closed: the best estimate
     step(mask, k0, t, tau, p, false);
