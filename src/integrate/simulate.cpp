@@ -1579,9 +1579,12 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
     return g;
   };
   auto value = [&](const FastSwitch& s, const double* z, double ag) {
-    double a = s.a.g0;
+    double a;
     if (s.dip) {
-      for (int j = 0; j < R; ++j) a += s.a.w[j] * z[j];
+      // (w_0 q_0 + w_1 q_1) + w_2 q_2, then g0: fast_run_lanes' order.
+      a = s.a.w[0] * z[0];
+      for (int j = 1; j < R; ++j) a += s.a.w[j] * z[j];
+      a += s.a.g0;
     } else {
       a = general(s.a, z, ag);
     }
@@ -1897,9 +1900,12 @@ template <int R, bool Exact, int Deck>
     const int i = sys.master[l];
     X[l] = k.x(i), V[l] = k.v(i), A[l] = k.a(i);
   }
-  const d2 sw_g = {f.sw[0].a.g0, f.sw[1].a.g0}, sw_clear = {f.sw[0].clear, f.sw[1].clear};
-  d2 sw_w[R];
-  for (int l = 0; l < R; ++l) sw_w[l] = d2{L.sw_w[l][0], L.sw_w[l][1]};
+  const d2 sw_clear = {f.sw[0].clear, f.sw[1].clear};
+  d4 W0 = {}, W1 = {};  // the two switches' weights by lane
+  for (int l = 0; l < R; ++l) W0[l] = L.sw_w[l][0], W1[l] = L.sw_w[l][1];
+  const d4 G = {f.sw[0].a.g0, f.sw[1].a.g0, 0.0, 0.0};
+  using Mask4 = long long __attribute__((vector_size(32)));
+  const Mask4 abs_hi = {-1, -1, 0x7fffffffffffffff, 0x7fffffffffffffff};  // |lanes 2, 3|
   const double e0 = f.e0, deck_off = f.deck_off;
   constexpr int deck = Deck;  // (a constant lane: f.deck, dispatched on)
   // (input, dashpot) power at the lanes' velocities: (-(sum m v) a_g, sum (c v) v), the
@@ -1913,16 +1919,15 @@ template <int R, bool Exact, int Deck>
     if constexpr (R == 3) p += __builtin_shufflevector(lo, lo, 2, 3);
     return p * d2{-ag, 1.0};
   };
-  // The two switches' values g0 + w . q, and their curvatures |w . q''|.
-  auto switches = [&](const d4& x) {
-    d2 g = sw_g;
-    for (int l = 0; l < R; ++l) g += sw_w[l] * d2{x[l], x[l]};
-    return g;
-  };
-  auto curvatures = [&](const d4& a) {
-    d2 c = {0.0, 0.0};
-    for (int l = 0; l < R; ++l) c += sw_w[l] * d2{a[l], a[l]};
-    return abs_lanes(c);
+  // The two switches' values g + w . q and curvatures |w . q''| as the lanes (g_0, g_1,
+  // |c_0|, |c_1|), each sum over the dofs pairwise, (w_0 z_0 + w_1 z_1) + (w_2 z_2 + 0),
+  // as fast_run forms it, then g added.
+  auto switches = [&](const d4& x, const d4& a, d4& out_sc) {  // (out: a d4 return changes the ABI)
+    const d4 wx0 = W0 * x, wx1 = W1 * x, wa0 = W0 * a, wa1 = W1 * a;
+    const d4 px = __builtin_shufflevector(wx0, wx1, 0, 4, 2, 6) + __builtin_shufflevector(wx0, wx1, 1, 5, 3, 7);
+    const d4 pa = __builtin_shufflevector(wa0, wa1, 0, 4, 2, 6) + __builtin_shufflevector(wa0, wa1, 1, 5, 3, 7);
+    const d4 sc = __builtin_shufflevector(px, pa, 0, 1, 4, 5) + __builtin_shufflevector(px, pa, 2, 3, 6, 7) + G;
+    out_sc = reinterpret_cast<d4>(reinterpret_cast<Mask4>(sc) & abs_hi);
   };
   auto reduced = [&](const d4& x, const d4& v, const d4& a, double* z) {
     for (int l = 0; l < R; ++l) z[l] = x[l], z[R + l] = v[l], z[2 * R + l] = a[l];
@@ -1930,7 +1935,8 @@ template <int R, bool Exact, int Deck>
   double ag0 = ag_(t);
   long grid_left = 0;  // the record on the kernel's step grid: grid_from
   const double* grid = nullptr;
-  d2 sw0 = switches(X), cw0 = curvatures(A);
+  d4 sc0, sc1;
+  switches(X, A, sc0);
   d2 p0 = Exact ? d2{} : power(V, ag0);  // (Simpson's; the exact ledger is at its nodes)
   d2 e = {energy_.input_J, energy_.damping_J};
   const double e_damp = energy_.equivalent_damper_J;
@@ -1949,9 +1955,10 @@ template <int R, bool Exact, int Deck>
       if constexpr (!Exact) Z1[r] += L.K[r][2] * A;  // (the exact step does not read q'')
     }
     const d4 &X1 = Z1[0], &V1 = Z1[1], &A1 = Z1[2];
-    const d2 sw1 = switches(X1), cw1 = curvatures(A1);
+    switches(X1, A1, sc1);
     // Clear at the end, and inside: |g''| <= max(|g''(0)|, |g''(h)|) (linear acceleration).
-    const d2 margin = (sw0 < sw1 ? sw0 : sw1) - hh8 * (cw0 > cw1 ? cw0 : cw1) - sw_clear;
+    const d4 lo = sc0 < sc1 ? sc0 : sc1, hi = sc0 > sc1 ? sc0 : sc1;
+    const d2 margin = __builtin_shufflevector(lo, lo, 0, 1) - hh8 * __builtin_shufflevector(hi, hi, 2, 3) - sw_clear;
     const double xd = X1[deck] + deck_off;
     if (!(margin[0] > 0.0) || !(margin[1] > 0.0) || !(std::abs(xd) <= std::numeric_limits<double>::max())) break;
 
@@ -2007,7 +2014,7 @@ template <int R, bool Exact, int Deck>
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
     max_in_res = max_lanes(max_in_res, abs_lanes(d2{e[0], residual}));
     X = X1, V = V1, A = A1;
-    sw0 = sw1, cw0 = cw1, p0 = p1;
+    sc0 = sc1, p0 = p1;
     ag0 = ag1;
   }
   if (n > n_start) t = static_cast<double>(n) * hf;
