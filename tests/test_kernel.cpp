@@ -106,30 +106,45 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Model3SubSteppedExact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 6e7}),
     [](const auto& info) { return std::string(info.param.name); });
 
-/// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes; not
-/// when recording history), built for AVX-512 where the CPU has that: the same operations
-/// lane by lane as the kernel that runs without AVX, so the same results to the last bit,
-/// every field, with each build.
+/// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes),
+/// built for AVX-512 where the CPU has that: the same operations lane by lane as the kernel
+/// that runs without AVX, so the same results to the last bit, every field and every
+/// history row, with each build.
 class WideVectors : public ::testing::TestWithParam<Case> {};
 
 TEST_P(WideVectors, SameResultsToTheLastBit) {
   const auto g = record_10s();
-  auto run_with = [&](bp::integrate::VectorIsa isa) {
+  auto run_with = [&](bp::integrate::VectorIsa isa, bool history) {
     auto b = example_bridge();
     for (auto* side : {&b.left, &b.right}) side->restitution = GetParam().restitution;
     bp::integrate::SolverSettings s;
     s.integrator = GetParam().integrator;
     s.dt_s = 0.005;
-    s.record_history = false;
+    s.record_history = history;
+    s.output_stride = 3;
     s.vector_isa = isa;
     return bp::integrate::simulate(bp::model::build_model(b, GetParam().model), g, s);
   };
-  const auto narrow = run_with(bp::integrate::VectorIsa::kSse2);
-  EXPECT_EQ(narrow.wide_kernel_steps, 0);
+  for (const bool history : {false, true})
   for (const auto isa : {bp::integrate::VectorIsa::kAvx, bp::integrate::VectorIsa::kAvx512}) {
-    const auto wide = run_with(isa);
+    const auto narrow = run_with(bp::integrate::VectorIsa::kSse2, history);
+    EXPECT_EQ(narrow.wide_kernel_steps, 0);
+    const auto wide = run_with(isa, history);
     if (wide.wide_kernel_steps == 0) GTEST_SKIP() << "this CPU has no AVX: the lane kernel is not used";
-    SCOPED_TRACE(isa == bp::integrate::VectorIsa::kAvx ? "AVX" : "AVX-512 where the CPU has it, else AVX");
+    SCOPED_TRACE(std::string(isa == bp::integrate::VectorIsa::kAvx ? "AVX" : "AVX-512 where the CPU has it, else AVX") +
+                 (history ? ", with history" : ""));
+    EXPECT_EQ(wide.history.t_s, narrow.history.t_s);
+    EXPECT_EQ(wide.history.x_m, narrow.history.x_m);
+    EXPECT_EQ(wide.history.v_m_s, narrow.history.v_m_s);
+    EXPECT_EQ(wide.history.deck_energy_J, narrow.history.deck_energy_J);
+    ASSERT_EQ(wide.history.energy.size(), narrow.history.energy.size());
+    EXPECT_EQ(wide.history.t_s.empty(), !history);
+    for (std::size_t i = 0; i < wide.history.energy.size(); ++i) {
+      EXPECT_EQ(wide.history.energy[i].input_J, narrow.history.energy[i].input_J);
+      EXPECT_EQ(wide.history.energy[i].damping_J, narrow.history.energy[i].damping_J);
+      EXPECT_EQ(wide.history.energy[i].kinetic_J, narrow.history.energy[i].kinetic_J);
+      EXPECT_EQ(wide.history.energy[i].strain_J, narrow.history.energy[i].strain_J);
+    }
     // Most steps by the lanes, not a token few.
     EXPECT_GT(wide.wide_kernel_steps, wide.steps / 2);
     EXPECT_EQ(wide.kernel_steps, narrow.kernel_steps);

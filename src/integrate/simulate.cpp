@@ -222,8 +222,19 @@ VectorIsa lane_isa(VectorIsa ceiling) {
                                     : __builtin_cpu_supports("avx") ? VectorIsa::kAvx : VectorIsa::kSse2;
   return std::min(best, ceiling);
 }
+/// In a kernel built for AVX, before it calls code built without: the upper halves of
+/// ymm0-15 cleared, as the ABI expects, so the SSE code does not run with a false
+/// dependency on each register's upper half (GCC 12 leaves out its own vzeroupper before
+/// some calls to this file's functions; such a call's SSE code ran four times slower).
+/// The registers are declared clobbered: nothing is kept in them across it (nor across
+/// the call that follows).
+[[gnu::always_inline]] inline void clean_upper() {
+  asm volatile("vzeroupper" ::: "xmm0", "xmm1", "xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9",
+               "xmm10", "xmm11", "xmm12", "xmm13", "xmm14", "xmm15");
+}
 #else
 #define BRIDGEPOUND_AVX_LANES 0
+inline void clean_upper() {}
 #endif
 
 /// An affine function w . y + w_ag a_g + g0 of the reduced state y = (q, q', q'') of one
@@ -1103,9 +1114,17 @@ class Engine {
                          double max_res, double max_in, Kin& k, RunResult& out, bool for_record) {
     energy_.input_J = e_in, energy_.damping_J = e_dash, energy_.equivalent_damper_J = e_damp;
     max_residual_ = max_res, out.max_abs_input_J = max_in;
-    expand_reduced(systems_[mask], r, z, k);
+    const StateSystem& sys = systems_[mask];
+    expand_reduced(sys, r, z, k);
     if (for_record) {
-      energy_.kinetic_J = kinetic(k.v);
+      // kinetic(k.v) from z, the values just stored in k.v: its paired loads of them would
+      // wait for the stores to retire (no store forwarding across two stores).
+      double kinetic_J = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        const double v = z[r + sys.group[i]];
+        kinetic_J += 0.5 * mass_[i] * v * v;
+      }
+      energy_.kinetic_J = kinetic_J;
       energy_.strain_J = strain(mask, k.x);
     }
   }
@@ -1508,7 +1527,7 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
 #undef BRIDGEPOUND_FAST_1DOF
   }
 #if BRIDGEPOUND_AVX_LANES
-  const VectorIsa isa = f.lanes.ready && !s_.record_history ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
+  const VectorIsa isa = f.lanes.ready ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
   if (isa != VectorIsa::kSse2) {
     // Model 2 between impacts: the dofs side by side in AVX lanes. (Not with history: a
     // history row's calls from the AVX loop cost more than the lanes save.)
@@ -1894,7 +1913,9 @@ template <int R, bool Exact, int Deck>
   const StateSystem& sys = systems_[mask];
   const double hf = s_.dt_s, h = m * hf;
   const double h6 = h / 6.0, h8 = h / 8.0, hh8 = 0.125 * h * h;
-  const long n_start = n;  // (never with history: fast_shape)
+  const bool history = s_.record_history;
+  const long stride = s_.output_stride;
+  const long n_start = n;
   d4 X = {}, V = {}, A = {};
   for (int l = 0; l < R; ++l) {
     const int i = sys.master[l];
@@ -2004,6 +2025,7 @@ template <int R, bool Exact, int Deck>
         double z0[N], z1[N];
         reduced(X, V, A, z0);
         reduced(X1, V1, A1, z1);
+        clean_upper();
         kernel_interior_peak(mask, R, z0, z1, static_cast<double>(n + m) * hf - h, h, ext, out);
       }
     }
@@ -2016,6 +2038,14 @@ template <int R, bool Exact, int Deck>
     X = X1, V = V1, A = A1;
     sc0 = sc1, p0 = p1;
     ag0 = ag1;
+    if (history && (n + m) % stride == 0) {
+      t = static_cast<double>(n + m) * hf;
+      double z[N];
+      reduced(X, V, A, z);
+      clean_upper();
+      kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, true);
+      record(k, t, out);
+    }
   }
   if (n > n_start) t = static_cast<double>(n) * hf;
   out.wide_kernel_steps += n - n_start;
