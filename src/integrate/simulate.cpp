@@ -2051,6 +2051,7 @@ template <int R, bool Exact, int Deck>
   out.wide_kernel_steps += n - n_start;
   double z[N];
   reduced(X, V, A, z);
+  clean_upper();
   kernel_write_back(mask, R, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, false);
   ext.to(out);
   return n;
