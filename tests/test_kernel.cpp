@@ -106,6 +106,42 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Model3SubSteppedExact", ModelKind::kEquivalentDamper, IntegratorKind::kExact, 0.6, 6e7}),
     [](const auto& info) { return std::string(info.param.name); });
 
+/// Every field of two analyses' results the same to the last bit, every history row too.
+void expect_same_results(const bp::integrate::RunResult& a, const bp::integrate::RunResult& b) {
+  EXPECT_EQ(a.history.t_s, b.history.t_s);
+  EXPECT_EQ(a.history.x_m, b.history.x_m);
+  EXPECT_EQ(a.history.v_m_s, b.history.v_m_s);
+  EXPECT_EQ(a.history.deck_energy_J, b.history.deck_energy_J);
+  ASSERT_EQ(a.history.energy.size(), b.history.energy.size());
+  for (std::size_t i = 0; i < a.history.energy.size(); ++i) {
+    EXPECT_EQ(a.history.energy[i].input_J, b.history.energy[i].input_J);
+    EXPECT_EQ(a.history.energy[i].damping_J, b.history.energy[i].damping_J);
+    EXPECT_EQ(a.history.energy[i].kinetic_J, b.history.energy[i].kinetic_J);
+    EXPECT_EQ(a.history.energy[i].strain_J, b.history.energy[i].strain_J);
+  }
+  EXPECT_EQ(a.kernel_steps, b.kernel_steps);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].kind, b.events[i].kind);
+    EXPECT_EQ(a.events[i].t_s, b.events[i].t_s);
+    EXPECT_EQ(a.events[i].closing_speed_m_s, b.events[i].closing_speed_m_s);
+  }
+  EXPECT_EQ(a.deck_peak_abs_x_m, b.deck_peak_abs_x_m);
+  EXPECT_EQ(a.deck_peak_time_s, b.deck_peak_time_s);
+  EXPECT_EQ(a.deck_max_x_m, b.deck_max_x_m);
+  EXPECT_EQ(a.deck_min_x_m, b.deck_min_x_m);
+  EXPECT_EQ(a.max_abs_input_J, b.max_abs_input_J);
+  EXPECT_EQ(a.balance_error_rel, b.balance_error_rel);
+  EXPECT_EQ(a.energy.input_J, b.energy.input_J);
+  EXPECT_EQ(a.energy.damping_J, b.energy.damping_J);
+  EXPECT_EQ(a.energy.impact_dissipated_J, b.energy.impact_dissipated_J);
+  EXPECT_EQ(a.energy.kinetic_J, b.energy.kinetic_J);
+  EXPECT_EQ(a.energy.strain_J, b.energy.strain_J);
+  EXPECT_EQ(a.final_deck_energy_J, b.final_deck_energy_J);
+  EXPECT_EQ(a.energy.equivalent_damper_J, b.energy.equivalent_damper_J);
+  EXPECT_EQ(a.wide_kernel_steps, b.wide_kernel_steps);
+}
+
 /// Model 2 between impacts runs on AVX lanes where the CPU has them (fast_run_lanes),
 /// built for AVX-512 where the CPU has that: the same operations lane by lane as the kernel
 /// that runs without AVX, so the same results to the last bit, every field and every
@@ -133,39 +169,12 @@ TEST_P(WideVectors, SameResultsToTheLastBit) {
     if (wide.wide_kernel_steps == 0) GTEST_SKIP() << "this CPU has no AVX: the lane kernel is not used";
     SCOPED_TRACE(std::string(isa == bp::integrate::VectorIsa::kAvx ? "AVX" : "AVX-512 where the CPU has it, else AVX") +
                  (history ? ", with history" : ""));
-    EXPECT_EQ(wide.history.t_s, narrow.history.t_s);
-    EXPECT_EQ(wide.history.x_m, narrow.history.x_m);
-    EXPECT_EQ(wide.history.v_m_s, narrow.history.v_m_s);
-    EXPECT_EQ(wide.history.deck_energy_J, narrow.history.deck_energy_J);
-    ASSERT_EQ(wide.history.energy.size(), narrow.history.energy.size());
     EXPECT_EQ(wide.history.t_s.empty(), !history);
-    for (std::size_t i = 0; i < wide.history.energy.size(); ++i) {
-      EXPECT_EQ(wide.history.energy[i].input_J, narrow.history.energy[i].input_J);
-      EXPECT_EQ(wide.history.energy[i].damping_J, narrow.history.energy[i].damping_J);
-      EXPECT_EQ(wide.history.energy[i].kinetic_J, narrow.history.energy[i].kinetic_J);
-      EXPECT_EQ(wide.history.energy[i].strain_J, narrow.history.energy[i].strain_J);
-    }
     // Most steps by the lanes, not a token few.
     EXPECT_GT(wide.wide_kernel_steps, wide.steps / 2);
-    EXPECT_EQ(wide.kernel_steps, narrow.kernel_steps);
-    ASSERT_EQ(wide.events.size(), narrow.events.size());
-    for (std::size_t i = 0; i < wide.events.size(); ++i) {
-      EXPECT_EQ(wide.events[i].kind, narrow.events[i].kind);
-      EXPECT_EQ(wide.events[i].t_s, narrow.events[i].t_s);
-      EXPECT_EQ(wide.events[i].closing_speed_m_s, narrow.events[i].closing_speed_m_s);
-    }
-    EXPECT_EQ(wide.deck_peak_abs_x_m, narrow.deck_peak_abs_x_m);
-    EXPECT_EQ(wide.deck_peak_time_s, narrow.deck_peak_time_s);
-    EXPECT_EQ(wide.deck_max_x_m, narrow.deck_max_x_m);
-    EXPECT_EQ(wide.deck_min_x_m, narrow.deck_min_x_m);
-    EXPECT_EQ(wide.max_abs_input_J, narrow.max_abs_input_J);
-    EXPECT_EQ(wide.balance_error_rel, narrow.balance_error_rel);
-    EXPECT_EQ(wide.energy.input_J, narrow.energy.input_J);
-    EXPECT_EQ(wide.energy.damping_J, narrow.energy.damping_J);
-    EXPECT_EQ(wide.energy.impact_dissipated_J, narrow.energy.impact_dissipated_J);
-    EXPECT_EQ(wide.energy.kinetic_J, narrow.energy.kinetic_J);
-    EXPECT_EQ(wide.energy.strain_J, narrow.energy.strain_J);
-    EXPECT_EQ(wide.final_deck_energy_J, narrow.final_deck_energy_J);
+    auto same = wide;
+    same.wide_kernel_steps = narrow.wide_kernel_steps;  // (the one field that differs)
+    expect_same_results(same, narrow);
   }
 }
 
@@ -177,6 +186,35 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"PlasticWilson", ModelKind::kClassicalImpact, IntegratorKind::kWilsonTheta, 0.0, 0.0},
                       Case{"PlasticExact", ModelKind::kClassicalImpact, IntegratorKind::kExact, 0.0, 0.0}),
     [](const auto& info) { return std::string(info.param.name); });
+
+/// Model 3's analyses that differ only in their dampers (a calibration's) share their first
+/// run of the kernel, up to where a gap first closes (SolverSettings::shared_start): every
+/// result the same to the last bit as each analysis making that stretch itself, for dampers
+/// that sub-step the analysis too, and with the exact integrator.
+TEST(SharedStart, SameResultsToTheLastBit) {
+  const auto g = record_10s();
+  for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kExact}) {
+    bp::integrate::SharedStart start;
+    for (double c : {3.4e6, 1e5, 3.4e6, 6e7, 1e3, 6e7, 2e8}) {
+      auto b = example_bridge();
+      for (auto* side : {&b.left, &b.right}) side->equivalent_damping_N_s_per_m = c;
+      const auto m = bp::model::build_model(b, ModelKind::kEquivalentDamper);
+      bp::integrate::SolverSettings s;
+      s.integrator = integrator;
+      s.dt_s = 0.005;
+      s.record_history = false;
+      const auto own = bp::integrate::simulate(m, g, s);
+      s.shared_start = &start;
+      const auto shared = bp::integrate::simulate(m, g, s);
+      SCOPED_TRACE(testing::Message() << bp::model::integrator_name(integrator) << ", c = " << c);
+      ASSERT_FALSE(own.events.empty());
+      expect_same_results(shared, own);
+    }
+    // From a kept state, Wilson: three of the four analyses on the step dt and the second
+    // sub-stepped for 6e7; exact (whose key holds the dampers' rate): the repeated dampers.
+    EXPECT_EQ(start.reused(), integrator == IntegratorKind::kExact ? 2 : 4);
+  }
+}
 
 /// The record sampled once on the step grid (SolverSettings::sampled_ag, what a study and
 /// a calibration share among their analyses) gives the results the engine's own sampling

@@ -117,6 +117,10 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   const std::vector<double> grid = integrate::sample_record(motion, settings.dt_s);  // for every run
   settings.sampled_ag = grid;
   settings.sampled_dt_s = settings.dt_s;
+  // The runs differ only in their dampers, idle until a gap first closes: that stretch is
+  // made once per step grid.
+  integrate::SharedStart start;
+  settings.shared_start = &start;
   std::atomic<int> runs{0};
   auto damper_loss = [&](double c) {
     model::Model m = base;

@@ -1099,6 +1099,43 @@ class Engine {
   template <bool Exact, bool Combine, bool Damp>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                      RunResult& out);
+  // ---- a first kernel run shared among analyses (SharedStart) ----------------------
+  /// SolverSettings::shared_start where this analysis may use it from `mask`, the initial
+  /// state: no history, and every gap open (no damper acts).
+  SharedStart* shared_start(std::uint32_t mask) const {
+    if (!s_.shared_start || s_.record_history) return nullptr;
+    for (int i = 0; i < static_cast<int>(switches_.size()); ++i)
+      if (switches_[i].kind == SwitchKind::kGap && bit(mask, i)) return nullptr;
+    return s_.shared_start;
+  }
+  void start_key(std::uint32_t mask, const Kin& k, SharedStart::State& st) const {
+    const bool exact = s_.integrator == model::IntegratorKind::kExact;
+    st.dt_s = s_.dt_s;
+    st.macro = macro_.empty() ? 1 : macro_[mask];
+    st.integrator = static_cast<int>(s_.integrator);
+    st.series_rate = exact ? omega_max_ + rate_max_ : 0.0;
+    for (int i = 0; i < n_; ++i) st.initial[i] = k.x(i), st.initial[n_ + i] = k.v(i);
+  }
+  /// What the kernel run changed, into st (key set) and back.
+  void capture(const Kin& k, double t, long n, const RunResult& out, SharedStart::State& st) const {
+    st.n = n, st.t_s = t;
+    for (int i = 0; i < n_; ++i) st.xva[i] = k.x(i), st.xva[n_ + i] = k.v(i), st.xva[2 * n_ + i] = k.a(i);
+    st.energy = energy_;
+    st.max_residual_J = max_residual_, st.max_abs_input_J = out.max_abs_input_J;
+    st.deck_max_x_m = out.deck_max_x_m, st.deck_min_x_m = out.deck_min_x_m;
+    st.deck_peak_abs_x_m = out.deck_peak_abs_x_m, st.deck_peak_time_s = out.deck_peak_time_s;
+    st.wide_kernel_steps = out.wide_kernel_steps;
+  }
+  void resume(const SharedStart::State& st, Kin& k, double& t, long& n, RunResult& out) {
+    n = st.n, t = st.t_s;
+    for (int i = 0; i < n_; ++i) k.x(i) = st.xva[i], k.v(i) = st.xva[n_ + i], k.a(i) = st.xva[2 * n_ + i];
+    energy_ = st.energy;
+    max_residual_ = st.max_residual_J, out.max_abs_input_J = st.max_abs_input_J;
+    out.deck_max_x_m = st.deck_max_x_m, out.deck_min_x_m = st.deck_min_x_m;
+    out.deck_peak_abs_x_m = st.deck_peak_abs_x_m, out.deck_peak_time_s = st.deck_peak_time_s;
+    out.wide_kernel_steps = st.wide_kernel_steps;
+  }
+
   /// A kernel's reduced state z = (q, q', q''), r values each, in full coordinates.
   void expand_reduced(const StateSystem& sys, int r, const double* z, Kin& k) const {
     k.x.resize(n_), k.v.resize(n_), k.a.resize(n_);
@@ -2118,7 +2155,15 @@ RunResult Engine::run() {
     // takes the step it stops at (an event, a close call, or the last step).
     if (fast && n + 1 < nsteps) {
       const long n0 = n;
-      n = fast_steps(mask, k, t, n, nsteps - 1, out);
+      SharedStart* shared = n0 == 0 ? shared_start(mask) : nullptr;
+      SharedStart::State st;
+      if (shared) start_key(mask, k, st);
+      if (shared && shared->find(st)) {
+        resume(st, k, t, n, out);
+      } else {
+        n = fast_steps(mask, k, t, n, nsteps - 1, out);
+        if (shared) capture(k, t, n, out, st), shared->keep(st);
+      }
       out.kernel_steps += n - n0;
     }
     const double t_next = n + 1 == nsteps ? T : static_cast<double>(n + 1) * dt;
@@ -2505,6 +2550,39 @@ RunResult simulate(const model::Model& model, const motion::GroundMotion& motion
 
 long step_count(double duration_s, double dt_s) {
   return std::max(1L, static_cast<long>(std::ceil(duration_s / dt_s - 1e-9)));
+}
+
+namespace {
+
+bool same_key(const SharedStart::State& a, const SharedStart::State& b) {
+  return a.dt_s == b.dt_s && a.macro == b.macro && a.integrator == b.integrator && a.series_rate == b.series_rate &&
+         a.initial == b.initial;
+}
+
+}  // namespace
+
+bool SharedStart::find(State& key) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const State& s : kept_)
+    if (same_key(s, key)) {
+      key = s;
+      ++reused_;
+      return true;
+    }
+  return false;
+}
+
+void SharedStart::keep(const State& s) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (kept_.size() >= 16) return;
+  for (const State& k : kept_)
+    if (same_key(k, s)) return;
+  kept_.push_back(s);
+}
+
+long SharedStart::reused() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return reused_;
 }
 
 std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s) {

@@ -9,6 +9,9 @@
 /// there, the state switched (or Newton's impact law applied) and the integration restarted
 /// with accelerations from equilibrium.
 
+#include <array>
+#include <cstdint>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,6 +31,8 @@ class HistorySink {
   virtual ~HistorySink() = default;
   virtual void row(double t_s, const double* x_m, const double* v_m_s, double deck_energy_J, const Energy& energy) = 0;
 };
+
+class SharedStart;
 
 /// Instruction sets of the recurrence kernels' builds (SolverSettings::vector_isa).
 enum class VectorIsa { kSse2, kAvx, kAvx512 };
@@ -62,6 +67,9 @@ struct SolverSettings {
   /// it must outlive the analyses that read it.
   std::span<const double> sampled_ag;
   double sampled_dt_s = 0.0;
+  /// Analyses that are the same until a gap first closes (SharedStart): their first run of
+  /// the recurrence kernel made once. Not owned; outlives the analysis.
+  SharedStart* shared_start = nullptr;
 };
 
 /// The steps an analysis of duration_s takes at dt_s: ceil(duration / dt) less 1e-9 of a
@@ -149,6 +157,43 @@ struct RunResult {
   /// these the ones its AVX lanes took (model 2 between impacts, on a CPU with AVX).
   long kernel_steps = 0;
   long wide_kernel_steps = 0;
+};
+
+/// Where analyses' first run of the recurrence kernel ended, for others that would make
+/// the same run: analyses of models that differ only in their gaps' dampers (which act only
+/// once a gap closes; a calibration's model-3 runs), on one prepared record with the same
+/// settings, no history, every gap open at the start. The caller vouches for that; the step
+/// (a sub-stepped analysis has its own), the integrator and the initial state are checked.
+/// The first analysis on each step keeps its state where its kernel stopped, the others
+/// take it from there: the same numbers as making that stretch themselves. Thread-safe.
+class SharedStart {
+ public:
+  /// An analysis' state where its first kernel run ended (the engine's, for resume).
+  struct State {
+    double dt_s = 0.0;  ///< the key: the engine's step, its macro step, the integrator
+    int macro = 0;      ///< (and the exact one's bound on its series), the initial state
+    int integrator = 0;
+    double series_rate = 0.0;
+    std::array<double, 2 * model::kMaxDof> initial{};
+    long n = 0;  ///< the rest: where the kernel stopped, and what it had changed
+    double t_s = 0.0;
+    std::array<double, 3 * model::kMaxDof> xva{};
+    Energy energy;
+    double max_residual_J = 0.0, max_abs_input_J = 0.0;
+    double deck_max_x_m = 0.0, deck_min_x_m = 0.0, deck_peak_abs_x_m = 0.0, deck_peak_time_s = 0.0;
+    long wide_kernel_steps = 0;
+  };
+  /// The state kept for `key`'s key fields, into key; false where none is.
+  bool find(State& key);
+  /// Keeps s unless one with its key is kept already (up to 16 keys).
+  void keep(const State& s);
+  /// How many analyses started from a kept state.
+  long reused() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<State> kept_;
+  long reused_ = 0;
 };
 
 /// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).
