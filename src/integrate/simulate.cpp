@@ -689,14 +689,15 @@ class Engine {
     const int r = sys.r;
     q1.resize(r), qd1.resize(r), qdd1.resize(r);
     if (sys.diagonal) {
-      // The dofs do not interact: each one's series on its own, in scalars (the same
-      // operations, summed until two of its own terms in a row change nothing).
+      // The dofs do not interact: each one's series on its own, in scalars, with k/m and
+      // c/m formed once (no division in the chain from one term to the next), summed
+      // until two of its own terms in a row change nothing.
       for (int i = 0; i < r; ++i) {
-        const double kd = sys.Kr(i, i), cd = sys.Cr(i, i), m = sys.mr(i);
+        const double m = sys.mr(i), kd = sys.Kr(i, i) / m, cd = sys.Cr(i, i) / m;
         double dq = q(i), dv = qd(i), sq = dq, sv = dv;
         double scale = 1.0;  // h^k / k!
         for (int k = 0, unchanged = 0; k < 60 && unchanged < 2; ++k) {
-          double nv = -(kd * dq + cd * dv) / m;
+          double nv = -(kd * dq + cd * dv);
           if (k == 0) nv += fr(i) / m - ag0;
           if (k == 1) nv += -(ag1 - ag0) / h;
           scale *= h / (k + 1);
@@ -706,7 +707,7 @@ class Engine {
           dq = dv, dv = nv;
         }
         q1(i) = sq, qd1(i) = sv;
-        qdd1(i) = (fr(i) - m * ag1 - (cd * sv + kd * sq)) / m;
+        qdd1(i) = (fr(i) - m * ag1 - (sys.Cr(i, i) * sv + sys.Kr(i, i) * sq)) / m;
       }
       return;
     }
