@@ -1567,8 +1567,8 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
 #if BRIDGEPOUND_AVX_LANES
   const VectorIsa isa = f.lanes.ready ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
   if (isa != VectorIsa::kSse2) {
-    // Model 2 between impacts: the dofs side by side in AVX lanes. (Not with history: a
-    // history row's calls from the AVX loop cost more than the lanes save.)
+    // Model 2 between impacts: the dofs side by side in AVX lanes, AVX-512's build where
+    // the CPU has it.
 #define BRIDGEPOUND_LANES(R, D)                                                                   \
   if (isa == VectorIsa::kAvx512)                                                                  \
     return exact ? fast_lanes_avx512<R, true, D>(f, m, mask, k, t, n, n_end, out)                 \
@@ -2156,14 +2156,19 @@ RunResult Engine::run() {
     // takes the step it stops at (an event, a close call, or the last step).
     if (fast && n + 1 < nsteps) {
       const long n0 = n;
-      SharedStart* shared = n0 == 0 ? shared_start(mask) : nullptr;
-      SharedStart::State st;
-      if (shared) start_key(mask, k, st);
-      if (shared && shared->find(st)) {
-        resume(st, k, t, n, out);
+      if (SharedStart* shared = n0 == 0 ? shared_start(mask) : nullptr) {
+        // The first kernel run, as another analysis made it, or made here and kept.
+        SharedStart::State st;
+        start_key(mask, k, st);
+        if (shared->find(st)) {
+          resume(st, k, t, n, out);
+        } else {
+          n = fast_steps(mask, k, t, n, nsteps - 1, out);
+          capture(k, t, n, out, st);
+          shared->keep(st);
+        }
       } else {
         n = fast_steps(mask, k, t, n, nsteps - 1, out);
-        if (shared) capture(k, t, n, out, st), shared->keep(st);
       }
       out.kernel_steps += n - n0;
     }
