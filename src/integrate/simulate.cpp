@@ -960,9 +960,15 @@ class Engine {
     }
     return e;
   }
-  double kinetic(const Vec& v) const {
+  double kinetic(const Vec& v) const { return kinetic_of([&](int i) { return v(i); }); }
+  /// Sum over the dofs of m_i v_i^2 / 2, v_i = v_of(i).
+  template <class V>
+  double kinetic_of(V&& v_of) const {
     double e = 0.0;
-    for (int i = 0; i < n_; ++i) e += 0.5 * mass_[i] * v(i) * v(i);
+    for (int i = 0; i < n_; ++i) {
+      const double v = v_of(i);
+      e += 0.5 * mass_[i] * v * v;
+    }
     return e;
   }
   double deck_energy(const Kin& k) const {
@@ -1155,14 +1161,9 @@ class Engine {
     const StateSystem& sys = systems_[mask];
     expand_reduced(sys, r, z, k);
     if (for_record) {
-      // kinetic(k.v) from z, the values just stored in k.v: its paired loads of them would
-      // wait for the stores to retire (no store forwarding across two stores).
-      double kinetic_J = 0.0;
-      for (int i = 0; i < n_; ++i) {
-        const double v = z[r + sys.group[i]];
-        kinetic_J += 0.5 * mass_[i] * v * v;
-      }
-      energy_.kinetic_J = kinetic_J;
+      // From z, not from the values just stored in k.v: paired loads of those would wait
+      // for the stores to retire (no store forwarding across two stores).
+      energy_.kinetic_J = kinetic_of([&](int i) { return z[r + sys.group[i]]; });
       energy_.strain_J = strain(mask, k.x);
     }
   }
