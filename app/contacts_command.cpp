@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "analysis_options.hpp"
+#include "warnings.hpp"
 #include "bridgepound/contact/analysis.hpp"
 #include "bridgepound/contact/compare.hpp"
 #include "bridgepound/core/error.hpp"
@@ -49,6 +50,7 @@ int ContactsCommand::operator()() const {
   const State& s = *state_;
   check_rtol(s.rtol);
   const auto bridge = io::load_bridge_file(s.bridge, s.analysis.overrides());
+  print_warnings(bridge.warnings);
   contact::CompareOptions opt;
   opt.restitutions = s.restitutions;
   if (!s.factors.empty()) opt.stiffness_factors = s.factors;
@@ -108,6 +110,7 @@ int run_contact_analysis(const std::string& bridge_file, const std::string& law_
   io::OutputDir dir(target, force, inputs_of(bridge_file, bridge));
   const auto record = run::read_record(bridge);
   const auto a = contact::analyze_contact(bridge, law, record, !no_history);
+  print_warnings(a.base.bridge.warnings);
   contact::write_contact_run_outputs(a, dir.staging());
   dir.commit();
   const auto& r = a.base.result;

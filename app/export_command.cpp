@@ -1,6 +1,7 @@
 #include "export_command.hpp"
 
 #include "analysis_options.hpp"
+#include "warnings.hpp"
 
 #include <fmt/format.h>
 
@@ -38,6 +39,7 @@ int ExportCommand::operator()() const {
   if (!s.out.empty() && fs::exists(fs::symlink_status(s.out)))
     throw InputError({"command line", 0, "--out", s.out, "expected a file that does not exist yet (it is never replaced)"});
   const auto bridge = io::load_bridge_file(s.bridge, s.overrides());
+  print_warnings(bridge.warnings);
   opensees::Options options;
   options.language = s.python ? opensees::Language::kPython : opensees::Language::kTcl;
   options.generator = s.version;

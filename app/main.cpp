@@ -23,6 +23,7 @@
 #include "analysis_options.hpp"
 #include "contacts_command.hpp"
 #include "export_command.hpp"
+#include "warnings.hpp"
 #include "mpi_sweep.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -104,6 +105,7 @@ int cmd_run(const std::string& bridge_file, const std::string& model_text, const
       return bp::cli::run_contact_analysis(bridge_file, contact, opt.overrides(), opt.out, opt.force, opt.no_history);
   }
   const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
+  bp::cli::print_warnings(bridge.warnings);
   const fs::path target = opt.out.empty()
                               ? bp::io::default_output_dir(bridge_file, fmt::format("model{}", static_cast<int>(kind)))
                               : fs::path(opt.out);
@@ -171,6 +173,7 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
   std::vector<double> es;
   for (const auto& t : restitutions) es.push_back(parse_restitution(t));
   const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
+  bp::cli::print_warnings(bridge.warnings);
   if (!(settings.zeta_min > 0.0 && settings.zeta_max > settings.zeta_min))
     throw bp::InputError({"command line", 0, "--zeta-min/--zeta-max",
                           fmt::format("{} .. {}", settings.zeta_min, settings.zeta_max),
@@ -364,6 +367,7 @@ int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int lev
                           ? bp::io::parse_bridge(bp::report::example_bridge_toml(), "examples/two-span-overcrossing.toml",
                                                  opt.overrides())
                           : bp::io::load_bridge_file(bridge_file, opt.overrides());
+  bp::cli::print_warnings(bridge.warnings);
   if (levels < 2 || levels > 12)
     throw bp::InputError({"command line", 0, "--levels", std::to_string(levels), "expected 2 to 12 halvings"});
   const auto record = bp::run::read_record(bridge);

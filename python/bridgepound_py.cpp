@@ -401,7 +401,7 @@ py::dict side_dict(const bp::model::AbutmentSpec& a) {
   d["mass_kg"] = optional(a.mass_kg);
   d["damping_N_s_m"] = a.damping_N_s_per_m;
   d["restitution"] = optional(a.restitution);
-  d["equivalent_damping_N_s_m"] = a.equivalent_damping_N_s_per_m;
+  d["equivalent_damping_N_s_m"] = optional(a.equivalent_damping_N_s_per_m);
   d["equivalent_damping_ratio"] = optional(a.equivalent_damping_ratio);
   d["initial_displacement_m"] = a.initial_displacement_m;
   d["initial_velocity_m_s"] = a.initial_velocity_m_s;

@@ -301,7 +301,7 @@ TEST(BridgeFile, EquivalentDampingOnOneSideGivenTheOtherWay) {
   const auto b = io::parse_bridge(text, kName);
   ASSERT_TRUE(b.left.equivalent_damping_ratio.has_value());
   EXPECT_EQ(*b.left.equivalent_damping_ratio, 0.1);
-  EXPECT_EQ(b.left.equivalent_damping_N_s_per_m, 0.0);
+  EXPECT_FALSE(b.left.equivalent_damping_N_s_per_m.has_value());
   EXPECT_FALSE(b.right.equivalent_damping_ratio.has_value());
   EXPECT_EQ(b.right.equivalent_damping_N_s_per_m, 2.0e6);
 }
@@ -1025,3 +1025,125 @@ TEST(BridgeCases, ErrorsNameTheBridgeFilesLineAfterEarlierCases) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------
+// An override that a more specific key of the file would shadow sets every side it stands for.
+
+namespace shadowing {
+
+std::string per_side_gaps() {
+  return kBase + "\n[abutments.left]\ngap = 0.01\n\n[abutments.right]\ngap = 0.02\n";
+}
+
+TEST(BridgeFile, ACommonOverrideSetsEverySideTheFileGaveItsOwn) {
+  const auto file = io::parse_bridge(per_side_gaps(), kName);
+  EXPECT_EQ(file.left.gap_m, 0.01);
+  EXPECT_EQ(file.right.gap_m, 0.02);
+  const auto b = io::parse_bridge(per_side_gaps(), kName, io::set_overrides({"abutments.gap=0.05"}));
+  EXPECT_EQ(b.left.gap_m, 0.05);
+  EXPECT_EQ(b.right.gap_m, 0.05);
+}
+
+TEST(BridgeFile, AMoreSpecificOverrideStillWinsWhateverTheOrder) {
+  for (const auto& o : {std::vector<std::string>{"abutments.gap=0.05", "abutments.left.gap=0.03"},
+                        std::vector<std::string>{"abutments.left.gap=0.03", "abutments.gap=0.05"}}) {
+    const auto b = io::parse_bridge(per_side_gaps(), kName, io::set_overrides(o));
+    EXPECT_EQ(b.left.gap_m, 0.03) << o[0];
+    EXPECT_EQ(b.right.gap_m, 0.05) << o[0];
+  }
+}
+
+TEST(BridgeFile, AnOverrideGivenTheOtherWayReplacesTheFilesValue) {
+  // pier.damping over the file's damping_ratio: no "not both" error, the override counts.
+  const auto p = io::parse_bridge(kBase, kName, io::set_overrides({"pier.damping=1e5"}));
+  EXPECT_FALSE(p.pier_damping_ratio.has_value());
+  EXPECT_EQ(p.pier_damping(), 1e5);
+  // A common damper over sides that give a ratio: every side takes the override.
+  const std::string sides = kBase + "\n[abutments.left]\nequivalent_damping_ratio = 0.1\n";
+  const auto b = io::parse_bridge(sides, kName, io::set_overrides({"abutments.equivalent_damping=3e6"}));
+  EXPECT_FALSE(b.left.equivalent_damping_ratio.has_value());
+  EXPECT_EQ(b.left.equivalent_damping_N_s_per_m, 3e6);
+  EXPECT_EQ(b.right.equivalent_damping_N_s_per_m, 3e6);
+  // Written both ways in the file itself stays an error.
+  const std::string both = insert_after(kBase, "[pier]", "damping = 1e5");
+  EXPECT_THROW(io::parse_bridge(both, kName), InputError);
+}
+
+TEST(BridgeFile, TheInitialStateOfEachSideFollowsACommonOverrideToo) {
+  const std::string text = kBase + "\n[initial.left]\nabutment_velocity = 0.1\n";
+  const auto b = io::parse_bridge(text, kName, io::set_overrides({"initial.abutment_velocity=0.4"}));
+  EXPECT_EQ(b.left.initial_velocity_m_s, 0.4);
+  EXPECT_EQ(b.right.initial_velocity_m_s, 0.4);
+}
+
+TEST(BridgeCases, ACaseOverrideThatClearsASideIsUndoneForTheNextCase) {
+  io::BridgeCases cases(per_side_gaps(), kName);
+  const auto a = cases.instantiate({{"abutments.gap=0.05", "[vary] abutments.gap = 0.05"}});
+  EXPECT_EQ(a.left.gap_m, 0.05);
+  EXPECT_EQ(a.right.gap_m, 0.05);
+  const auto b = cases.instantiate({});
+  EXPECT_EQ(b.left.gap_m, 0.01);
+  EXPECT_EQ(b.right.gap_m, 0.02);
+  // ... and equals a fresh parse, side by side.
+  const auto c = cases.instantiate({{"abutments.gap=0.07", "x"}});
+  const auto d = io::parse_bridge(per_side_gaps(), kName, {{"abutments.gap=0.07", "x"}});
+  EXPECT_EQ(c.left.gap_m, d.left.gap_m);
+  EXPECT_EQ(c.right.gap_m, d.right.gap_m);
+}
+
+}  // namespace shadowing
+
+// ---------------------------------------------------------------------------------------
+// Integrator parameters that the integrator in use does not read are said, not dropped.
+
+TEST(BridgeFile, AParameterOfAnotherIntegratorIsAWarningNamingItsLine) {
+  const std::string text = bptest::replace_once(kBase, "integrator = \"wilson-theta\"\n", "");
+  const auto b = io::parse_bridge(text, kName);
+  EXPECT_EQ(b.analysis.integrator, bridgepound::model::IntegratorKind::kExact) << "the default";
+  ASSERT_EQ(b.warnings.size(), 1u);
+  const std::string where = "bad.toml:" + std::to_string(line_of(text, "theta = 1.4"));
+  EXPECT_NE(b.warnings[0].find(where), std::string::npos) << b.warnings[0];
+  EXPECT_NE(b.warnings[0].find("analysis.theta = 1.4 has no effect"), std::string::npos) << b.warnings[0];
+  EXPECT_NE(b.warnings[0].find("\"exact\" (the default)"), std::string::npos) << b.warnings[0];
+  // From an option, it names the option.
+  const auto o = io::parse_bridge(kBase, kName, {{"analysis.alpha=-0.1", "--alpha -0.1"}});
+  ASSERT_EQ(o.warnings.size(), 1u);
+  EXPECT_EQ(o.warnings[0].rfind("--alpha -0.1: analysis.alpha = -0.1 has no effect", 0), 0u) << o.warnings[0];
+  EXPECT_TRUE(io::parse_bridge(kBase, kName).warnings.empty()) << "Wilson's theta with Wilson";
+}
+
+TEST(BridgeFile, ThetaAboveTenIsRejected) {
+  const std::string text = bptest::replace_once(kBase, "theta = 1.4", "theta = 1e300");
+  try {
+    io::parse_bridge(text, kName);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.info().key, "analysis.theta");
+    EXPECT_EQ(e.info().line, line_of(text, "theta = 1e300"));
+    EXPECT_NE(e.info().expected.find("<= 10"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BridgeFile, Model3WithoutItsDamperIsAnErrorUnlessZeroIsWritten) {
+  namespace model = bridgepound::model;
+  const auto b = io::parse_bridge(kBase, kName);
+  try {
+    model::build_model(b, model::ModelKind::kEquivalentDamper);
+    FAIL() << "model 3 without a damper ran";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.info().key, "abutments.left.equivalent_damping");
+    EXPECT_NE(e.info().expected.find("equivalent_damping = 0"), std::string::npos) << e.what();
+  }
+  for (const char* given : {"equivalent_damping = 0", "equivalent_damping_ratio = 0.05"}) {
+    const auto g = io::parse_bridge(insert_after(kBase, "[abutments]", given), kName);
+    EXPECT_NO_THROW(model::build_model(g, model::ModelKind::kEquivalentDamper)) << given;
+  }
+  // One side without: named.
+  const auto one = io::parse_bridge(kBase + "\n[abutments.right]\nequivalent_damping = 1e6\n", kName);
+  try {
+    model::build_model(one, model::ModelKind::kEquivalentDamper);
+    FAIL() << "the left side's damper was missing";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.info().key, "abutments.left.equivalent_damping");
+  }
+}

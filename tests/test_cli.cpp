@@ -46,6 +46,7 @@ source = "builtin:quiet?duration=1&dt=0.01"
 deck_velocity = 0.5
 
 [analysis]
+integrator = "wilson-theta"
 theta = 1.4
 dt = 0.01
 )";

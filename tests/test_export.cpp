@@ -57,6 +57,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 bp::model::BridgeSpec golden_bridge(ModelKind kind) {
   auto b = bptest::example_bridge();
   b.title = "The example bridge (golden test)";
+  b.analysis.integrator = bp::model::IntegratorKind::kWilsonTheta;  // the source study's method
   b.analysis.dt_s = 0.005;
   if (kind == ModelKind::kGapSpring) b.initial_deck_velocity_m_s = 0.3;
   return b;
@@ -964,6 +965,11 @@ TEST_F(ExportCli, WritesTheScriptToStdoutOrToANewFile) {
   Shell r = cli("export opensees bridge.toml --model 1");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.rfind("# bridgepound model 1 (gap-spring)", 0), 0u) << r.out.substr(0, 200);
+  // The default integrator (exact) has no OpenSees counterpart: Newmark's average acceleration.
+  EXPECT_TRUE(contains(r.out, "\nintegrator Newmark 0.5 0.25\n"));
+  EXPECT_TRUE(contains(r.out, "exact integrator is exported as Newmark"));
+  r = cli("export opensees bridge.toml --model 1 --integrator wilson-theta");
+  ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_TRUE(contains(r.out, "\nintegrator WilsonTheta 1.4\n"));
   r = cli("export opensees bridge.toml --model 2 --python --out m2.py");
   ASSERT_EQ(r.status, 0) << r.out;

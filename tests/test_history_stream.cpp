@@ -20,6 +20,7 @@ TEST(HistoryStream, StreamedFileEqualsTheOneFromMemory) {
   auto b = example_bridge();
   b.analysis.dt_s = 0.005;
   b.analysis.output_stride = 3;  // decimated, and the last step written too
+  b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 2e6;  // model 3
   const auto g = record_10s();
   for (auto kind : {bp::model::ModelKind::kGapSpring, bp::model::ModelKind::kClassicalImpact,
                     bp::model::ModelKind::kEquivalentDamper}) {

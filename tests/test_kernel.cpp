@@ -229,7 +229,9 @@ TEST(SampledRecord, SameResultsToTheLastBit) {
   for (auto kind : {ModelKind::kGapSpring, ModelKind::kClassicalImpact, ModelKind::kEquivalentDamper})
     for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kExact})
       for (const bool history : {true, false}) {
-        const auto m = bp::model::build_model(example_bridge(), kind);
+        auto b = example_bridge();
+        b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 2e6;  // model 3
+        const auto m = bp::model::build_model(b, kind);
         auto run_with = [&](const std::vector<double>* sampled, double sampled_dt) {
           bp::integrate::SolverSettings s;
           s.integrator = integrator;

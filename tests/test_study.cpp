@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include <unistd.h>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/study/study.hpp"
 #include "support.hpp"
@@ -172,3 +176,104 @@ TEST(FuzzRegression, AKeyVariedTwiceOrSetAndVariedIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A folder with the example bridge file rewritten to give each side its own gap.
+struct PerSideGaps {
+  fs::path dir = fs::temp_directory_path() / fmt::format("bridgepound-study-sides-{}", ::getpid());
+  PerSideGaps() {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::string text = bptest::slurp(kExampleDir + "/two-span-overcrossing.toml");
+    text = bptest::replace_once(text, "gap = 0.025 ", "# gap = 0.025 ");
+    text += "\n[abutments.left]\ngap = 0.01\n\n[abutments.right]\ngap = 0.04\n";
+    std::ofstream(dir / "bridge.toml") << text;
+  }
+  ~PerSideGaps() { fs::remove_all(dir); }
+  bp::study::StudySpec study(const std::string& text) const {
+    return bp::study::parse_study("bridge = \"bridge.toml\"\n" + text, "s.toml", dir.string());
+  }
+};
+
+/// The peak deck displacements of a study's rows, in case order.
+std::vector<std::string> column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  const auto at = std::find(header.begin(), header.end(), name) - header.begin();
+  std::vector<std::string> out;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string f;
+    for (long i = 0; std::getline(r, f, ','); ++i)
+      if (i == at) out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Study, AVariedKeyThatTheFileGivesPerSideSetsEverySide) {
+  const PerSideGaps b;
+  const auto s = b.study("models = [1]\nduration = 5.0\n[vary]\n\"abutments.gap\" = [0.002, 0.2]\n");
+  const std::string csv = bp::study::run_study(s, {});
+  const auto peaks = column(csv, "peak_abs_displacement_m");
+  ASSERT_EQ(peaks.size(), 2u);
+  EXPECT_NE(peaks[0], peaks[1]) << "the varied gap changes the results:\n" << csv;
+  // Row 2 equals a run with both gaps 0.2 m.
+  auto spec = bp::io::load_bridge_file((b.dir / "bridge.toml").string(),
+                                       bp::io::set_overrides({"abutments.left.gap=0.2", "abutments.right.gap=0.2",
+                                                              "motion.duration=5.0"}));
+  const auto a = bp::run::analyze(spec, bp::model::ModelKind::kGapSpring, false);
+  EXPECT_EQ(peaks[1], fmt::format("{}", a.result.deck_peak_abs_x_m));
+}
+
+TEST(Study, TogetherGroupsAdvanceTheirKeysInStep) {
+  const PerSideGaps b;
+  const auto s = b.study(R"(models = [1]
+duration = 5.0
+[vary]
+"abutments.stiffness" = [1e8, 2e8]
+[[together]]
+"abutments.left.gap" = { linear = ["0.5 in", "1.5 in"], points = 3 }
+"abutments.right.gap" = ["40 mm", "30 mm", "20 mm"]
+)");
+  ASSERT_EQ(s.vary.size(), 3u);
+  EXPECT_EQ(s.vary[1].dimension, s.vary[2].dimension);
+  EXPECT_NE(s.vary[0].dimension, s.vary[1].dimension);
+  EXPECT_EQ(s.vary[1].values[1], "'1 in'") << "a range with a unit keeps it";
+  const auto c = bp::study::cases(s);
+  ASSERT_EQ(c.size(), 2u * 3u) << "a group is one dimension";
+  EXPECT_EQ(c[1].values, (std::vector<std::size_t>{0, 1, 1}));
+  EXPECT_EQ(c[5].values, (std::vector<std::size_t>{1, 2, 2}));
+  const std::string csv = bp::study::run_study(s, {});
+  EXPECT_EQ(column(csv, "abutments.left.gap")[1], "1 in");
+  EXPECT_EQ(column(csv, "abutments.right.gap")[1], "30 mm");
+}
+
+TEST(Study, RangesWithUnitsAreCheckedAgainstTheKey) {
+  // Ends with units keep their unit, so the bridge file checks the dimension.
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1]
+[vary]
+"abutments.gap" = { linear = ["1 kg", "2 kg"], points = 2 }
+)");
+  EXPECT_THROW(bp::study::run_study(s, {}), bp::InputError);
+  // Mixed units are converted: the values in SI base units.
+  const auto m = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1]
+[vary]
+"abutments.gap" = { linear = ["0 in", "50.8 mm"], points = 3 }
+)");
+  EXPECT_EQ(m.vary[0].values[1], "'0.0254 m'");
+  expect_error("bridge = \"x.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = { linear = [\"0 in\", 0.05], points = 3 }\n",
+               "vary.abutments.gap", 4);
+  expect_error("bridge = \"x.toml\"\nmodels = [1]\n[[together]]\n\"abutments.gap\" = [1, 2]\n\"abutments.mass\" = [1]\n",
+               "together.abutments.mass", 5);
+  expect_error("bridge = \"x.toml\"\nmodels = [1]\n[[together]]\n\"abutments.gap\" = [1, 2]\n", "together", 3);
+}

@@ -74,6 +74,14 @@ ContactAnalysis analyze_contact(const model::BridgeSpec& bridge, ContactLaw law,
   } else {
     auto& b = a.base;
     b.bridge = bridge;
+    // The contact laws run on their own adaptive integrator: the step method's keys are idle.
+    for (const char* key : {"analysis.integrator", "analysis.theta", "analysis.gamma", "analysis.beta", "analysis.alpha"})
+      if (const auto it = bridge.origins.find(key); it != bridge.origins.end())
+        b.bridge.warnings.push_back(fmt::format(
+            "{}{}: {} has no effect: the {} contact law runs on the adaptive Dormand-Prince 5(4) integrator "
+            "(analysis.dt sets only its output grid)",
+            it->second.file, it->second.line > 0 ? fmt::format(":{}", it->second.line) : std::string(), key,
+            contact_law_name(law)));
     a.contact = build_contact_model(bridge, law);
     b.model = a.contact.model;
     b.record = record;

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "bridgepound/core/error.hpp"
@@ -301,6 +302,64 @@ void merge_override(toml::table& root, ParsedOverride& p, SourceTexts& texts, Un
   merge(root, p.snippet, "");
 }
 
+/// Keys of one table that say the same thing two ways: an override of one replaces the
+/// file's other.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 2> kOneOf = {
+    std::pair<std::string_view, std::string_view>{"equivalent_damping", "equivalent_damping_ratio"},
+    std::pair<std::string_view, std::string_view>{"damping", "damping_ratio"}};
+
+/// What an override means where the file says it more specifically: it sets every side it
+/// stands for. An override of abutments.K (or initial.K) removes the file's
+/// abutments.left.K and abutments.right.K (and, for the two ways of giving a damper, the
+/// other way too), and an override of one of kOneOf's keys removes the file's other in its
+/// table. Keys set by overrides are never removed: a more specific override still wins.
+void clear_shadowed(toml::table& root, const std::string& file, UndoLog* undo) {
+  auto from_file = [&](const toml::node* n) {
+    const auto& src = n->source();
+    return !src.path || *src.path == file;
+  };
+  auto erase_from_file = [&](toml::table& t, std::string_view key) {
+    const toml::node* n = t.get(key);
+    if (!n || !from_file(n)) return;
+    const toml::key k(key);
+    if (undo) undo->before_assign(t, k);
+    t.erase(key);
+  };
+  auto other_way = [](std::string_view key) -> std::string_view {
+    for (const auto& [a, b] : kOneOf) {
+      if (key == a) return b;
+      if (key == b) return a;
+    }
+    return {};
+  };
+  // Within one table: an override of one way removes the file's other way.
+  auto one_table = [&](toml::table& t) {
+    for (const auto& [a, b] : kOneOf) {
+      const toml::node* na = t.get(a);
+      const toml::node* nb = t.get(b);
+      if (na && nb && !from_file(na)) erase_from_file(t, b);
+      else if (na && nb && !from_file(nb)) erase_from_file(t, a);
+    }
+  };
+  for (const char* table : {"abutments", "initial", "pier"}) {
+    toml::table* t = root.get(table) ? root.get(table)->as_table() : nullptr;
+    if (!t) continue;
+    one_table(*t);
+    for (const char* side : {"left", "right"}) {
+      toml::table* st = t->get(side) ? t->get(side)->as_table() : nullptr;
+      if (!st) continue;
+      one_table(*st);
+      std::vector<std::string> common;  // the common keys an override set
+      for (const auto& [k, v] : *t)
+        if (!v.is_table() && !from_file(&v)) common.emplace_back(k.str());
+      for (const auto& k : common) {
+        erase_from_file(*st, k);
+        if (const std::string_view o = other_way(k); !o.empty()) erase_from_file(*st, o);
+      }
+    }
+  }
+}
+
 void apply_override(toml::table& root, const Override& o, SourceTexts& texts, UndoLog* undo = nullptr) {
   ParsedOverride p = parse_override(o);
   merge_override(root, p, texts, undo, false);
@@ -399,6 +458,7 @@ model::BridgeSpec parse_bridge(const std::string& text, const std::string& name,
   SourceTexts texts;
   texts.add(name, text);
   for (const auto& o : overrides) apply_override(root, o, texts);
+  clear_shadowed(root, name, nullptr);
   return read_bridge(root, texts, name, base_dir);
 }
 
@@ -417,6 +477,7 @@ BridgeCases::BridgeCases(const std::string& text, const std::string& name, const
     : impl_(std::make_unique<Impl>(Impl{name, base_dir, parse_toml(text, name), SourceTexts(), {}})) {
   impl_->texts.add(name, text);
   for (const auto& o : shared) apply_override(impl_->root, o, impl_->texts);
+  clear_shadowed(impl_->root, name, nullptr);
 }
 BridgeCases::~BridgeCases() = default;
 
@@ -446,6 +507,7 @@ model::BridgeSpec BridgeCases::instantiate(const std::vector<Override>& override
       merge_override(impl_->root, fresh.back(), texts, &undo, false);
     }
   }
+  clear_shadowed(impl_->root, impl_->name, &undo);
   return read_bridge(impl_->root, texts, impl_->name, impl_->base_dir);
 }
 
@@ -520,7 +582,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
       read_side(r, *st, prefix, a, own);
       // A side's damping given one way replaces the common value given the other way.
       if (own[side_key("equivalent_damping")]) a.equivalent_damping_ratio.reset();
-      if (own[side_key("equivalent_damping_ratio")]) a.equivalent_damping_N_s_per_m = 0.0;
+      if (own[side_key("equivalent_damping_ratio")]) a.equivalent_damping_N_s_per_m.reset();
       given |= own;
     }
     // Where each of the side's values was written, for errors found when a model is built.
@@ -626,6 +688,8 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
       b.analysis.theta = r.number(*n, "analysis.theta", units::kDimensionless);
       if (b.analysis.theta < 1.37 && b.analysis.integrator == model::IntegratorKind::kWilsonTheta)
         r.fail(n, "analysis.theta", "expected theta >= 1.37 (Wilson's method is unconditionally stable only there)");
+      if (!std::isfinite(b.analysis.theta) || b.analysis.theta > 10.0)
+        r.fail(n, "analysis.theta", "expected 1.37 <= theta <= 10 (a larger theta only adds numerical damping)");
     }
     if (const toml::node* n = an->get("gamma")) {
       b.analysis.gamma = r.number(*n, "analysis.gamma", units::kDimensionless);
@@ -646,6 +710,24 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
       b.analysis.dt_s = r.number(*n, "analysis.dt", units::kTime);
       if (b.analysis.dt_s <= 0.0) r.fail(n, "analysis.dt", "expected a time step > 0");
     }
+    // A parameter of another integrator than the one that runs has no effect: said, not
+    // silently dropped (a study may vary the integrator with [set] theta for its Wilson cases).
+    const model::IntegratorKind used = b.analysis.integrator;
+    const std::string used_text = std::string("\"") + model::integrator_name(used) + "\"" +
+                                  (an->get("integrator") ? "" : " (the default)");
+    auto unused = [&](const char* key, bool applies, const char* whose) {
+      const toml::node* n = an->get(key);
+      if (!n || applies) return;
+      const model::Origin o = r.origin(*n);
+      b.warnings.push_back(fmt::format("{}{}: analysis.{} = {} has no effect: it is {} and this analysis's "
+                                       "integrator is {}",
+                                       o.file, o.line > 0 ? fmt::format(":{}", o.line) : std::string(), key,
+                                       node_text(*n, texts), whose, used_text));
+    };
+    unused("theta", used == model::IntegratorKind::kWilsonTheta, "Wilson's theta");
+    unused("gamma", used == model::IntegratorKind::kNewmark, "Newmark's gamma");
+    unused("beta", used == model::IntegratorKind::kNewmark, "Newmark's beta");
+    unused("alpha", used == model::IntegratorKind::kHht, "HHT's alpha");
     if (const toml::node* n = an->get("output_stride")) {
       const long s = r.integer(*n, "analysis.output_stride");
       if (s < 1 || s > std::numeric_limits<int>::max())

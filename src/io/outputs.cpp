@@ -185,6 +185,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
   j["model"] = model::model_name(a.model.kind);
   j["title"] = a.bridge.title;
   j["bridge_file"] = a.bridge.file;
+  j["warnings"] = a.bridge.warnings;
   json integ = {{"name", model::integrator_name(a.settings.integrator)},
                 {"dt_s", a.settings.dt_s},
                 {"event_location", a.settings.locate_events}};

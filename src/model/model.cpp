@@ -28,7 +28,7 @@ ModelKind parse_model_kind(const std::string& text) {
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
   if (side.equivalent_damping_ratio)
     return *side.equivalent_damping_ratio * 2.0 * std::sqrt(side.stiffness_N_per_m * bridge.deck_mass_kg);
-  return side.equivalent_damping_N_s_per_m;
+  return side.equivalent_damping_N_s_per_m.value_or(0.0);
 }
 
 namespace {
@@ -56,6 +56,14 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     m.ground_springs = {{0, bridge.pier_stiffness_N_per_m, bridge.pier_stiffness_N_per_m}};
     if (c_pier > 0.0) m.ground_dashpots = {{0, c_pier}};
     const bool damper = kind == ModelKind::kEquivalentDamper;
+    // Model 3 without its damper would run as model 1 without a word.
+    if (damper)
+      for (const auto* s : {"left", "right"}) {
+        const AbutmentSpec& a = std::string(s) == "left" ? bridge.left : bridge.right;
+        require(bridge, a.equivalent_damping_N_s_per_m || a.equivalent_damping_ratio, s, "equivalent_damping",
+                "model 3 needs its equivalent damper (N s/m), or equivalent_damping_ratio; `bridgepound "
+                "calibrate` finds it, and equivalent_damping = 0 runs model 3 as model 1");
+      }
     const bool clamp = damper && bridge.damper == DamperVariant::kCompressionOnly;
     // Right: u = x_d - 0 closes at g_R; left: u = 0 - x_d closes at g_L.
     m.gaps.push_back({0, kGround, bridge.right.gap_m, bridge.right.stiffness_N_per_m,

@@ -34,7 +34,7 @@ struct Method {
 std::vector<VerifyRow> verify(const model::BridgeSpec& bridge, const motion::GroundMotion& motion, int levels) {
   model::BridgeSpec b = bridge;
   for (auto* a : {&b.left, &b.right})
-    if (a->equivalent_damping_N_s_per_m == 0.0 && !a->equivalent_damping_ratio) a->equivalent_damping_N_s_per_m = 2e6;
+    if (a->equivalent_damping_N_s_per_m.value_or(0.0) == 0.0 && !a->equivalent_damping_ratio) a->equivalent_damping_N_s_per_m = 2e6;
   const Method methods[] = {
       {"wilson-theta (theta = 1.4)", model::IntegratorKind::kWilsonTheta, 0.5, 0.25, 0.0},
       {"newmark (average acceleration)", model::IntegratorKind::kNewmark, 0.5, 0.25, 0.0},

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -57,6 +58,57 @@ std::string as_toml(const toml::node& n) {
 
 std::string number_text(double v) { return fmt::format("{}", v); }
 
+/// One end of a range: a number (SI), or "NUMBER UNIT" with its number, unit text and value in SI.
+struct RangeEnd {
+  double number = 0.0, si = 0.0;
+  std::string unit;
+  bool has_unit = false;
+  units::Dimension dimension;
+};
+
+std::optional<RangeEnd> range_end(const toml::node& n) {
+  RangeEnd e;
+  if (auto i = n.as_integer()) e.number = e.si = static_cast<double>(i->get());
+  else if (auto f = n.as_floating_point()) e.number = e.si = f->get();
+  else if (auto str = n.as_string()) {
+    const std::string& text = str->get();
+    units::Quantity q;
+    try {
+      q = units::parse_quantity(text);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+    std::size_t start = 0;
+    while (start < text.size() && text[start] == ' ') ++start;
+    const char* first = text.data() + start + (start < text.size() && text[start] == '+');
+    const auto [ptr, ec] = std::from_chars(first, text.data() + text.size(), e.number);
+    if (ec != std::errc()) return std::nullopt;
+    std::string unit(ptr, text.data() + text.size());
+    while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
+    while (!unit.empty() && unit.back() == ' ') unit.pop_back();
+    if (unit.empty()) return std::nullopt;  // "5": write it as a number
+    e.si = q.value_si, e.unit = unit, e.has_unit = true, e.dimension = q.dimension;
+  } else {
+    return std::nullopt;
+  }
+  return e;
+}
+
+/// The SI base units of a dimension as the unit parser reads them: "kg s^-2".
+std::string si_unit_text(units::Dimension d) {
+  std::string out;
+  auto add = [&](const char* name, int power) {
+    if (power == 0) return;
+    if (!out.empty()) out += ' ';
+    out += name;
+    if (power != 1) out += "^" + std::to_string(power);
+  };
+  add("kg", d.mass);
+  add("m", d.length);
+  add("s", d.time);
+  return out;
+}
+
 void read_range(const std::string& file, const std::string& key, const toml::table& t, Parameter& p) {
   for (const auto& [k, v] : t)
     if (k.str() != "log" && k.str() != "linear" && k.str() != "points")
@@ -69,15 +121,21 @@ void read_range(const std::string& file, const std::string& key, const toml::tab
     fail(file, &t, "vary." + key, "", "a range needs exactly one of log = [a, b] or linear = [a, b]");
   const toml::node* ends = lg ? lg : li;
   const auto* arr = ends->as_array();
-  auto num = [&](const toml::node* n) -> std::optional<double> {
-    if (!n) return std::nullopt;
-    if (auto i = n->as_integer()) return static_cast<double>(i->get());
-    if (auto f = n->as_floating_point()) return f->get();
-    return std::nullopt;
-  };
-  if (!arr || arr->size() != 2 || !num(arr->get(0)) || !num(arr->get(1)))
-    fail(file, ends, "vary." + key, value_text(*ends), "expected two numbers (SI), e.g. [1e7, 1e9]");
-  const double a = *num(arr->get(0)), b = *num(arr->get(1));
+  // Each end a number (SI) or a string with a unit ("0 in"); both ends alike.
+  std::optional<RangeEnd> ea, eb;
+  if (arr && arr->size() == 2) ea = range_end(*arr->get(0)), eb = range_end(*arr->get(1));
+  if (!ea || !eb)
+    fail(file, ends, "vary." + key, value_text(*ends),
+         "expected two numbers (SI) or two values with a unit, e.g. [1e7, 1e9] or [\"0 in\", \"4 in\"]");
+  if (ea->has_unit != eb->has_unit || !(ea->dimension == eb->dimension))
+    fail(file, ends, "vary." + key, value_text(*ends),
+         "both ends of a range in the same dimension, either both with a unit or both plain numbers (SI)");
+  // The values in the ends' own unit where both write the same one (so results.csv reads
+  // "1.25 in"), else in SI base units; always with the unit, so the bridge file checks
+  // its dimension.
+  const bool own_unit = ea->unit == eb->unit;
+  const double a = own_unit ? ea->number : ea->si, b = own_unit ? eb->number : eb->si;
+  const std::string unit = !ea->has_unit ? std::string() : own_unit ? ea->unit : si_unit_text(ea->dimension);
   if (!pts || !pts->as_integer() || pts->as_integer()->get() < 2 || pts->as_integer()->get() > 100000)
     fail(file, pts ? pts : &t, "vary." + key + ".points", pts ? value_text(*pts) : "",
          "expected a whole number of points, 2 to 100000");
@@ -96,7 +154,7 @@ void read_range(const std::string& file, const std::string& key, const toml::tab
   for (long i = 0; i < n; ++i) {
     const double f = static_cast<double>(i) / static_cast<double>(n - 1);
     const double v = i == n - 1 ? b : lg ? a * std::pow(b / a, f) : a + (b - a) * f;
-    p.values.push_back(number_text(v));
+    p.values.push_back(unit.empty() ? number_text(v) : as_toml(toml::value<std::string>(number_text(v) + " " + unit)));
   }
 }
 
@@ -137,10 +195,11 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
   StudySpec s;
   s.file = name;
   for (const auto& [k, v] : root) {
-    static const char* known[] = {"bridge", "models", "motions", "duration", "calibrate", "vary", "set"};
+    static const char* known[] = {"bridge", "models", "motions", "duration", "calibrate", "vary", "together", "set"};
     if (std::find(std::begin(known), std::end(known), k.str()) == std::end(known))
       fail(name, &v, std::string(k.str()), "",
-           "unknown key in a study file; expected one of: bridge, models, motions, duration, calibrate, vary, set");
+           "unknown key in a study file; expected one of: bridge, models, motions, duration, calibrate, vary, "
+           "together, set");
   }
   auto resolve = [&](const std::string& p) {
     if (p.rfind("builtin:", 0) == 0 || fs::path(p).is_absolute()) return p;
@@ -201,24 +260,62 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
       fail(name, node, std::string(where) + "." + key, value_text(*node),
            "each bridge key once in [vary] and [set]; it is already in [" + it->second + "]");
   };
+  // Each [vary] key is a dimension of the product, and so is each [[together]] group, whose
+  // keys advance together; the dimensions in the order they are written.
+  struct Dim {
+    toml::source_position at;
+    std::vector<Parameter> keys;
+  };
+  std::vector<Dim> dims;
+  auto parameter = [&](const std::string& key, const toml::node* node, const char* where) {
+    once(key, where, node);
+    Parameter p;
+    p.key = key;
+    if (const auto* arr = node->as_array()) {
+      if (arr->empty()) fail(name, node, std::string(where) + "." + key, "[]", "expected at least one value");
+      for (const auto& x : *arr) p.values.push_back(as_toml(x));
+    } else if (const auto* t = node->as_table()) {
+      read_range(name, key, *t, p);
+    } else {
+      fail(name, node, std::string(where) + "." + key, value_text(*node),
+           "expected a list of values or a range {log = [a, b], points = N}");
+    }
+    return p;
+  };
   if (const toml::node* v = root.get("vary")) {
     if (!v->as_table()) fail(name, v, "vary", value_text(*v), "expected a table [vary]");
-    for (const auto& [key, node] : flatten(*v->as_table())) {
-      once(key, "vary", node);
-      Parameter p;
-      p.key = key;
-      if (const auto* arr = node->as_array()) {
-        if (arr->empty()) fail(name, node, "vary." + key, "[]", "expected at least one value");
-        for (const auto& x : *arr) p.values.push_back(as_toml(x));
-      } else if (const auto* t = node->as_table()) {
-        read_range(name, key, *t, p);
-      } else {
-        fail(name, node, "vary." + key, value_text(*node),
-             "expected a list of values or a range {log = [a, b], points = N}");
+    for (const auto& [key, node] : flatten(*v->as_table()))
+      dims.push_back({node->source().begin, {parameter(key, node, "vary")}});
+  }
+  if (const toml::node* g = root.get("together")) {
+    const auto* arr = g->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      fail(name, g, "together", value_text(*g),
+           "expected [[together]] tables, each of bridge keys that advance together");
+    for (const auto& t : *arr) {
+      Dim d;
+      d.at = t.source().begin;
+      for (const auto& [key, node] : flatten(*t.as_table())) {
+        d.keys.push_back(parameter(key, node, "together"));
+        if (d.keys.size() == 1) d.at = node->source().begin;
+        if (d.keys.back().values.size() != d.keys.front().values.size())
+          fail(name, node, "together." + key, value_text(*node),
+               fmt::format("as many values as {} in its [[together]] group ({}); it has {}", d.keys.front().key,
+                           d.keys.front().values.size(), d.keys.back().values.size()));
       }
-      s.vary.push_back(std::move(p));
+      if (d.keys.size() < 2)
+        fail(name, &t, "together", value_text(t), "a [[together]] group of at least two keys (one goes in [vary])");
+      dims.push_back(std::move(d));
     }
   }
+  std::stable_sort(dims.begin(), dims.end(), [](const Dim& a, const Dim& b) {
+    return a.at.line != b.at.line ? a.at.line < b.at.line : a.at.column < b.at.column;
+  });
+  for (std::size_t d = 0; d < dims.size(); ++d)
+    for (auto& p : dims[d].keys) {
+      p.dimension = d;
+      s.vary.push_back(std::move(p));
+    }
   if (const toml::node* st = root.get("set")) {
     if (!st->as_table()) fail(name, st, "set", value_text(*st), "expected a table [set]");
     for (const auto& [key, node] : flatten(*st->as_table())) {
@@ -228,7 +325,8 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
   }
   // sweep builds every case before it runs one: the product must be of a size it can hold.
   double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size()));
-  for (const auto& p : s.vary) product *= static_cast<double>(p.values.size());
+  for (std::size_t i = 0; i < s.vary.size(); ++i)
+    if (i == 0 || s.vary[i].dimension != s.vary[i - 1].dimension) product *= static_cast<double>(s.vary[i].values.size());
   if (product > kMaxCases)
     fail(name, root.get("vary"), "vary", "",
          fmt::format("at most {} cases (motions x the values of each varied key x models); this study has {:.0f}",
@@ -248,15 +346,20 @@ StudySpec load_study(const std::string& path) {
 std::vector<Case> cases(const StudySpec& s) {
   std::vector<Case> out;
   const std::size_t nm = std::max<std::size_t>(1, s.motions.size());
-  std::vector<std::size_t> idx(s.vary.size(), 0);
+  // The dimensions: each one's first parameter and its number of values.
+  std::vector<std::size_t> first, size;
+  for (std::size_t i = 0; i < s.vary.size(); ++i)
+    if (i == 0 || s.vary[i].dimension != s.vary[i - 1].dimension) first.push_back(i), size.push_back(s.vary[i].values.size());
+  std::vector<std::size_t> idx(first.size(), 0), values(s.vary.size(), 0);
   for (std::size_t m = 0; m < nm; ++m) {
     std::fill(idx.begin(), idx.end(), 0);
     while (true) {
-      for (auto kind : s.models) out.push_back({out.size(), m, idx, kind});
-      // Odometer: the last parameter varies fastest.
-      int p = static_cast<int>(idx.size()) - 1;
-      while (p >= 0 && ++idx[p] == s.vary[p].values.size()) idx[p--] = 0;
-      if (p < 0) break;
+      for (std::size_t i = 0; i < s.vary.size(); ++i) values[i] = idx[s.vary[i].dimension];
+      for (auto kind : s.models) out.push_back({out.size(), m, values, kind});
+      // Odometer: the last dimension varies fastest.
+      int d = static_cast<int>(idx.size()) - 1;
+      while (d >= 0 && ++idx[d] == size[d]) idx[d--] = 0;
+      if (d < 0) break;
     }
   }
   return out;

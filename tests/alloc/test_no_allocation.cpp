@@ -31,7 +31,8 @@ namespace bp = bridgepound;
 /// soil in model 2 (its switches are checked every step).
 bp::model::BridgeSpec bridge() {
   auto b = bptest::example_bridge();
-  for (auto* a : {&b.left, &b.right}) a->gap_m = 10.0, a->tension_stiffness_N_per_m = 0.5e8;
+  for (auto* a : {&b.left, &b.right})
+    a->gap_m = 10.0, a->tension_stiffness_N_per_m = 0.5e8, a->equivalent_damping_N_s_per_m = 2e6;
   return b;
 }
 

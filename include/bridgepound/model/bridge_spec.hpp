@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bridgepound/motion/ground_motion.hpp"
 
@@ -37,15 +38,17 @@ struct AbutmentSpec {
   std::optional<double> restitution;       ///< model 2, 0 <= e <= 1
   std::optional<double> impact_stiffness_N_per_m;      ///< model 2 contact laws linear, kelvin-voigt
   std::optional<double> hertz_stiffness_N_per_m1_5;    ///< model 2 contact laws hertz, hertzdamp, jankowski
-  double equivalent_damping_N_s_per_m = 0.0;          ///< model 3
-  std::optional<double> equivalent_damping_ratio;     ///< model 3, deck-on-abutment basis
+  /// Model 3: given in N s/m, or as a ratio (deck-on-abutment basis); model 3 needs one of
+  /// them (0 written for none).
+  std::optional<double> equivalent_damping_N_s_per_m;
+  std::optional<double> equivalent_damping_ratio;
   double initial_velocity_m_s = 0.0;       ///< model 2
   double initial_displacement_m = 0.0;     ///< model 2
 };
 
 /// Solver settings, apart from the model so a sweep can vary them.
 struct AnalysisSpec {
-  IntegratorKind integrator = IntegratorKind::kWilsonTheta;
+  IntegratorKind integrator = IntegratorKind::kExact;  ///< converged at any dt; the source study used kWilsonTheta
   double theta = 1.4;
   double gamma = 0.5;       ///< Newmark
   double beta = 0.25;       ///< Newmark
@@ -84,6 +87,11 @@ struct BridgeSpec {
   /// Where the motion keys came from, so errors found later (reading the record) can name
   /// the file and line or the option.
   std::map<std::string, Origin> origins;
+
+  /// Values given that cannot take effect (an integrator's parameter where another
+  /// integrator runs), each a sentence naming its file and line or option. The command line
+  /// prints them and summary.json lists them.
+  std::vector<std::string> warnings;
 
   /// c_p in N s/m: given directly, or 2 zeta sqrt(k_p m_d), or 0.
   double pier_damping() const;

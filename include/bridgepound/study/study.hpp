@@ -11,7 +11,10 @@
 ///   [vary]                                       # any bridge key: a list, or a range
 ///   "abutments.stiffness" = { log = [1e7, 1e9], points = 9 }
 ///   "abutments.restitution" = [0.4, 0.6, 0.8]
-///   "abutments.gap" = { linear = [0.0, 0.05], points = 6 }
+///   "abutments.gap" = { linear = ["0 in", "2 in"], points = 6 }    # ends with a unit
+///   [[together]]                                 # keys that advance together (one dimension)
+///   "abutments.left.gap" = [0.01, 0.02, 0.03]
+///   "abutments.right.gap" = [0.03, 0.02, 0.01]
 ///   [set]                                        # fixed overrides of any bridge key
 ///   "analysis.dt" = 0.005
 
@@ -29,6 +32,9 @@ namespace bridgepound::study {
 struct Parameter {
   std::string key;
   std::vector<std::string> values;
+  /// Its dimension of the product: a [vary] key has one of its own, the keys of a
+  /// [[together]] group share one (and have as many values). Ascending in StudySpec::vary.
+  std::size_t dimension = 0;
 };
 
 struct StudySpec {
@@ -54,8 +60,8 @@ struct Case {
   model::ModelKind model = model::ModelKind::kGapSpring;
 };
 
-/// Every case, in the order of results.csv: motions outermost, then the varied parameters
-/// in file order (the first varies slowest), then the models.
+/// Every case, in the order of results.csv: motions outermost, then the dimensions ([vary]
+/// keys and [[together]] groups) in file order (the first varies slowest), then the models.
 std::vector<Case> cases(const StudySpec& s);
 
 struct Options {
