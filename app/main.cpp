@@ -314,6 +314,7 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   opt.jobs = jobs;
   opt.done = &journal.done();
   opt.on_row = [&journal](std::size_t i, const std::string& row) { journal.append(i, row); };
+  opt.warn = [](const std::string& w) { bp::cli::print_warnings({w}); };
   if (resume && !journal.done().empty())
     fmt::print("resuming {}: {} cases already finished\n", study_file, journal.done().size());
   ProgressBar bar;
@@ -403,9 +404,9 @@ int cmd_motion(const std::string& source, const std::string& format, const std::
   else if (format == "two-column") req.format = bp::motion::Format::kTwoColumn;
   else if (format == "single-column") req.format = bp::motion::Format::kSingleColumn;
   else throw bp::InputError({"command line", 0, "--format", format, "expected auto, at2, two-column or single-column"});
-  if (units == "g") req.units = bp::motion::AccelUnits::kG;
-  else if (units == "m/s2") req.units = bp::motion::AccelUnits::kMetersPerSecond2;
-  else throw bp::InputError({"command line", 0, "--units", units, "expected g or m/s2"});
+  const auto u = bp::motion::parse_accel_units(units);
+  if (!u) throw bp::InputError({"command line", 0, "--units", units, "expected g, m/s2, cm/s2 (gal), in/s2 or ft/s2"});
+  req.units = *u;
   const auto m = bp::motion::read_motion(req);
   const double g = bp::units::kStandardGravity_m_s2;
   fmt::print("source:      {}\n", m.source);
@@ -494,7 +495,7 @@ int main(int argc, char** argv) {
                                               "without an argument, the list of built-in records");
   motion->add_option("SOURCE", motion_source, "A record file or builtin:NAME[?key=value&...]");
   motion->add_option("--format", motion_format, "auto | at2 | two-column | single-column");
-  motion->add_option("--units", motion_units, "Units of files that do not say: g | m/s2");
+  motion->add_option("--units", motion_units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
   motion->add_option("--dt", motion_dt, "Time step of a single-column file, s");
 
   const auto export_cmd = bridgepound::cli::add_export_command(app, kVersion);

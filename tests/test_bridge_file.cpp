@@ -533,7 +533,7 @@ TEST(BridgeFile, RejectsUnknownChoices) {
   expect_replacement_rejected("integrator = \"wilson-theta\"", "integrator = \"leapfrog\"",
                               "analysis.integrator", "leapfrog");
   expect_insertion_rejected("[motion]", "format = \"csv\"", "motion.format", "csv");
-  expect_insertion_rejected("[motion]", "units = \"ft/s2\"", "motion.units", "ft/s2");
+  expect_insertion_rejected("[motion]", "units = \"km/h/s\"", "motion.units", "km/h/s");
   expect_insertion_rejected("[abutments]", "equivalent_damper = \"sticky\"", "abutments.equivalent_damper",
                             "sticky");
 }

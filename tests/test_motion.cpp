@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -233,12 +235,12 @@ TEST(At2, UnitsFromTheHeader) {
 
 TEST(At2Errors, UnknownUnits) {
   const auto e = expect_input_error([] {
-    bm::parse_at2(at2_text("NPTS=  7, DT= .01 SEC", "ACCELERATION IN UNITS OF FT/S/S", kSeven),
+    bm::parse_at2(at2_text("NPTS=  7, DT= .01 SEC", "ACCELERATION IN UNITS OF KM/H/S", kSeven),
                   "units.at2");
   });
   EXPECT_EQ(e.info().file, "units.at2");
   EXPECT_EQ(e.info().line, 3);
-  EXPECT_EQ(e.info().value, "FT/S/S");
+  EXPECT_EQ(e.info().value, "KM/H/S");
   EXPECT_TRUE(contains(e.what(), "units.at2:3:")) << e.what();
 }
 
@@ -754,3 +756,61 @@ TEST(FuzzRegression, ARecordWhoseDurationOverflowsIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The values of kSeven as the file's unit reads them, in m/s2: value for value what
+/// accel_to_si gives (so gal divided by 100, to the bit).
+std::vector<double> seven_in(bm::AccelUnits u) {
+  std::vector<double> out;
+  for (const auto& t : kSeven) out.push_back(bm::accel_to_si(std::stod(t), u));
+  return out;
+}
+
+}  // namespace
+
+TEST(At2, UnitsNamedWithoutTheWordUnits) {
+  using U = bm::AccelUnits;
+  const std::pair<const char*, U> cases[] = {
+      {"ACCELERATION IN GAL", U::kCentimetersPerSecond2}, {"ACCELERATION (CM/S/S)", U::kCentimetersPerSecond2},
+      {"ACCEL. CM/S2, FILTERED", U::kCentimetersPerSecond2}, {"ACCELERATION IN IN/S/S", U::kInchesPerSecond2},
+      {"ACCELERATION TIME SERIES (FT/SEC/SEC)", U::kFeetPerSecond2}, {"ACCELERATION IN UNITS OF IN/S^2", U::kInchesPerSecond2},
+      {"The units are (g)", U::kG}};
+  for (const auto& [line, units] : cases) {
+    const auto m = bm::parse_at2(at2_text("NPTS=  7, DT= .01 SEC", line, kSeven), "u.at2");
+    EXPECT_EQ(m.accel_m_s2, seven_in(units)) << line;
+  }
+  // Two units named: which one is meant cannot be told.
+  EXPECT_THROW(bm::parse_at2(at2_text("NPTS=  7, DT= .01 SEC", "ACCELERATION IN GAL (M/S/S)", kSeven), "two.at2"),
+               InputError);
+}
+
+TEST(Motion, AGalRecordIsTheSameRecordInMetresPerSecondSquaredOver100ToTheBit) {
+  std::string gal, si;
+  for (std::size_t i = 0; i < kSeven.size(); ++i) {
+    const double v = std::stod(kSeven[i]);
+    gal += fmt::format("{} {}\n", 0.01 * static_cast<double>(i), v);
+    si += fmt::format("{} {}\n", 0.01 * static_cast<double>(i), v / 100.0);  // shortest round trip
+  }
+  const auto a = bm::parse_two_column(gal, "gal.txt", bm::AccelUnits::kCentimetersPerSecond2);
+  const auto b = bm::parse_two_column(si, "si.txt", bm::AccelUnits::kMetersPerSecond2);
+  EXPECT_EQ(a.accel_m_s2, b.accel_m_s2);
+  // Each unit by its name, as motion.units takes it.
+  for (const char* name : {"g", "m/s2", "m/s^2", "cm/s2", "gal", "in/s2", "in/s/s", "ft/s2", "ft/s^2"})
+    EXPECT_TRUE(bm::parse_accel_units(name).has_value()) << name;
+  for (const char* name : {"G", "mm/s2", "in/s", "kips", ""}) EXPECT_FALSE(bm::parse_accel_units(name).has_value()) << name;
+  EXPECT_EQ(bm::accel_to_si(1.0, bm::AccelUnits::kInchesPerSecond2), 0.0254);
+  EXPECT_EQ(bm::accel_to_si(1.0, bm::AccelUnits::kFeetPerSecond2), 0.3048);
+}
+
+TEST(At2, ADtInMillisecondsIsHonouredAndAnotherUnitRefused) {
+  const auto ms = bm::parse_at2(at2_text("NPTS=  7, DT= 10 MSEC", "UNITS OF G", kSeven), "ms.at2");
+  EXPECT_EQ(ms.dt_s, 0.01);
+  const auto sec = bm::parse_at2(at2_text("NPTS=  7, DT= .01 SECONDS", "UNITS OF G", kSeven), "s.at2");
+  EXPECT_EQ(sec.dt_s, 0.01);
+  const auto e = expect_input_error(
+      [] { bm::parse_at2(at2_text("NPTS=  7, DT= 0.5 MIN", "UNITS OF G", kSeven), "min.at2"); });
+  EXPECT_EQ(e.info().line, 4);
+  EXPECT_EQ(e.info().value, "MIN");
+  EXPECT_NE(e.info().expected.find("MSEC"), std::string::npos);
+}

@@ -267,9 +267,9 @@ TEST(UnitsParseQuantityErrors, UnknownUnitNamesItAndListsKnownOnes) {
     rest = rest.substr(comma + 2);
   }
   listed.push_back(rest);
-  const std::vector<std::string> expected = {"kg", "t",  "g",  "kip", "lb",  "lbf", "N",  "kN",
-                                             "MN", "m",  "mm", "cm",  "km",  "in",  "ft", "s",
-                                             "ms", "min", "Hz", "J",  "kJ",  "Pa",  "kPa", "MPa"};
+  const std::vector<std::string> expected = {
+      "kg", "t",  "g",  "gal", "kip", "kips", "k",    "lb",   "lbf",  "N",  "kN", "MN", "m",  "mm",  "cm", "km",
+      "in", "inch", "inches", "ft", "foot", "feet", "s", "ms", "min", "Hz", "J",  "kJ", "Pa", "kPa", "MPa"};
   EXPECT_EQ(listed, expected) << message;
   EXPECT_NE(quantity_error("5 kN/furlong").find("'furlong'"), std::string::npos);
   EXPECT_NE(quantity_error("5 gram").find("'gram'"), std::string::npos);
@@ -404,6 +404,28 @@ TEST(UnitsParseSi, DimensionlessExpectedRejectsUnits) {
 TEST(UnitsParseSi, ParseErrorsPassThrough) {
   EXPECT_NE(si_error("5 furlong", u::kLength).find("'furlong'"), std::string::npos);
   EXPECT_NE(si_error("nan", u::kLength).find("not finite"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Units, AliasesEngineersWrite) {
+  EXPECT_EQ(u::parse_si("850 kips/inch", u::kStiffness), u::parse_si("850 kip/in", u::kStiffness));
+  EXPECT_EQ(u::parse_si("850 k/in", u::kStiffness), u::parse_si("850 kip/in", u::kStiffness));
+  EXPECT_EQ(u::parse_si("2 inches", u::kLength), 2 * kInch);
+  EXPECT_EQ(u::parse_si("3 feet", u::kLength), 3 * kFoot);
+  EXPECT_EQ(u::parse_si("1 foot", u::kLength), kFoot);
+  EXPECT_EQ(u::parse_si("250 gal", u::kAcceleration), 2.5);
+  EXPECT_DOUBLE_EQ(u::parse_si("1800 kip/g", u::kMass), 1800 * kKip / kGee);
+}
+
+TEST(Units, AWeightWhereAMassIsExpectedSuggestsDividingByG) {
+  const std::string m = si_error("1800 kip", u::kMass);
+  EXPECT_NE(m.find("is a force (N); expected a mass (kg)"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"1800 kip/g\""), std::string::npos) << m;
+  // No such hint for other mix-ups.
+  EXPECT_EQ(si_error("1800 kg", u::kForce).find("/g"), std::string::npos);
 }
 
 }  // namespace

@@ -196,8 +196,38 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
       r.c_eq_N_s_per_m = std::abs(m.second) < std::abs(fv[best]) ? std::exp(m.first) : std::exp(sv[best]);
     }
   }
+  if (r.reached && r.c_eq_N_s_per_m > 0.0) {
+    // The slope at the root, and what a 1 % larger target would ask of c_eq.
+    constexpr double kStep = 1e-3;
+    const double c = r.c_eq_N_s_per_m, up = c * std::exp(kStep), down = c * std::exp(-kStep);
+    const double l_up = loss(up), l_down = loss(down), l_mid = loss(c);
+    const double right = (l_up - l_mid) / (up - c), left = (l_mid - l_down) / (c - down);
+    r.certainty.slope_J_per_N_s_m = (l_up - l_down) / (up - down);
+    r.certainty.smooth = std::abs(right - left) <= 0.5 * std::max(std::abs(right), std::abs(left));
+    r.certainty.c_change_per_percent_target = 0.01 * target / (c * r.certainty.slope_J_per_N_s_m);
+  } else if (!r.reached) {
+    r.certainty.slope_J_per_N_s_m = r.certainty.c_change_per_percent_target = std::nan("");
+  }
+  int check_runs = 0;
+  if (s.step_check && bridge.analysis.integrator != model::IntegratorKind::kExact) {
+    // Not exact: the same calibration at half the step says whether c_eq has converged.
+    model::BridgeSpec fine = bridge;
+    fine.analysis.dt_s = settings.dt_s / 2.0;
+    Settings once = s;
+    once.step_check = false;
+    const Result f = calibrate(fine, record, once);
+    check_runs = f.model3_runs;
+    auto& k = r.step_check;
+    k.done = true;
+    k.dt_s = fine.analysis.dt_s;
+    k.c_eq_N_s_per_m = f.c_eq_N_s_per_m;
+    k.reached = f.reached;
+    k.change_rel = r.c_eq_N_s_per_m > 0.0 ? std::abs(f.c_eq_N_s_per_m - r.c_eq_N_s_per_m) / r.c_eq_N_s_per_m
+                                         : (f.c_eq_N_s_per_m > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+    k.converged = k.change_rel <= kStepCheckTolerance && f.reached == r.reached;
+  }
   r.model3 = run::analyze(with_damper(bridge, r.c_eq_N_s_per_m), model::ModelKind::kEquivalentDamper, record, true);
-  r.model3_runs = runs + 1;
+  r.model3_runs = runs + 1 + check_runs;
   r.achieved_deck_loss_J = r.model3.result.energy.equivalent_damper_J;
   const Ratios z = damping_ratios(bridge, r.c_eq_N_s_per_m);
   r.zeta_deck_on_abutment = z.deck_on_abutment;

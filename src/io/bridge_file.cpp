@@ -533,12 +533,14 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   const toml::node* dm = deck->get("mass");
   if (!dm) missing("deck.mass", "the deck mass (kg)");
   b.deck_mass_kg = r.number(*dm, "deck.mass", units::kMass);
+  b.origins["deck.mass"] = r.origin(*dm);
   if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
 
   // [pier]
   const toml::table* pier = table_at(r, root, "pier", "pier");
   if (!pier) missing("pier.stiffness", "the pier stiffness (N/m) in [pier]");
   check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping"});
+  for (const auto& [k, v] : *pier) b.origins["pier." + std::string(k.str())] = r.origin(v);
   const toml::node* ps = pier->get("stiffness");
   if (!ps) missing("pier.stiffness", "the pier stiffness (N/m)");
   b.pier_stiffness_N_per_m = r.number(*ps, "pier.stiffness", units::kStiffness);
@@ -565,6 +567,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   model::AbutmentSpec both;
   read_side(r, *ab, "abutments.", both, common);
   if (const toml::node* n = ab->get("equivalent_damper")) {
+    b.origins["abutments.equivalent_damper"] = r.origin(*n);
     const std::string v = r.string(*n, "abutments.equivalent_damper");
     if (v == "plain") b.damper = model::DamperVariant::kPlain;
     else if (v == "compression-only") b.damper = model::DamperVariant::kCompressionOnly;
@@ -628,10 +631,9 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
     }
     if (const toml::node* n = mo->get("format")) b.motion.format = parse_format(r, *n);
     if (const toml::node* n = mo->get("units")) {
-      const std::string u = r.string(*n, "motion.units");
-      if (u == "g") b.motion.units = motion::AccelUnits::kG;
-      else if (u == "m/s2" || u == "m/s^2") b.motion.units = motion::AccelUnits::kMetersPerSecond2;
-      else r.fail(n, "motion.units", "expected \"g\" or \"m/s2\"");
+      const auto u = motion::parse_accel_units(r.string(*n, "motion.units"));
+      if (!u) r.fail(n, "motion.units", "expected \"g\", \"m/s2\", \"cm/s2\" (or \"gal\"), \"in/s2\" or \"ft/s2\"");
+      b.motion.units = *u;
     }
     if (const toml::node* n = mo->get("dt")) {
       b.motion.dt_s = r.number(*n, "motion.dt", units::kTime);
@@ -651,6 +653,14 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   if (const toml::table* in = table_at(r, root, "initial", "initial")) {
     check_keys(r, *in, "initial.", {"deck_displacement", "deck_velocity", "abutment_velocity",
                                     "abutment_displacement", "left", "right"});
+    for (const char* k : {"deck_displacement", "deck_velocity"})
+      if (const toml::node* n = in->get(k)) b.origins["initial." + std::string(k)] = r.origin(*n);
+    for (const char* side : {"left", "right"})
+      for (const std::string_view k : kInitialSideKeys) {
+        const toml::table* st = in->get(side) ? in->get(side)->as_table() : nullptr;
+        const toml::node* n = st && st->get(k) ? st->get(k) : in->get(k);
+        if (n) b.origins["initial." + std::string(side) + "." + std::string(k)] = r.origin(*n);
+      }
     if (const toml::node* n = in->get("deck_displacement"))
       b.initial_deck_displacement_m = r.number(*n, "initial.deck_displacement", units::kLength);
     if (const toml::node* n = in->get("deck_velocity"))

@@ -280,6 +280,21 @@ nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Set
       {"roots", c.roots},
       {"reached", c.reached},
       {"iterations", c.model3_runs},
+      {"certainty", c.reached ? json{{"slope_dL3_dc_J_per_N_s_m", c.certainty.slope_J_per_N_s_m},
+                                     {"smooth_at_root", c.certainty.smooth},
+                                     {"c_eq_change_rel_per_percent_target", c.certainty.c_change_per_percent_target}}
+                              : json{{"why", "not reached: no root to be sure of"}}},
+      {"step_check", c.step_check.done
+                         ? json{{"dt_s", c.step_check.dt_s},
+                                {"equivalent_damping_N_s_m", c.step_check.c_eq_N_s_per_m},
+                                {"reached", c.step_check.reached},
+                                {"change_rel", c.step_check.change_rel},
+                                {"converged", c.step_check.converged},
+                                {"tolerance_rel", calibrate::kStepCheckTolerance}}
+                         : json{{"done", false},
+                                {"why", c.model2.bridge.analysis.integrator == model::IntegratorKind::kExact
+                                            ? "the exact integrator: c_eq does not depend on dt"
+                                            : "not asked for"}}},
       {"search", {{"basis", "zeta = c / (2 sqrt(k_R m_d))"},
                   {"zeta_min", s.zeta_min},
                   {"zeta_max", s.zeta_max},

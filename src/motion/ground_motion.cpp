@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/units/units.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -26,6 +27,42 @@
 #endif
 
 namespace bridgepound::motion {
+
+const char* accel_units_name(AccelUnits units) {
+  switch (units) {
+    case AccelUnits::kG: return "g";
+    case AccelUnits::kMetersPerSecond2: return "m/s2";
+    case AccelUnits::kCentimetersPerSecond2: return "cm/s2";
+    case AccelUnits::kInchesPerSecond2: return "in/s2";
+    case AccelUnits::kFeetPerSecond2: return "ft/s2";
+  }
+  return "?";
+}
+
+std::optional<AccelUnits> parse_accel_units(std::string_view text) {
+  if (text == "g") return AccelUnits::kG;
+  if (text == "gal" || text == "Gal") return AccelUnits::kCentimetersPerSecond2;
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return std::nullopt;
+  const std::string_view length = text.substr(0, slash), per = text.substr(slash);
+  if (per != "/s2" && per != "/s^2" && per != "/s/s") return std::nullopt;
+  if (length == "m") return AccelUnits::kMetersPerSecond2;
+  if (length == "cm") return AccelUnits::kCentimetersPerSecond2;
+  if (length == "in") return AccelUnits::kInchesPerSecond2;
+  if (length == "ft") return AccelUnits::kFeetPerSecond2;
+  return std::nullopt;
+}
+
+double accel_to_si(double value, AccelUnits units) {
+  switch (units) {
+    case AccelUnits::kG: return value * bridgepound::units::kStandardGravity_m_s2;
+    case AccelUnits::kMetersPerSecond2: return value;
+    case AccelUnits::kCentimetersPerSecond2: return value / 100.0;
+    case AccelUnits::kInchesPerSecond2: return value * 0.0254;
+    case AccelUnits::kFeetPerSecond2: return value * 0.3048;
+  }
+  return value;
+}
 
 #if BRIDGEPOUND_AVX2_SAMPLE
 namespace {

@@ -136,15 +136,11 @@ double data_value(std::string_view token, const std::string& name, long line,
   fail(name, line, token, std::string("a number (") + what + ")");
 }
 
-double units_factor(AccelUnits units) {
-  return units == AccelUnits::kG ? units::kStandardGravity_m_s2 : 1.0;
-}
-
-/// An acceleration token converted to m/s2 with `factor`: a value finite in the file's
-/// units can overflow in SI (1.7e308 g), which is refused like a non-finite one.
+/// An acceleration token converted to m/s2: a value finite in the file's units can
+/// overflow in SI (1.7e308 g), which is refused like a non-finite one.
 double accel_value(std::string_view token, const std::string& name, long line, const char* what,
-                   double factor) {
-  const double v = data_value(token, name, line, what) * factor;
+                   AccelUnits units) {
+  const double v = accel_to_si(data_value(token, name, line, what), units);
   if (!std::isfinite(v)) {
     fail(name, line, token, std::string("a finite number (") + what +
                                 "), not one that overflows when converted to m/s2");
@@ -239,7 +235,21 @@ NptsDt parse_npts_dt(const Line& line, const std::string& name) {
       search = dt_pos + 2;
     }
     if (eq == std::string::npos) fail(name, line.number, trim(line.text), expected);
-    out.dt_s = parse_dt(number_token(u, skip_blanks(u, eq + 1)), name, line.number);
+    const std::size_t at = skip_blanks(u, eq + 1);
+    const std::string_view token = number_token(u, at);
+    out.dt_s = parse_dt(token, name, line.number);
+    // The unit written after it, if any: seconds, or milliseconds; any other is refused.
+    std::size_t w = skip_blanks(u, at + token.size());
+    const std::size_t w0 = w;
+    while (w < u.size() && is_alpha(u[w])) ++w;
+    const std::string unit = u.substr(w0, w - w0);
+    if (unit == "MSEC" || unit == "MS" || unit == "MILLISEC" || unit == "MILLISECONDS") {
+      out.dt_s = parse_dt(format_double(out.dt_s / 1000.0), name, line.number);
+    } else if (!unit.empty() && unit != "SEC" && unit != "SECS" && unit != "S" && unit != "SECOND" &&
+               unit != "SECONDS") {
+      fail(name, line.number, std::string_view(line.text).substr(w0, w - w0),
+           "DT's unit as SEC (seconds) or MSEC (milliseconds), or none (seconds)");
+    }
     return out;
   }
   // Numbers-first form: "4000    0.0100    NPTS, DT".
@@ -251,52 +261,64 @@ NptsDt parse_npts_dt(const Line& line, const std::string& name) {
   return out;
 }
 
-/// Units named on an AT2 header line ("ACCELERATION TIME SERIES IN UNITS OF G",
-/// "The units are (g)"). Returns the factor to m/s2, or nothing if the line does not say
-/// UNITS; unknown units are an error.
-std::optional<double> parse_units(const Line& line, const std::string& name) {
+/// An acceleration unit as header lines spell it ("G", "GAL", "CM/S/S", "(CM/S2)", "IN/S/S").
+std::optional<AccelUnits> header_unit(const std::string& word) {
+  static const char* const kG[] = {"G", "GS"};
+  static const char* const kGal[] = {"GAL", "GALS"};
+  static const char* const kPer2[] = {"/S/S", "/S^2", "/S2", "/S**2", "/SEC/SEC", "/SEC^2", "/SEC2", "/SEC**2"};
+  const auto in = [&word](const auto& list) {
+    return std::any_of(std::begin(list), std::end(list), [&word](const char* s) { return word == s; });
+  };
+  if (in(kG)) return AccelUnits::kG;
+  if (in(kGal)) return AccelUnits::kCentimetersPerSecond2;
+  const std::size_t slash = word.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  const std::string length = word.substr(0, slash), per = word.substr(slash);
+  if (!std::any_of(std::begin(kPer2), std::end(kPer2), [&per](const char* s) { return per == s; })) return std::nullopt;
+  if (length == "M") return AccelUnits::kMetersPerSecond2;
+  if (length == "CM") return AccelUnits::kCentimetersPerSecond2;
+  if (length == "IN") return AccelUnits::kInchesPerSecond2;
+  if (length == "FT") return AccelUnits::kFeetPerSecond2;
+  return std::nullopt;
+}
+
+/// Units named on an AT2 header line: the word after UNIT(S) [OF|ARE|IN|IS] ("ACCELERATION
+/// TIME SERIES IN UNITS OF G", "The units are (g)"), which must be one; or else any word of
+/// the line that is one ("ACCELERATION IN GAL", "(CM/S/S)"), where one unit is named.
+/// Nothing where the line names none: motion.units then.
+std::optional<AccelUnits> parse_units(const Line& line, const std::string& name) {
   const std::string u = upper(line.text);
-  std::size_t pos = 0;
-  while ((pos = u.find("UNIT", pos)) != std::string::npos) {
-    const bool starts_word = pos == 0 || !is_alpha(u[pos - 1]);
-    std::size_t i = pos + 4;
-    if (i < u.size() && u[i] == 'S') ++i;
-    if (starts_word && (i >= u.size() || !is_alpha(u[i]))) break;
-    pos += 4;
-  }
-  if (pos == std::string::npos) return std::nullopt;
-  std::size_t i = pos + 4;
-  if (i < u.size() && u[i] == 'S') ++i;
   const auto is_unit_char = [](char c) {
     return is_alpha(c) || (c >= '0' && c <= '9') || c == '/' || c == '^' || c == '*';
   };
-  std::string word;
-  while (i < u.size()) {
-    while (i < u.size() && (is_space(u[i]) || u[i] == ':' || u[i] == '=' || u[i] == '(' ||
-                            u[i] == '[')) {
-      ++i;
-    }
+  std::vector<std::string> words;
+  for (std::size_t i = 0; i < u.size();) {
+    while (i < u.size() && !is_unit_char(u[i])) ++i;
     const std::size_t start = i;
     while (i < u.size() && is_unit_char(u[i])) ++i;
-    word = u.substr(start, i - start);
-    if (word == "OF" || word == "ARE" || word == "IN" || word == "IS") continue;
-    break;
+    if (i > start) words.push_back(u.substr(start, i - start));
   }
-  static const char* const kG[] = {"G", "GS"};
-  static const char* const kCm[] = {"CM/S/S", "CM/S^2",     "CM/S2",    "CM/S**2", "CM/SEC/SEC",
-                                    "CM/SEC^2", "CM/SEC2", "CM/SEC**2", "GAL",     "GALS"};
-  static const char* const kM[] = {"M/S/S",    "M/S^2",   "M/S2",     "M/S**2",
-                                   "M/SEC/SEC", "M/SEC^2", "M/SEC2", "M/SEC**2"};
-  const auto in = [&word](const auto& list) {
-    return std::any_of(std::begin(list), std::end(list),
-                       [&word](const char* s) { return word == s; });
-  };
-  if (in(kG)) return units::kStandardGravity_m_s2;
-  if (in(kCm)) return 0.01;
-  if (in(kM)) return 1.0;
-  fail(name, line.number, word.empty() ? trim(line.text) : std::string_view(word),
-       "acceleration units on header line 3: G, CM/S/S (CM/S^2, CM/SEC/SEC, GAL) or "
-       "M/S/S (M/S^2, M/S2)");
+  const char* expected =
+      "acceleration units on header line 3: G, CM/S/S (CM/S^2, CM/S2, CM/SEC/SEC, GAL), M/S/S (M/S^2, M/S2), "
+      "IN/S/S (IN/S^2, IN/S2) or FT/S/S (FT/S^2, FT/S2)";
+  for (std::size_t w = 0; w < words.size(); ++w) {
+    if (words[w] != "UNIT" && words[w] != "UNITS") continue;
+    std::size_t k = w + 1;
+    while (k < words.size() && (words[k] == "OF" || words[k] == "ARE" || words[k] == "IN" || words[k] == "IS")) ++k;
+    if (k < words.size())
+      if (const auto found = header_unit(words[k])) return found;
+    fail(name, line.number, k < words.size() ? std::string_view(words[k]) : trim(line.text), expected);
+  }
+  std::optional<AccelUnits> found;
+  for (const auto& w : words) {
+    const auto unit = header_unit(w);
+    if (!unit) continue;
+    if (found && *found != *unit)
+      fail(name, line.number, trim(line.text), std::string("one unit of acceleration on header line 3; it names ") +
+                                                  accel_units_name(*found) + " and " + accel_units_name(*unit));
+    found = unit;
+  }
+  return found;
 }
 
 /// First line of the header that names the event: line 2 of PEER files (line 1 is the
@@ -325,7 +347,7 @@ GroundMotion parse_at2_with_default_units(const std::string& text, const std::st
              " line(s)");
   }
   const NptsDt header = parse_npts_dt(lines[3], name);
-  const double factor = parse_units(lines[2], name).value_or(units_factor(default_units));
+  const AccelUnits units = parse_units(lines[2], name).value_or(default_units);
 
   GroundMotion m;
   m.description = at2_description(lines);
@@ -341,7 +363,7 @@ GroundMotion parse_at2_with_default_units(const std::string& text, const std::st
              "no more than NPTS = " + std::to_string(header.npts) +
                  " values (line 4); this is value " + std::to_string(count + 1));
       }
-      m.accel_m_s2.push_back(accel_value(token, name, lines[li].number, "an acceleration", factor));
+      m.accel_m_s2.push_back(accel_value(token, name, lines[li].number, "an acceleration", units));
       ++count;
     }
   }
@@ -388,7 +410,6 @@ GroundMotion parse_at2(const std::string& text, const std::string& name) {
 
 GroundMotion parse_two_column(const std::string& text, const std::string& name,
                               AccelUnits units) {
-  const double factor = units_factor(units);
   std::vector<double> times;
   std::vector<double> values;
   std::vector<long> line_numbers;
@@ -407,7 +428,7 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
                std::to_string(tokens.size()));
     }
     times.push_back(data_value(tokens[0], name, line.number, "time"));
-    values.push_back(accel_value(tokens[1], name, line.number, "acceleration", factor));
+    values.push_back(accel_value(tokens[1], name, line.number, "acceleration", units));
     line_numbers.push_back(line.number);
   }
   if (times.size() < 2) {
@@ -457,13 +478,12 @@ GroundMotion parse_single_column(const std::string& text, const std::string& nam
         "a positive, finite time step in seconds: dt is required for a single-column record, "
         "which does not give it"});
   }
-  const double factor = units_factor(units);
   GroundMotion m;
   m.dt_s = dt_s;
   for (const Line& line : split_lines(text)) {
     if (is_comment_or_blank(line.text)) continue;
     for (const std::string_view token : tokens_of(line.text, true)) {
-      m.accel_m_s2.push_back(accel_value(token, name, line.number, "an acceleration", factor));
+      m.accel_m_s2.push_back(accel_value(token, name, line.number, "an acceleration", units));
     }
   }
   if (m.accel_m_s2.empty()) fail(name, 0, "", "at least one acceleration value (the file has none)");

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <tuple>
 #include <sstream>
 #include <toml++/toml.h>
@@ -414,8 +415,17 @@ std::string run_study(const StudySpec& s, const Options& options) {
     }
     Prepared& pc = prepared[c.index];
     pc.bridge = parsed[t]->instantiate(o);
-    (void)model::build_model(pc.bridge, c.model);  // checks what the model needs
+    // Checks what the model needs; a calibrated model 3 gets its damper from the calibration.
+    const bool calibrated = s.calibrate && c.model == model::ModelKind::kEquivalentDamper;
+    if (!calibrated) (void)model::build_model(pc.bridge, c.model);
   });
+  // What the cases' bridges say has no effect, each once (most cases repeat their neighbours').
+  if (options.warn) {
+    std::set<std::string> said;
+    for (const auto& pc : prepared)
+      for (const auto& w : pc.bridge.warnings)
+        if (said.insert(w).second) options.warn(w);
+  }
   // Each record is read once, and scaled and cut once for each (scale, duration) of it.
   std::map<std::string, motion::GroundMotion> records;
   std::map<std::tuple<const motion::GroundMotion*, double, double>, motion::GroundMotion> motions;

@@ -33,7 +33,10 @@ constexpr UnitDef kUnits[] = {
     {"kg", 1.0, 1.0, kMass},
     {"t", 1e3, 1.0, kMass},
     {"g", kStandardGravity_m_s2, 1.0, kAcceleration},
+    {"gal", 1.0, 1e2, kAcceleration},
     {"kip", kKip_N, 1.0, kForce},
+    {"kips", kKip_N, 1.0, kForce},
+    {"k", kKip_N, 1.0, kForce},
     {"lb", kPoundForce_N, 1.0, kForce},
     {"lbf", kPoundForce_N, 1.0, kForce},
     {"N", 1.0, 1.0, kForce},
@@ -44,7 +47,11 @@ constexpr UnitDef kUnits[] = {
     {"cm", 1.0, 1e2, kLength},
     {"km", 1e3, 1.0, kLength},
     {"in", 0.0254, 1.0, kLength},
+    {"inch", 0.0254, 1.0, kLength},
+    {"inches", 0.0254, 1.0, kLength},
     {"ft", 0.3048, 1.0, kLength},
+    {"foot", 0.3048, 1.0, kLength},
+    {"feet", 0.3048, 1.0, kLength},
     {"s", 1.0, 1.0, kTime},
     {"ms", 1.0, 1e3, kTime},
     {"min", 60.0, 1.0, kTime},
@@ -322,8 +329,11 @@ double parse_si(std::string_view text, Dimension expected) {
   // Unnamed dimensions read "'5 kPa' is in kg m^-1 s^-2; expected a length (m)".
   const std::string what =
       common_name(actual).empty() ? "in " + describe(actual) : describe(actual);
+  std::string hint;
+  if (expected == kMass && actual == kForce)  // a weight, as US practice gives a deck's
+    hint = ": for the mass whose weight that is, divide by g, e.g. \"" + std::string(trim(text)) + "/g\"";
   throw std::invalid_argument(quoted(trim(text)) + " is " + what + "; expected " +
-                              describe(expected));
+                              describe(expected) + hint);
 }
 
 }  // namespace bridgepound::units

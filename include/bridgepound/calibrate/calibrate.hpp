@@ -26,6 +26,34 @@ struct Settings {
   int scan_points = 13;             ///< log-spaced, ends included (2.4 a decade, and the refinement)
   double loss_rel_tol = 1e-9;       ///< |L3 - L2| / L2 at which a root is accepted
   int jobs = 1;                     ///< threads for the model-2 run and the scan (0: every core); results do not depend on it
+  /// Where the integrator is not exact: the calibration repeated at dt/2, and a c_eq that
+  /// moves by more than kStepCheckTolerance flagged (Result::step_check).
+  bool step_check = true;
+};
+
+/// A c_eq that moves by more than this when dt is halved is flagged as not converged.
+inline constexpr double kStepCheckTolerance = 0.02;
+
+/// How sure a calibration is of its c_eq (physics.md, Calibration).
+struct Certainty {
+  /// dL3/dc at c_eq, J per N s/m, by central differences in ln c (c e^{+-1e-3}); NaN where
+  /// not reached.
+  double slope_J_per_N_s_m = 0.0;
+  /// The two one-sided slopes differ by more than half: L3 is not smooth at c_eq (a closing
+  /// appears or vanishes there), and the slope says little.
+  bool smooth = true;
+  /// The relative change of c_eq that a 1 % larger target L2 asks for: 0.01 L2 / (c_eq slope).
+  double c_change_per_percent_target = 0.0;
+};
+
+/// The calibration repeated at half the step (integrators that are not exact).
+struct StepCheck {
+  bool done = false;              ///< false: the integrator is exact, or the check was not asked for
+  double dt_s = 0.0;              ///< the halved step
+  double c_eq_N_s_per_m = 0.0;    ///< its c_eq
+  bool reached = false;
+  double change_rel = 0.0;        ///< |c(dt/2) - c(dt)| / c(dt)
+  bool converged = true;          ///< change_rel <= kStepCheckTolerance (and both reached alike)
 };
 
 struct ScanPoint {
@@ -45,6 +73,8 @@ struct Result {
   double zeta_deck_on_pier = 0.0;
   double zeta_deck_on_pier_and_abutment = 0.0;
   double c_min_N_s_per_m = 0.0, c_max_N_s_per_m = 0.0;
+  Certainty certainty;
+  StepCheck step_check;
   run::Agreement agreement;
   run::Analysis model2;               ///< with history
   run::Analysis model3;               ///< at c_eq, with history

@@ -4,7 +4,9 @@
 /// that every integrator uses.
 
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bridgepound::motion {
@@ -12,8 +14,23 @@ namespace bridgepound::motion {
 /// How to read a record file.
 enum class Format { kAuto, kAt2, kTwoColumn, kSingleColumn };
 
-/// Units of a file's acceleration values when the file does not say.
-enum class AccelUnits { kG, kMetersPerSecond2 };
+/// Units of a record's acceleration values: named by its header, or by motion.units where
+/// the file does not say.
+enum class AccelUnits {
+  kG,                      ///< standard gravity, x 9.80665
+  kMetersPerSecond2,
+  kCentimetersPerSecond2,  ///< gal, / 100
+  kInchesPerSecond2,       ///< x 0.0254
+  kFeetPerSecond2,         ///< x 0.3048
+};
+/// "g", "m/s2", "cm/s2", "in/s2", "ft/s2".
+const char* accel_units_name(AccelUnits units);
+/// motion.units as written: g, m/s2, cm/s2 (and gal), in/s2, ft/s2, also with ^2 for the
+/// 2, and "/s/s"; nothing for any other text.
+std::optional<AccelUnits> parse_accel_units(std::string_view text);
+/// A value in `units` in m/s2: the record's own arithmetic (gal divided by 100, so a gal
+/// record equals the same values in m/s2 written as v / 100, to the bit).
+double accel_to_si(double value, AccelUnits units);
 
 /// What the user asked for: a path or "builtin:NAME[?k=v&...]", and how to read it.
 struct MotionRequest {

@@ -78,6 +78,9 @@ struct Options {
   /// text returned then holds the header and the rows of the cases taken (and of `done`'s
   /// cases taken), in case order; a failing case is still rethrown at the end.
   std::function<bool(std::size_t&)> next_case;
+  /// Called once for each distinct warning of the cases' bridges (BridgeSpec::warnings),
+  /// before any case runs; may be empty.
+  std::function<void(const std::string&)> warn;
 };
 
 /// Runs the study and returns results.csv's text. Throws InputError for a bad case (the

@@ -43,15 +43,17 @@ std::string describe(Dimension d);
 /// Parses "NUMBER [UNIT]" where UNIT is a product or quotient of known unit names, with
 /// optional integer powers: "850 kip/in", "1.2e5 kN*s/m", "9.81 m/s^2", "9.81 m/s2",
 /// "120 kN s/m" (a space multiplies). A bare number is dimensionless.
-/// Known names: kg, t (tonne), g (standard gravity, an acceleration), kip, lb and lbf
-/// (pound-force), N, kN, MN, m, mm, cm, km, in, ft, s, ms, min, Hz, J, kJ, Pa, kPa, MPa.
+/// Known names: kg, t (tonne), g (standard gravity, an acceleration), gal (cm/s2), kip
+/// (kips, k), lb and lbf (pound-force), N, kN, MN, m, mm, cm, km, in (inch, inches), ft
+/// (foot, feet), s, ms, min, Hz, J, kJ, Pa, kPa, MPa.
 /// Throws std::invalid_argument with a sentence on what is wrong (unknown unit, bad
 /// number, trailing text). The caller adds file, line and key.
 Quantity parse_quantity(std::string_view text);
 
 /// Parses `text` and checks that its dimension is `expected`; a bare number is taken as
 /// already SI in that dimension. Throws std::invalid_argument when the dimension differs
-/// ("'25 kg' is a mass; expected a length (m)").
+/// ("'25 kg' is a mass; expected a length (m)"); a force where a mass is expected (a
+/// weight) suggests dividing by g.
 double parse_si(std::string_view text, Dimension expected);
 
 }  // namespace bridgepound::units
