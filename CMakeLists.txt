@@ -47,6 +47,7 @@ add_library(bridgepound
   src/io/outputs.cpp
   src/run/run.cpp
   src/run/agreement.cpp
+  src/run/response.cpp
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
   src/study/study.cpp

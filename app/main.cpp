@@ -23,6 +23,7 @@
 #include "analysis_options.hpp"
 #include "contacts_command.hpp"
 #include "export_command.hpp"
+#include "console_units.hpp"
 #include "warnings.hpp"
 #include "mpi_sweep.hpp"
 #include "bridgepound/io/bridge_file.hpp"
@@ -30,6 +31,7 @@
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/report/paper.hpp"
 #include "bridgepound/report/verify.hpp"
+#include "bridgepound/run/response.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/study/journal.hpp"
 #include "bridgepound/study/study.hpp"
@@ -48,9 +50,13 @@ struct CommonOptions : bridgepound::cli::AnalysisOptions {
   std::string out;
   bool no_history = false;
   bool force = false;
+  std::string units = "si";
 
   void add_to(CLI::App* app) {
     AnalysisOptions::add_to(app);
+    app->add_option("--units", units, "Units of the console summary: si (m, N, J) or us (in, kip, kip*in); "
+                                      "the result files are SI")
+        ->capture_default_str();
     app->add_option("--output-stride", output_stride,
                     "Write every N-th step to history.csv (analysis.output_stride)");
     app->add_option("--out", out, "Results folder (default: a new folder named after the input)");
@@ -66,25 +72,55 @@ struct CommonOptions : bridgepound::cli::AnalysisOptions {
   }
 };
 
-std::string si(double v, const char* unit) { return fmt::format("{:.4g} {}", v, unit); }
+std::string integrator_text(const bp::integrate::SolverSettings& s) {
+  std::string t = bp::model::integrator_name(s.integrator);
+  if (s.integrator == bp::model::IntegratorKind::kWilsonTheta) t += fmt::format(" (theta = {})", s.theta);
+  return t;
+}
 
-void print_run_summary(const bp::run::Analysis& a, const fs::path& dir) {
+void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp::cli::ConsoleUnits& u) {
   const auto& r = a.result;
   const auto& e = r.energy;
-  fmt::print("{} ({}), {} s of {} at dt = {} s\n", bp::model::model_name(a.model.kind),
-             a.bridge.title.empty() ? a.bridge.file : a.bridge.title, r.duration_s, a.record.source,
-             a.settings.dt_s);
-  fmt::print("  deck peak |x| = {} at t = {} s  (max {}, min {})\n", si(r.deck_peak_abs_x_m, "m"),
-             fmt::format("{:.3f}", r.deck_peak_time_s), si(r.deck_max_x_m, "m"), si(r.deck_min_x_m, "m"));
-  if (a.model.kind == bp::model::ModelKind::kClassicalImpact)
+  const bool impacts = a.model.kind == bp::model::ModelKind::kClassicalImpact;
+  fmt::print("{} ({}), {} s of {} at dt = {} s, {} integrator\n", bp::model::model_name(a.model.kind),
+             a.bridge.title.empty() ? a.bridge.file : a.bridge.title, r.duration_s, a.record.source, a.settings.dt_s,
+             integrator_text(a.settings));
+  fmt::print("  deck peak |x| = {} at t = {:.3f} s  (max {}, min {})\n", u.length(r.deck_peak_abs_x_m),
+             r.deck_peak_time_s, u.length(r.deck_max_x_m), u.length(r.deck_min_x_m));
+  if (impacts)
     fmt::print("  impacts: {} left, {} right; impact dissipation {}, deck loss L2 {}\n", r.impacts_left,
-               r.impacts_right, si(e.impact_dissipated_J, "J"), si(e.deck_impact_loss_J, "J"));
+               r.impacts_right, u.energy(e.impact_dissipated_J), u.energy(e.deck_impact_loss_J));
   else
     fmt::print("  gap closings: {} left, {} right\n", r.closures_left, r.closures_right);
   if (a.model.kind == bp::model::ModelKind::kEquivalentDamper)
-    fmt::print("  equivalent damper energy L3 {}\n", si(e.equivalent_damper_J, "J"));
-  fmt::print("  energy: input {}, damping {}, balance error {:.2e} (relative)\n", si(e.input_J, "J"),
-             si(e.damping_J, "J"), r.balance_error_rel);
+    fmt::print("  equivalent damper energy L3 {} ({} left, {} right, {})\n", u.energy(e.equivalent_damper_J),
+               u.damping(a.model.gaps[1].damping_N_s_per_m), u.damping(a.model.gaps[0].damping_N_s_per_m),
+               a.model.damper == bp::model::DamperVariant::kPlain ? "plain" : "compression-only");
+  if (!r.x_max_m.empty()) {
+    const auto p = bp::run::response(a);
+    fmt::print("  periods: deck on pier {:.4g} s; with the right abutment closed {:.4g} s, the left {:.4g} s",
+               p.periods.deck_on_pier_s, p.periods.deck_on_pier_and_right_abutment_s,
+               p.periods.deck_on_pier_and_left_abutment_s);
+    if (impacts)
+      fmt::print("; abutment mass on its soil {:.4g} s (right), {:.4g} s (left)", *p.periods.right_abutment_on_soil_s,
+                 *p.periods.left_abutment_on_soil_s);
+    fmt::print("\n");
+    fmt::print("  peak forces: pier {} (spring) and {} (damper)", u.force(p.pier_spring_N), u.force(p.pier_damper_N));
+    fmt::print("; right abutment {} ({})", u.force(p.right.spring_N), impacts ? "soil spring" : "spring");
+    if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.right.damper_N));
+    fmt::print("; left abutment {} ({})", u.force(p.left.spring_N), impacts ? "soil spring" : "spring");
+    if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.left.damper_N));
+    fmt::print("\n");
+    if (impacts) {
+      fmt::print("  largest impact: closing speed {}, impulse on the deck {}\n", u.velocity(*p.max_closing_speed_m_s),
+                 u.impulse(*p.max_impact_impulse_N_s));
+      fmt::print("  abutment masses: right {} into the fill ({} away), left {} into the fill ({} away)\n",
+                 u.length(*p.right.displacement_into_fill_m), u.length(*p.right.displacement_away_m),
+                 u.length(*p.left.displacement_into_fill_m), u.length(*p.left.displacement_away_m));
+    }
+  }
+  fmt::print("  energy: input {}, damping {}, balance error {:.2e} (relative)\n", u.energy(e.input_J),
+             u.energy(e.damping_J), r.balance_error_rel);
   if (r.substeps_per_step > 1)
     fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) in the contact states that need it "
                "(shortest period {:.4g} s, shortest damping time {:.3g} s)\n",
@@ -121,7 +157,7 @@ int cmd_run(const std::string& bridge_file, const std::string& model_text, const
   if (history) history->close();
   bp::io::write_run_outputs(a, dir.staging());
   dir.commit();
-  print_run_summary(a, dir.target());
+  print_run_summary(a, dir.target(), bp::cli::ConsoleUnits(opt.units));
   return 0;
 }
 
@@ -139,27 +175,42 @@ double parse_restitution(const std::string& text) {
   return e;
 }
 
-void print_calibration(const bp::calibrate::Result& c) {
+void print_calibration(const bp::calibrate::Result& c, const bp::cli::ConsoleUnits& u) {
   const auto& g = c.agreement;
   const double rel = c.target_deck_loss_J > 0
                          ? std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J
                          : 0.0;
-  if (c.reached)
-    fmt::print("  c_eq = {:.4g} N s/m  (zeta {:.2f} % deck-on-abutment, {:.2f} % deck-on-pier, "
-               "{:.2f} % deck-on-pier+abutment)\n",
-               c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
+  if (c.reached) {
+    fmt::print("  c_eq = {}  (zeta {:.2f} % deck-on-abutment, {:.2f} % deck-on-pier, {:.2f} % deck-on-pier+abutment)\n",
+               u.damping(c.c_eq_N_s_per_m), 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
                100 * c.zeta_deck_on_pier_and_abutment);
-  else
-    fmt::print("  NOT REACHED: no c_eq in [{:.3g}, {:.3g}] N s/m makes the damper take the deck's "
-               "impact loss; the closest, c = {:.4g} N s/m, takes {:.4g} J of {:.4g} J\n",
-               c.c_min_N_s_per_m, c.c_max_N_s_per_m, c.c_eq_N_s_per_m, c.achieved_deck_loss_J,
-               c.target_deck_loss_J);
-  fmt::print("  deck loss: impacts L2 = {:.6g} J, damper L3 = {:.6g} J (relative difference {:.1e})\n",
-             c.target_deck_loss_J, c.achieved_deck_loss_J, rel);
-  if (c.roots.size() > 1) {
+  } else {
+    fmt::print("  NOT REACHED: no c_eq in [{}, {}] makes the damper take the deck's impact loss; the closest, "
+               "c = {}, takes {} of {}\n",
+               u.damping(c.c_min_N_s_per_m), u.damping(c.c_max_N_s_per_m), u.damping(c.c_eq_N_s_per_m),
+               u.energy(c.achieved_deck_loss_J), u.energy(c.target_deck_loss_J));
+  }
+  fmt::print("  deck loss: impacts L2 = {}, damper L3 = {} (relative difference {:.1e})\n",
+             u.energy(c.target_deck_loss_J), u.energy(c.achieved_deck_loss_J), rel);
+  if (!c.roots.empty() && c.c_eq_N_s_per_m > 0.0) {
     std::string roots;
-    for (double r : c.roots) roots += fmt::format("{}{:.4g}", roots.empty() ? "" : ", ", r);
-    fmt::print("  every root in the range: {} N s/m (the smallest is used)\n", roots);
+    for (double r : c.roots) roots += (roots.empty() ? "" : ", ") + u.damping(r);
+    fmt::print("  roots in the range: {}{}\n", roots, c.roots.size() > 1 ? " (the smallest is used)" : "");
+    const auto& k = c.certainty;
+    fmt::print("  certainty: d ln L3 / d ln c = {:.3g} at c_eq, so a 1 % larger L2 moves c_eq by {:+.2g} %{}\n",
+               k.slope_J_per_N_s_m * c.c_eq_N_s_per_m / c.target_deck_loss_J, 100 * k.c_change_per_percent_target,
+               k.smooth ? "" : " (L3 is not smooth at c_eq: a closing appears or vanishes there)");
+  }
+  if (c.step_check.done) {
+    const auto& k = c.step_check;
+    if (k.converged)
+      fmt::print("  checked at dt/2 = {} s: c_eq = {} ({:.2g} % apart)\n", k.dt_s, u.damping(k.c_eq_N_s_per_m),
+                 100 * k.change_rel);
+    else
+      fmt::print("  WARNING: at dt/2 = {} s, c_eq = {}{} ({:.3g} % apart, more than {:g} %): this c_eq has not "
+                 "converged; use the exact integrator (the default) or a smaller --dt\n",
+                 k.dt_s, u.damping(k.c_eq_N_s_per_m), k.reached ? "" : " (not reached)", 100 * k.change_rel,
+                 100 * bp::calibrate::kStepCheckTolerance);
   }
   fmt::print("  agreement of deck displacement: peak ratio {:.3f}, rms difference {:.1f} %, correlation {:.3f}\n",
              g.peak_ratio, 100 * g.rms_error_rel, g.correlation);
@@ -188,17 +239,21 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
   if (bridge.motion.source.rfind("builtin:", 0) != 0) inputs.push_back(bridge.motion.source);
   bp::io::OutputDir dir(target, opt.force, inputs);
   const auto record = bp::run::read_record(bridge);
+  const bp::cli::ConsoleUnits u(opt.units);
   if (es.empty()) {
     const auto c = bp::calibrate::calibrate(bridge, record, settings);
     bp::io::write_calibration_outputs(c, settings, dir.staging());
     dir.commit();
-    fmt::print("calibration of model 3 against model 2 ({}), {} s of {}\n",
-               bridge.title.empty() ? bridge.file : bridge.title, c.model2.result.duration_s, record.source);
-    print_calibration(c);
+    fmt::print("calibration of model 3 against model 2 ({}), {} s of {}, {} integrator at dt = {} s\n",
+               bridge.title.empty() ? bridge.file : bridge.title, c.model2.result.duration_s, record.source,
+               integrator_text(c.model2.settings), c.model2.settings.dt_s);
+    print_calibration(c, u);
   } else {
     std::string table = "restitution,equivalent_damping_N_s_m,zeta_deck_on_abutment,zeta_deck_on_pier,"
                         "zeta_deck_on_pier_and_abutment,target_deck_loss_J,achieved_deck_loss_J,reached,"
-                        "peak_ratio,rms_error_rel,correlation\n";
+                        "peak_ratio,rms_error_rel,correlation,c_eq_change_rel_per_percent_target,"
+                        "step_check_change_rel,step_check_converged\n";
+    std::string integrator;
     std::string lines;
     double duration_run = 0.0;
     for (double e : es) {
@@ -209,21 +264,31 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
       const fs::path sub = dir.staging() / fmt::format("e{:.2f}", e);
       fs::create_directory(sub);
       bp::io::write_calibration_outputs(c, settings, sub);
-      table += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", e, c.c_eq_N_s_per_m, c.zeta_deck_on_abutment,
+      const auto& k = c.step_check;
+      table += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e, c.c_eq_N_s_per_m, c.zeta_deck_on_abutment,
                            c.zeta_deck_on_pier, c.zeta_deck_on_pier_and_abutment, c.target_deck_loss_J,
                            c.achieved_deck_loss_J, c.reached, c.agreement.peak_ratio, c.agreement.rms_error_rel,
-                           c.agreement.correlation);
-      lines += fmt::format("  {:>5.2f}  {:>12.4g}  {:>8.2f}  {:>8.2f}  {:>8.2f}  {:>10.4g}  {:>7}  {:>6.3f}\n", e,
-                           c.c_eq_N_s_per_m, 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
-                           100 * c.zeta_deck_on_pier_and_abutment, c.target_deck_loss_J,
-                           c.reached ? "yes" : "NO", c.agreement.peak_ratio);
+                           c.agreement.correlation, c.reached ? fmt::format("{}", c.certainty.c_change_per_percent_target) : "",
+                           k.done ? fmt::format("{}", k.change_rel) : "", k.done ? (k.converged ? "true" : "false") : "");
+      integrator = fmt::format("{} integrator at dt = {} s", integrator_text(c.model2.settings), c.model2.settings.dt_s);
+      if (c.reached)
+        lines += fmt::format("  {:>5.2f}  {:>18}  {:>8.2f}  {:>8.2f}  {:>8.2f}  {:>14}  {:>6.3f}{}\n", e,
+                             u.damping(c.c_eq_N_s_per_m), 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
+                             100 * c.zeta_deck_on_pier_and_abutment, u.energy(c.target_deck_loss_J),
+                             c.agreement.peak_ratio,
+                             k.done && !k.converged ? fmt::format("  NOT CONVERGED: {:.3g} % apart at dt/2", 100 * k.change_rel)
+                                                    : std::string());
+      else
+        lines += fmt::format("  {:>5.2f}  {:>18}  not reached: the closest damper, {}, takes {} of L2 = {}\n", e,
+                             "-", u.damping(c.c_eq_N_s_per_m), u.energy(c.achieved_deck_loss_J),
+                             u.energy(c.target_deck_loss_J));
     }
     bp::io::write_text(dir.staging() / "calibration_table.csv", table);
     dir.commit();
-    fmt::print("equivalent damping against restitution ({}), {} s of {}\n",
-               bridge.title.empty() ? bridge.file : bridge.title, duration_run, record.source);
-    fmt::print("      e     c_eq N s/m   zeta %   zeta %   zeta %     L2 (J)  reached   peak\n");
-    fmt::print("                        deck-abut deck-pier pier+abut                  ratio\n");
+    fmt::print("equivalent damping against restitution ({}), {} s of {}, {}\n",
+               bridge.title.empty() ? bridge.file : bridge.title, duration_run, record.source, integrator);
+    fmt::print("      e                c_eq    zeta %    zeta %    zeta %              L2    peak\n");
+    fmt::print("                            deck-abut deck-pier pier+abut                   ratio\n");
     fmt::print("{}", lines);
   }
   fmt::print("  results in {}/\n", dir.target().string());
@@ -301,6 +366,10 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const fs::path journal_path = parent / ("." + target.filename().string() + ".sweep-journal");
   const std::string fingerprint = sweep_fingerprint(study_file, study);
+  if (std::error_code ec; resume && !fs::exists(journal_path, ec))
+    throw bp::InputError({"command line", 0, "--resume", "",
+                          "nothing to resume: no interrupted sweep left a journal for --out " + target.string() +
+                              " (" + journal_path.string() + "); run it without --resume"});
   if (resume) {  // a killed run's half-written staging folder is of no use now
     const std::string stale = "." + target.filename().string() + ".partial-";
     std::error_code ec;
@@ -363,6 +432,14 @@ int cmd_paper(const std::string& out, const std::string& motions, bool force) {
   return 0;
 }
 
+/// Options of CommonOptions that a command does not read: an error naming the option and why,
+/// never a silent no-op.
+void reject_unused(const CLI::App& app, std::initializer_list<const char*> options, const std::string& why) {
+  for (const char* o : options)
+    if (app.count(o) > 0)
+      throw bp::InputError({"command line", 0, o, "", std::string(app.get_name()) + " does not take it: " + why});
+}
+
 int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int levels) {
   const auto bridge = bridge_file.empty()
                           ? bp::io::parse_bridge(bp::report::example_bridge_toml(), "examples/two-span-overcrossing.toml",
@@ -374,7 +451,7 @@ int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int lev
   const auto record = bp::run::read_record(bridge);
   bp::motion::GroundMotion motion;
   try {
-    motion = bp::motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+    motion = bp::motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
   } catch (const bp::InputError& e) {
     throw bp::run::with_origin(bridge, e);
   }
@@ -518,10 +595,19 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(run_bridge, run_model, run_contact, run_opt);
     if (contacts_cmd) return contacts_cmd();
     if (export_cmd) return export_cmd();
-    if (*verify) return cmd_verify(verify_bridge, verify_opt, verify_levels);
+    if (*verify) {
+      reject_unused(*verify, {"--integrator", "--theta", "--gamma", "--beta", "--alpha", "--dt"},
+                    "it runs every integrator, at the record's dt halved --levels times");
+      reject_unused(*verify, {"--output-stride", "--no-history", "--units"}, "it writes verify.csv and its plots only");
+      return cmd_verify(verify_bridge, verify_opt, verify_levels);
+    }
     if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
     if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force, sweep_resume);
-    if (*cal) return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
+    if (*cal) {
+      reject_unused(*cal, {"--no-history"}, "the calibration writes both runs' histories (model2/, model3/), which "
+                                            "its agreement measures compare");
+      return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
+    }
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
   } catch (const bp::InputError& e) {
     std::fprintf(stderr, "bridgepound: error: %s\n", e.what());

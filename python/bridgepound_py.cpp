@@ -88,6 +88,7 @@ const std::map<std::string, std::string>& keyword_keys() {
       {"motion_dt", "motion.dt"},
       {"scale", "motion.scale"},
       {"duration", "motion.duration"},
+      {"pad", "motion.pad"},
       {"initial_deck_displacement", "initial.deck_displacement"},
       {"initial_deck_velocity", "initial.deck_velocity"},
       {"initial_abutment_displacement", "initial.abutment_displacement"},
@@ -319,8 +320,16 @@ py::dict analysis_dict(const bp::run::Analysis& a) {
   return d;
 }
 
+/// The bridge's values that cannot take effect, as Python warnings (UserWarning).
+void warn_about(const bp::model::BridgeSpec& bridge) {
+  if (bridge.warnings.empty()) return;
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const auto& w : bridge.warnings) warn(w, py::module_::import("builtins").attr("UserWarning"), 2);
+}
+
 py::dict run(const bp::model::BridgeSpec& bridge, const py::handle& model, bool history) {
   const auto kind = model_kind(model);
+  warn_about(bridge);
   bp::run::Analysis a;
   {
     py::gil_scoped_release release;
@@ -338,6 +347,7 @@ py::dict calibration_dict(const bp::calibrate::Result& c, const bp::calibrate::S
 
 py::object calibrate(const bp::model::BridgeSpec& bridge, const py::object& restitution, double zeta_min,
                      double zeta_max, int scan_points) {
+  warn_about(bridge);
   const char* where = "bridgepound.calibrate()";
   bp::calibrate::Settings settings;
   settings.zeta_min = zeta_min;
@@ -508,7 +518,7 @@ PYBIND11_MODULE(bridgepound, m) {
       "pier_damping_ratio, pier_damping, gap, abutment_stiffness, abutment_tension_stiffness, "
       "abutment_mass, abutment_damping, restitution, equivalent_damping, equivalent_damping_ratio, "
       "equivalent_damper, motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
-      "scale, duration, initial_deck_displacement, initial_deck_velocity, "
+      "scale, duration, pad, initial_deck_displacement, initial_deck_velocity, "
       "initial_abutment_displacement, initial_abutment_velocity, integrator, theta, gamma, beta, "
       "alpha, dt, output_stride; left_NAME / right_NAME for one side of an abutment keyword "
       "(left_gap=0.03); set=[\"KEY=VALUE\", ...] for any bridge-file key. A keyword given None is "

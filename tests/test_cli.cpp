@@ -2,6 +2,7 @@
 // file, line, key and value on stderr, prints nothing on stdout and leaves no output folder
 // (finished or half-written) behind; good input writes a new results folder.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -563,3 +564,104 @@ TEST_F(Cli, MotionOfAMissingFileIsRejected) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------
+// What an engineer reads first, in SI and US units; no option or value silently idle.
+
+namespace {
+
+/// kBridge with the exact integrator (the default) and a short sine, so the gaps close.
+std::string exact_bridge() {
+  std::string b = bptest::replace_once(kBridge, "integrator = \"wilson-theta\"\ntheta = 1.4\n", "");
+  return bptest::replace_once(b, "source = \"builtin:quiet?duration=1&dt=0.01\"",
+                              "source = \"builtin:sine?amplitude=4&frequency=1.2&duration=4&dt=0.01\"");
+}
+
+}  // namespace
+
+TEST_F(Cli, TheSummaryGivesTheBridgeAsReadThePeriodsAndThePeakForces) {
+  input("b.toml", exact_bridge());
+  const auto r = run({"run", "b.toml", "--model", "2", "--out", "res", "--no-history", "--set", "abutments.mass=1.5e5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "exact integrator")) << r.out;
+  EXPECT_TRUE(contains(r.out, "periods: deck on pier 0.8004 s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "largest impact: closing speed")) << r.out;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
+  // The bridge as read: values in SI with where they came from.
+  EXPECT_EQ(j["bridge"]["deck.mass"]["value"].get<double>(), 8e5);
+  EXPECT_EQ(j["bridge"]["deck.mass"]["from"], "b.toml:" + std::to_string(line_of(exact_bridge(), "mass = 8.0e5")));
+  EXPECT_EQ(j["bridge"]["abutments.right.mass"]["from"], "--set abutments.mass=1.5e5");
+  EXPECT_EQ(j["bridge"]["abutments.right.tension_stiffness"]["from"], "default (= stiffness)");
+  EXPECT_EQ(j["bridge"]["analysis.integrator"]["value"], "exact");
+  EXPECT_EQ(j["bridge"]["analysis.integrator"]["from"], "default");
+  // Periods and forces, checked against the bridge by hand.
+  const double pi = 3.141592653589793;
+  EXPECT_NEAR(j["periods_s"]["deck_on_pier"].get<double>(), 2 * pi * std::sqrt(8e5 / 4.93e7), 1e-12);
+  EXPECT_NEAR(j["periods_s"]["right_abutment_on_soil"].get<double>(), 2 * pi * std::sqrt(1.5e5 / 1.5e8), 1e-12);
+  const auto& p = j["peaks"];
+  EXPECT_NEAR(p["pier_spring_N"].get<double>(), 4.93e7 * j["deck"]["peak_abs_displacement_m"].get<double>(), 1e-6);
+  EXPECT_NEAR(p["right_abutment"]["spring_N"].get<double>(),
+              1.5e8 * p["right_abutment"]["displacement_into_fill_m"].get<double>(), 1e-6);
+  EXPECT_GT(p["max_impact_impulse_N_s"].get<double>(), 0.0);
+  EXPECT_GT(p["right_abutment"]["displacement_into_fill_m"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, UsUnitsPrintInchesAndKips) {
+  input("b.toml", exact_bridge());
+  const auto si = run({"run", "b.toml", "--model", "3", "--out", "si", "--no-history", "--set",
+                       "abutments.equivalent_damping=2e6"});
+  const auto us = run({"run", "b.toml", "--model", "3", "--out", "us", "--no-history", "--units", "us", "--set",
+                       "abutments.equivalent_damping=2e6"});
+  ASSERT_EQ(us.status, 0) << us.err;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "us" / "summary.json"));
+  const double peak_in = j["deck"]["peak_abs_displacement_m"].get<double>() / 0.0254;
+  EXPECT_TRUE(contains(us.out, fmt::format("deck peak |x| = {:.4g} in", peak_in))) << us.out;
+  EXPECT_TRUE(contains(us.out, fmt::format("{:.4g} kip*s/in", 2e6 / (4448.2216152605 / 0.0254)))) << us.out;
+  EXPECT_TRUE(contains(us.out, "kip (spring)")) << us.out;
+  EXPECT_TRUE(contains(si.out, " m at t =")) << si.out;
+  EXPECT_EQ(bptest::slurp(work_ / "us" / "summary.json"), bptest::slurp(work_ / "si" / "summary.json"))
+      << "summary.json stays SI";
+  const auto bad = run({"run", "b.toml", "--model", "1", "--out", "x", "--units", "imperial"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(contains(bad.err, "--units")) << bad.err;
+}
+
+TEST_F(Cli, OptionsACommandDoesNotReadAreRefused) {
+  input("b.toml", exact_bridge());
+  const auto before = entries();
+  expect_rejected(run({"verify", "b.toml", "--integrator", "wilson-theta"}), before, {"--integrator", "every integrator"});
+  expect_rejected(run({"calibrate", "b.toml", "--no-history"}), before, {"--no-history"});
+  expect_rejected(run({"sweep", "s.toml", "--resume"}), before, {"s.toml"});
+}
+
+TEST_F(Cli, AParameterOfAnotherIntegratorIsWarnedOnStderrAndInTheSummary) {
+  input("b.toml", exact_bridge());
+  const auto r = run({"run", "b.toml", "--model", "1", "--out", "res", "--no-history", "--theta", "1.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "bridgepound: warning: --theta 1.5: analysis.theta = 1.5 has no effect")) << r.err;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_TRUE(contains(j["warnings"][0].get<std::string>(), "has no effect"));
+}
+
+TEST_F(Cli, Model3WithoutADamperIsRefusedNamingTheKey) {
+  input("b.toml", exact_bridge());
+  const auto before = entries();
+  expect_rejected(run({"run", "b.toml", "--model", "3", "--out", "res"}), before,
+                  {"abutments.left.equivalent_damping", "equivalent_damping = 0"});
+  EXPECT_EQ(run({"run", "b.toml", "--model", "3", "--out", "res", "--set", "abutments.equivalent_damping=0"}).status, 0);
+}
+
+TEST_F(Cli, ResumeWithNothingToResumeSaysSo) {
+  input("b.toml", exact_bridge());
+  input("s.toml", "bridge = \"b.toml\"\nmodels = [1]\n");
+  const auto before = entries();
+  expect_rejected(run({"sweep", "s.toml", "--out", "sw", "--resume"}), before, {"--resume", "nothing to resume"});
+}
+
+TEST_F(Cli, AMissingRecordNamesThePathItResolvedTo) {
+  input("b.toml", exact_bridge());
+  const auto before = entries();
+  expect_rejected(run({"run", "b.toml", "--model", "1", "--motion", "records/none.at2"}), before,
+                  {"no such file: " + (work_ / "records/none.at2").string()});
+}

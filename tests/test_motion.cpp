@@ -397,7 +397,7 @@ TEST(SingleColumn, MissingDtAndBadTokens) {
         [&] { bm::parse_single_column("0\n1\n", "nodt.txt", bm::AccelUnits::kG, dt); });
     EXPECT_EQ(e.info().key, "motion.dt");
     EXPECT_EQ(e.info().file, "nodt.txt");
-    EXPECT_TRUE(contains(e.what(), "dt is required")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "not analysis.dt or --dt, the analysis step")) << e.what();
   }
   const auto e = expect_input_error(
       [] { bm::parse_single_column("0\n1\n2 abc\n", "tok.txt", bm::AccelUnits::kG, 0.01); });
@@ -813,4 +813,20 @@ TEST(At2, ADtInMillisecondsIsHonouredAndAnotherUnitRefused) {
   EXPECT_EQ(e.info().line, 4);
   EXPECT_EQ(e.info().value, "MIN");
   EXPECT_NE(e.info().expected.find("MSEC"), std::string::npos);
+}
+
+TEST(Motion, PaddingAppendsZerosForFreeVibrationAfterTheRecord) {
+  const auto r = bm::parse_two_column("0 0.1\n0.01 0.2\n0.02 -0.1\n", "r.txt", bm::AccelUnits::kMetersPerSecond2);
+  // Past the record's end without padding: refused, and the message says how.
+  const auto e = expect_input_error([&] { (void)bm::prepare(r, 1.0, 1.0); });
+  EXPECT_EQ(e.info().key, "motion.duration");
+  EXPECT_NE(e.info().expected.find("motion.pad"), std::string::npos) << e.what();
+  const auto p = bm::prepare(r, 2.0, 1.0, 0.985);
+  EXPECT_EQ(p.analysis_end_s(), 1.0);
+  ASSERT_EQ(p.points(), 101u);  // 0.02 s of record, 0.985 s of padding: ceil(98.5) more samples
+  EXPECT_EQ(p.accel_m_s2[1], 0.4) << "scaled";
+  for (std::size_t i = 3; i < p.points(); ++i) EXPECT_EQ(p.accel_m_s2[i], 0.0) << i;
+  EXPECT_EQ(bm::prepare(r, 1.0, 0.0, 0.5).points(), 53u) << "the whole padded record";
+  const auto neg = expect_input_error([&] { (void)bm::prepare(r, 1.0, 0.0, -1.0); });
+  EXPECT_EQ(neg.info().key, "motion.pad");
 }

@@ -108,7 +108,7 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   const model::Model base = model::build_model(with_damper(bridge, 0.0), model::ModelKind::kEquivalentDamper);
   motion::GroundMotion motion;
   try {
-    motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+    motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
   } catch (const InputError& e) {
     throw run::with_origin(bridge, e);
   }
@@ -200,7 +200,8 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
     // The slope at the root, and what a 1 % larger target would ask of c_eq.
     constexpr double kStep = 1e-3;
     const double c = r.c_eq_N_s_per_m, up = c * std::exp(kStep), down = c * std::exp(-kStep);
-    const double l_up = loss(up), l_down = loss(down), l_mid = loss(c);
+    // (L3(c_eq) is the target to within the acceptance, 1e-9 of it: no run needed there.)
+    const double l_up = loss(up), l_down = loss(down), l_mid = target;
     const double right = (l_up - l_mid) / (up - c), left = (l_mid - l_down) / (c - down);
     r.certainty.slope_J_per_N_s_m = (l_up - l_down) / (up - down);
     r.certainty.smooth = std::abs(right - left) <= 0.5 * std::max(std::abs(right), std::abs(left));

@@ -86,7 +86,7 @@ ContactAnalysis analyze_contact(const model::BridgeSpec& bridge, ContactLaw law,
     b.model = a.contact.model;
     b.record = record;
     try {
-      b.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+      b.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
     } catch (const InputError& e) {
       throw run::with_origin(bridge, e);
     }

@@ -502,7 +502,7 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   const model::Model m = model::build_model(b, kind);
   motion::GroundMotion mo;
   try {
-    mo = motion::prepare(record, 1.0, b.motion_duration_s);
+    mo = motion::prepare(record, 1.0, b.motion_duration_s, b.motion_pad_s);
   } catch (const InputError& e) {
     throw run::with_origin(b, e);
   }

@@ -306,6 +306,10 @@ struct Recurrence {
   double e0 = 0.0;
   int nsw = 0;
   FastSwitch sw[kFastMaxSwitches];
+  /// The engaged gaps (their model.gaps index) and the weights of their rate u' on q'.
+  int ngap = 0;
+  int gap_index[kFastMaxSwitches] = {};
+  double gap_w[kFastMaxSwitches][kFastMaxR] = {};
   /// Exact integrator: q' at each Gauss node as a map of (y0, a_g0, a_g1, 1).
   int nodes = 0;
   double node_frac[kFastMaxNodes] = {}, node_weight[kFastMaxNodes] = {};
@@ -353,6 +357,33 @@ struct DeckExtremes {
   }
 };
 
+/// The running max and min of one quantity (a dof's displacement or velocity, a gap's rate).
+struct Range {
+  double max = -std::numeric_limits<double>::infinity(), min = std::numeric_limits<double>::infinity();
+  void note(double q) {
+    max = std::max(max, q);
+    min = std::min(min, q);
+  }
+  /// q(s) = q0 + d1 s + d2 s^2 + d3 s^3 on a step of length h at its stationary points inside
+  /// (0, h), where the cubic's reach, h |d1| + h^2 |d2| + h^3 |d3| (with a margin far above
+  /// its evaluation's rounding), can take it out of [min, max]; elsewhere none can.
+  void note_cubic(double q0, double d1, double d2, double d3, double h) {
+    const double reach = h * (std::abs(d1) + h * (std::abs(d2) + h * std::abs(d3)));
+    const double bound = reach + 1e-12 * (std::abs(q0) + reach);
+    if (q0 + bound < max && q0 - bound > min) return;
+    double roots[2];
+    const int nr = quadratic_roots(3.0 * d3, 2.0 * d2, d1, h, roots);
+    for (int i = 0; i < nr; ++i)
+      if (roots[i] > 0.0 && roots[i] < h) note(q0 + roots[i] * (d1 + roots[i] * (d2 + roots[i] * d3)));
+  }
+  /// A velocity's step by its cubic Hermite interpolant through (v0, a0) and (v1, a1).
+  void note_hermite(double v0, double a0, double v1, double a1, double h) {
+    const double dv = (v1 - v0) / h;
+    const double d2 = (3.0 * dv - 2.0 * a0 - a1) / h, d3 = (a0 + a1 - 2.0 * dv) / (h * h);
+    if (std::isfinite(d3) && std::isfinite(d2)) note_cubic(v0, a0, d2, d3, h);  // (a sub-step too short to matter)
+  }
+};
+
 using Pair = double __attribute__((vector_size(16)));  ///< two lanes (GCC/Clang vector extension)
 
 /// |x| lane by lane (the sign bits cleared).
@@ -388,6 +419,8 @@ class Engine {
     double w = 0.0;
     for (int i = 0; i < n_; ++i) w += mass_[i] * 9.80665;
     force_tol_ = 1e-10 * w;
+    track_ = s.track_extremes;
+    if (track_) x_range_.resize(n_), v_range_.resize(n_), gap_rate_.assign(m.gaps.size(), 0.0);
     for (const auto& sys : systems_) {
       // Gershgorin's bound on the largest eigenvalue of Mr^-1 Kr: cheap, and an upper bound.
       for (int i = 0; i < sys.r; ++i) {
@@ -427,6 +460,16 @@ class Engine {
                     bool stretch = false) const;
   bool interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k1, double h, double& at) const;
   void interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out);
+  /// The exact trajectory's extreme of a dof's displacement inside a step in which its
+  /// velocity changes sign, noted as note(x, t).
+  template <class Note>
+  void exact_interior_extreme(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, int dof,
+                              Note&& note);
+  /// SolverSettings::track_extremes: every dof's displacement and velocity and every
+  /// engaged gap's rate at a state (note_state), and inside a step from k0 to k1 in `mask`
+  /// (note_interior; the deck's displacement is interior_peak's).
+  void note_state(std::uint32_t mask, const Kin& k);
+  void note_interior(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h);
   void cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const;
   void note_peak(double x, double t, RunResult& out) const {
     DeckExtremes e(out);
@@ -1023,6 +1066,7 @@ class Engine {
     if (!std::isfinite(x) || !std::isfinite(k.v(m_.deck)))
       throw NumericalError("the deck's state is no longer finite", t);
     note_peak(x, t, out);
+    if (track_) note_state(mask, k);
     energy_.kinetic_J = kinetic(k.v);
     energy_.strain_J = strain(mask, k.x);
     out.max_abs_input_J = std::max(out.max_abs_input_J, std::abs(energy_.input_J));
@@ -1076,6 +1120,11 @@ class Engine {
   double rate_max_ = 0.0;   ///< Gershgorin bound on the largest c/m over the contact states, 1/s
   Energy energy_;
   double max_residual_ = 0.0;
+  /// SolverSettings::track_extremes: each dof's displacement (the deck's aside: DeckExtremes)
+  /// and velocity, and each gap's |u'| while engaged.
+  bool track_ = false;
+  std::vector<Range> x_range_, v_range_;
+  std::vector<double> gap_rate_;
   int impacts_this_step_ = 0;
   std::vector<std::unique_ptr<Recurrence>> fast_;  ///< per contact state, built on first visit
   /// Where the step is sub-stepped for the stiffest state only: each state's kernel takes
@@ -1103,14 +1152,22 @@ class Engine {
   [[gnu::target("avx512f,avx512vl")]] long fast_lanes_avx512(const Recurrence& f, int m, std::uint32_t mask, Kin& k,
                                                              double& t, long n, long n_end, RunResult& out);
 #endif
-  template <bool Exact, bool Combine, bool Damp>
+  template <bool Exact, bool Combine, bool Damp, bool Track>
   long fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                      RunResult& out);
+  /// A kernel run's extremes of each reduced dof's q and q' (and each engaged gap's rate, by
+  /// its Recurrence::gap_w) into the engine's, full dof by full dof: x_i = q + s0_i.
+  void merge_kernel_ranges(std::uint32_t mask, const Range* q, const Range* v, const Range* gaps,
+                           const Recurrence& f);
+  /// fast_run's step from y to y1 into its ranges (track_extremes).
+  template <int R>
+  void track_step(std::uint32_t mask, const Recurrence& f, const double* y, const double* y1, double t, double h,
+                  Range* q, Range* v, Range* gaps);
   // ---- a first kernel run shared among analyses (SharedStart) ----------------------
   /// SolverSettings::shared_start where this analysis may use it from `mask`, the initial
   /// state: no history, and every gap open (no damper acts).
   SharedStart* shared_start(std::uint32_t mask) const {
-    if (!s_.shared_start || s_.record_history) return nullptr;
+    if (!s_.shared_start || s_.record_history || track_) return nullptr;
     for (int i = 0; i < static_cast<int>(switches_.size()); ++i)
       if (switches_[i].kind == SwitchKind::kGap && bit(mask, i)) return nullptr;
     return s_.shared_start;
@@ -1412,6 +1469,10 @@ void Engine::build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool 
   for (int i = 0; i < static_cast<int>(m_.gaps.size()); ++i) {
     if (!bit(mask, switch_bit(SwitchKind::kGap, i))) continue;
     const auto& g = m_.gaps[i];
+    f.gap_index[f.ngap] = i;
+    if (g.a != kGround) f.gap_w[f.ngap][sys.group[g.a]] += 1.0;
+    if (g.b != kGround) f.gap_w[f.ngap][sys.group[g.b]] -= 1.0;
+    ++f.ngap;
     add_strain(g.stiffness_N_per_m, g.a, g.b, -g.gap_m);
     if (g.damping_N_s_per_m == 0.0) continue;
     double w[kFastMaxR] = {};
@@ -1553,20 +1614,27 @@ long Engine::fast_shape(const Recurrence& f, int m, std::uint32_t mask, Kin& k, 
   if (f.r == 1 && f.nsw == 2 && f.sw[0].dip && f.sw[1].dip) {
     // Models 1 and 3 between events: the one-dof loop with everything in registers.
     const bool combine = f.sw[0].combine != FastSwitch::Combine::kNone || f.sw[1].combine != FastSwitch::Combine::kNone;
-#define BRIDGEPOUND_FAST_1DOF(E)                                                                          \
+#define BRIDGEPOUND_FAST_1DOF(E, T)                                                                       \
   if (combine)                                                                                            \
-    return f.has_dampers ? fast_run_1dof<E, true, true>(f, m, mask, k, t, n, n_end, out)                  \
-                         : fast_run_1dof<E, true, false>(f, m, mask, k, t, n, n_end, out);                \
-  return f.has_dampers ? fast_run_1dof<E, false, true>(f, m, mask, k, t, n, n_end, out)                   \
-                       : fast_run_1dof<E, false, false>(f, m, mask, k, t, n, n_end, out)
-    if (exact) {
-      BRIDGEPOUND_FAST_1DOF(true);
+    return f.has_dampers ? fast_run_1dof<E, true, true, T>(f, m, mask, k, t, n, n_end, out)               \
+                         : fast_run_1dof<E, true, false, T>(f, m, mask, k, t, n, n_end, out);             \
+  return f.has_dampers ? fast_run_1dof<E, false, true, T>(f, m, mask, k, t, n, n_end, out)                \
+                       : fast_run_1dof<E, false, false, T>(f, m, mask, k, t, n, n_end, out)
+    if (track_) {
+      if (exact) {
+        BRIDGEPOUND_FAST_1DOF(true, true);
+      }
+      BRIDGEPOUND_FAST_1DOF(false, true);
     }
-    BRIDGEPOUND_FAST_1DOF(false);
+    if (exact) {
+      BRIDGEPOUND_FAST_1DOF(true, false);
+    }
+    BRIDGEPOUND_FAST_1DOF(false, false);
 #undef BRIDGEPOUND_FAST_1DOF
   }
 #if BRIDGEPOUND_AVX_LANES
-  const VectorIsa isa = f.lanes.ready ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
+  // (The lanes keep the deck's extremes only: with track_extremes, fast_run.)
+  const VectorIsa isa = f.lanes.ready && !track_ ? lane_isa(s_.vector_isa) : VectorIsa::kSse2;
   if (isa != VectorIsa::kSse2) {
     // Model 2 between impacts: the dofs side by side in AVX lanes, AVX-512's build where
     // the CPU has it.
@@ -1685,6 +1753,9 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   double max_res = max_residual_, max_in = out.max_abs_input_J;
   DeckExtremes ext(out);
   auto note = [&](double x, double at) { ext.note(x, at); };
+  // track_extremes: each reduced dof's q and q', each engaged gap's rate, over this run.
+  const bool track = track_;
+  Range q_range[R], v_range[R], gap_range[kFastMaxSwitches];
   Power p0 = power(y + R, ag0);
   auto write_back = [&](bool for_record) {
     kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out, for_record);
@@ -1749,6 +1820,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
       if (y[R + f.deck] * y1[R + f.deck] < 0.0) kernel_interior_peak(mask, R, y, y1, t1 - h, h, ext, out);
     }
     note(xd, t1);
+    if (track) track_step<R>(mask, f, y, y1, t1 - h, h, q_range, v_range, gap_range);
     // Kinetic (diagonal in q') plus strain energy (q's block of Q, diagonal in model 2).
     double stored = f.e0;
     for (int i = 0; i < R; ++i) {
@@ -1775,7 +1847,39 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
   }
   write_back(false);
   ext.to(out);
+  if (track) merge_kernel_ranges(mask, q_range, v_range, gap_range, f);
   return n;
+}
+
+template <int R>
+void Engine::track_step(std::uint32_t mask, const Recurrence& f, const double* y, const double* y1, double t, double h,
+                        Range* q, Range* v, Range* gaps) {
+  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  for (int j = 0; j < R; ++j) {
+    const double q0 = y[j], v0 = y[R + j], a0 = y[2 * R + j], v1 = y1[R + j], a1 = y1[2 * R + j];
+    q[j].note(y1[j]), v[j].note(v1);
+    v[j].note_hermite(v0, a0, v1, a1, h);
+    if (!exact) {
+      q[j].note_cubic(q0, v0, 0.5 * a0, (a1 - a0) / (6.0 * h), h);
+    } else if (v0 * v1 < 0.0) {
+      // Rare (twice a period): the exact extreme by the general path's Newton steps.
+      Kin k0, k1;
+      expand_reduced(systems_[mask], R, y, k0);
+      expand_reduced(systems_[mask], R, y1, k1);
+      const int i = systems_[mask].master[j];
+      const double off = systems_[mask].s0(i);
+      exact_interior_extreme(mask, k0, k1, t, h, i, [&](double x, double) { q[j].note(x - off); });
+    }
+  }
+  for (int g = 0; g < f.ngap; ++g) {
+    double u0 = 0.0, ua0 = 0.0, u1 = 0.0, ua1 = 0.0;
+    for (int j = 0; j < R; ++j) {
+      const double w = f.gap_w[g][j];
+      u0 += w * y[R + j], ua0 += w * y[2 * R + j], u1 += w * y1[R + j], ua1 += w * y1[2 * R + j];
+    }
+    gaps[g].note(u1);
+    gaps[g].note_hermite(u0, ua0, u1, ua1, h);
+  }
 }
 
 /// fast_run for one reduced dof and two displacement switches (models 1 and 3, every
@@ -1786,7 +1890,7 @@ long Engine::fast_run(const Recurrence& f, int m, std::uint32_t mask, Kin& k, do
 /// Combine: a switch is a compression-only damper's min/max with a second form (model 3's
 /// closed gap); Damp: an engaged damper's power enters the ledger; Exact: the exact
 /// integrator (its step does not read a; the ledger at its Gauss nodes).
-template <bool Exact, bool Combine, bool Damp>
+template <bool Exact, bool Combine, bool Damp, bool Track>
 long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& k, double& t, long n, long n_end,
                            RunResult& out) {
   using d2 = Pair;
@@ -1851,6 +1955,7 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   // (max |input|, max |residual|)
   d2 max_in_res = {out.max_abs_input_J, max_residual_};
   DeckExtremes ext(out);
+  Range q_range, v_range;  // Track: the run's q and q' (the deck's x: ext)
   auto write_back = [&](bool for_record) {
     const double z[3] = {xv[0], xv[1], a};
     kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
@@ -1917,6 +2022,11 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
       }
     }
     ext.note(xd, static_cast<double>(n + m) * hf);
+    if constexpr (Track) {
+      q_range.note(x1), v_range.note(v1);
+      v_range.note_hermite(v, a, v1, a1, h);
+      if constexpr (!Exact) q_range.note_cubic(x, v, 0.5 * a, (a1 - a) / (6.0 * h), h);
+    }
     const d2 sq = (q_lin + q_sq * xv1) * xv1;
     const double stored = e0 + (sq[0] + sq[1]);
     const double residual = fixed + e[0] - (stored + e[1] + e_damp);
@@ -1933,6 +2043,12 @@ long Engine::fast_run_1dof(const Recurrence& f, int m, std::uint32_t mask, Kin& 
   if (n > n_start) t = static_cast<double>(n) * hf;
   write_back(false);
   ext.to(out);
+  if constexpr (Track) {
+    // (The group's only dof is the deck: the one-dof kernel runs models 1 and 3.)
+    Range gaps[kFastMaxSwitches];
+    for (int i = 0; i < f.ngap; ++i) gaps[i].note(std::abs(f.gap_w[i][0]) * std::max(std::abs(v_range.max), std::abs(v_range.min)));
+    merge_kernel_ranges(mask, &q_range, &v_range, gaps, f);
+  }
   return n;
 }
 
@@ -2257,6 +2373,7 @@ RunResult Engine::run() {
       if (first < 0) {
         accumulate(mask, k, trial, t, h);
         interior_peak(mask, k, trial, t, h, out);
+        if (track_) note_interior(mask, k, trial, t, h);
         k = trial;
         t = t_next;
         track(k, t, mask, out);
@@ -2267,6 +2384,7 @@ RunResult Engine::run() {
         step(mask, k, t, tau_first, located, tau_first == dt);
         accumulate(mask, k, located, t, tau_first);
         interior_peak(mask, k, located, t, tau_first, out);
+        if (track_) note_interior(mask, k, located, t, tau_first);
         k = located;
         t = tau_first == h ? t_next : t + tau_first;
         ++out.substeps;
@@ -2288,6 +2406,15 @@ RunResult Engine::run() {
   out.energy.kinetic_J = kinetic(k.v);
   out.energy.strain_J = strain(mask, k.x);
   out.final_deck_energy_J = deck_energy(k);
+  if (track_) {
+    for (int i = 0; i < n_; ++i) {
+      const bool deck = i == m_.deck;
+      out.x_max_m.push_back(deck ? out.deck_max_x_m : x_range_[i].max);
+      out.x_min_m.push_back(deck ? out.deck_min_x_m : x_range_[i].min);
+      out.v_max_m_s.push_back(v_range_[i].max), out.v_min_m_s.push_back(v_range_[i].min);
+    }
+    out.gap_rate_max_m_s = gap_rate_;
+  }
   const double scale = std::max(out.max_abs_input_J, energy_.initial_J);
   out.balance_error_rel = scale > 0.0 ? max_residual_ / scale : 0.0;
   return out;
@@ -2355,9 +2482,18 @@ bool Engine::interior_dip(std::uint32_t mask, int i, const Kin& k0, const Kin& k
 }
 
 void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, RunResult& out) {
-  const int dd = m_.deck;
   if (s_.integrator == model::IntegratorKind::kExact) {
-    // The exact trajectory's extreme: where the deck's velocity changes sign in the step,
+    exact_interior_extreme(mask, k0, k1, t, h, m_.deck, [&](double x, double at) { note_peak(x, at, out); });
+    return;
+  }
+  cubic_peak(k0.x(m_.deck), k0.v(m_.deck), k0.a(m_.deck), k1.a(m_.deck), t, h, out);
+}
+
+template <class Note>
+void Engine::exact_interior_extreme(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h, int dd,
+                                    Note&& note) {
+  {
+    // The exact trajectory's extreme: where the dof's velocity changes sign in the step,
     // located on exact sub-steps from the guess of the velocity's quadratic (a linear in
     // the step), by Newton's steps with the exact acceleration as v's slope. Once a step
     // d = v / a is within 1e-6 h, the extreme is x - v d / 2 at s - d, in error by about
@@ -2380,7 +2516,7 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
       const double v = p.v(dd), d = v / p.a(dd);
       if (std::abs(d) <= 1e-6 * h) {
         if (!(s - d > 0.0 && s - d < h)) break;
-        note_peak(p.x(dd) - 0.5 * v * d, t + (s - d), out);
+        note(p.x(dd) - 0.5 * v * d, t + (s - d));
         return;
       }
       s -= d;
@@ -2392,10 +2528,55 @@ void Engine::interior_peak(std::uint32_t mask, const Kin& k0, const Kin& k1, dou
     double tau = locate_crossing(f, 0.0, h, sign * v0, sign * v1, 1e-10 * h, guess, slope, 100);
     if (!(tau >= 0.0)) tau = guess >= 0.0 ? guess : 0.5 * h;  // not closed: the best estimate
     step(mask, k0, t, tau, p, false);
-    note_peak(p.x(dd), t + tau, out);
-    return;
+    note(p.x(dd), t + tau);
   }
-  cubic_peak(k0.x(m_.deck), k0.v(m_.deck), k0.a(m_.deck), k1.a(m_.deck), t, h, out);
+}
+
+void Engine::note_state(std::uint32_t mask, const Kin& k) {
+  for (int i = 0; i < n_; ++i) {
+    if (i != m_.deck) x_range_[i].note(k.x(i));
+    v_range_[i].note(k.v(i));
+  }
+  for (int i = 0; i < static_cast<int>(m_.gaps.size()); ++i)
+    if (bit(mask, switch_bit(SwitchKind::kGap, i)))
+      gap_rate_[i] = std::max(gap_rate_[i], std::abs(gap_ud(m_.gaps[i], k.v)));
+}
+
+void Engine::merge_kernel_ranges(std::uint32_t mask, const Range* q, const Range* v, const Range* gaps,
+                                 const Recurrence& f) {
+  const StateSystem& sys = systems_[mask];
+  for (int i = 0; i < n_; ++i) {
+    const int j = sys.group[i];
+    if (q[j].max < q[j].min) return;  // no step taken
+    if (i != m_.deck) x_range_[i].note(q[j].max + sys.s0(i)), x_range_[i].note(q[j].min + sys.s0(i));
+    v_range_[i].note(v[j].max), v_range_[i].note(v[j].min);
+  }
+  for (int i = 0; i < f.ngap; ++i)
+    gap_rate_[f.gap_index[i]] = std::max({gap_rate_[f.gap_index[i]], std::abs(gaps[i].max), std::abs(gaps[i].min)});
+}
+
+void Engine::note_interior(std::uint32_t mask, const Kin& k0, const Kin& k1, double t, double h) {
+  const bool exact = s_.integrator == model::IntegratorKind::kExact;
+  for (int i = 0; i < n_; ++i) {
+    v_range_[i].note_hermite(k0.v(i), k0.a(i), k1.v(i), k1.a(i), h);
+    if (i == m_.deck) continue;
+    Range& x = x_range_[i];
+    if (exact) {
+      exact_interior_extreme(mask, k0, k1, t, h, i, [&x](double xi, double) { x.note(xi); });
+    } else {
+      const double a0 = k0.a(i), a1 = k1.a(i);
+      x.note_cubic(k0.x(i), k0.v(i), 0.5 * a0, (a1 - a0) / (6.0 * h), h);
+    }
+  }
+  for (int i = 0; i < static_cast<int>(m_.gaps.size()); ++i) {
+    if (!bit(mask, switch_bit(SwitchKind::kGap, i))) continue;
+    const auto& g = m_.gaps[i];
+    Range r;  // u' on the step: its largest and smallest values
+    const double u0 = gap_ud(g, k0.v), u1 = gap_ud(g, k1.v);
+    r.note(u0), r.note(u1);
+    r.note_hermite(u0, gap_ud(g, k0.a), u1, gap_ud(g, k1.a), h);
+    gap_rate_[i] = std::max({gap_rate_[i], std::abs(r.max), std::abs(r.min)});
+  }
 }
 
 void Engine::cubic_peak(double x0, double v0, double a0, double a1, double t, double h, RunResult& out) const {

@@ -622,7 +622,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   // [motion]
   std::string source_dir = base_dir;
   if (const toml::table* mo = table_at(r, root, "motion", "motion")) {
-    check_keys(r, *mo, "motion.", {"source", "format", "units", "dt", "scale", "duration"});
+    check_keys(r, *mo, "motion.", {"source", "format", "units", "dt", "scale", "duration", "pad"});
     for (const auto& [k, v] : *mo) b.origins["motion." + std::string(k.str())] = r.origin(v);
     if (const toml::node* n = mo->get("source")) {
       b.motion.source = r.string(*n, "motion.source");
@@ -640,6 +640,12 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
       if (b.motion.dt_s <= 0.0) r.fail(n, "motion.dt", "expected a time step > 0");
     }
     if (const toml::node* n = mo->get("scale")) b.motion_scale = r.number(*n, "motion.scale", units::kDimensionless);
+    if (const toml::node* n = mo->get("pad")) {
+      b.motion_pad_s = r.number(*n, "motion.pad", units::kTime);
+      if (!(b.motion_pad_s >= 0.0 && b.motion_pad_s <= motion::kMaxPad_s))
+        r.fail(n, "motion.pad", fmt::format("expected seconds of zero ground acceleration after the record, 0 to {:g}",
+                                            motion::kMaxPad_s));
+    }
     if (const toml::node* n = mo->get("duration")) {
       b.motion_duration_s = r.number(*n, "motion.duration", units::kTime);
       if (b.motion_duration_s <= 0.0) r.fail(n, "motion.duration", "expected a duration > 0");

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/run/response.hpp"
 
 namespace bridgepound::io {
 
@@ -176,6 +177,90 @@ void write_text(const fs::path& file, const std::string& text) {
   if (!out) throw std::runtime_error("failed writing " + file.string());
 }
 
+namespace {
+
+const char* format_name(motion::Format f) {
+  switch (f) {
+    case motion::Format::kAuto: return "auto";
+    case motion::Format::kAt2: return "at2";
+    case motion::Format::kTwoColumn: return "two-column";
+    case motion::Format::kSingleColumn: return "single-column";
+  }
+  return "?";
+}
+
+}  // namespace
+
+nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSettings* settings) {
+  using nlohmann::json;
+  json j = json::object();
+  auto from = [&](const std::string& key, const char* otherwise = "default") -> std::string {
+    const auto it = b.origins.find(key);
+    if (it == b.origins.end()) return otherwise;
+    return it->second.line > 0 ? fmt::format("{}:{}", it->second.file, it->second.line) : it->second.file;
+  };
+  auto put = [&](const std::string& key, json value, const char* unit, std::string origin) {
+    j[key] = {{"value", std::move(value)}, {"unit", unit}, {"from", std::move(origin)}};
+  };
+  auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  put("title", b.title, "", from("title", b.title.empty() ? "not given" : "the file"));
+  put("deck.mass", b.deck_mass_kg, "kg", from("deck.mass"));
+  put("pier.stiffness", b.pier_stiffness_N_per_m, "N/m", from("pier.stiffness"));
+  if (b.pier_damping_ratio) put("pier.damping_ratio", *b.pier_damping_ratio, "", from("pier.damping_ratio"));
+  put("pier.damping", b.pier_damping(), "N s/m",
+      b.pier_damping_N_s_per_m ? from("pier.damping")
+      : b.pier_damping_ratio   ? "2 zeta sqrt(k_p m_d) from pier.damping_ratio"
+                               : "default (no pier damping)");
+  for (const char* side : {"left", "right"}) {
+    const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
+    const std::string p = std::string("abutments.") + side + ".";
+    put(p + "gap", a.gap_m, "m", from(p + "gap"));
+    put(p + "stiffness", a.stiffness_N_per_m, "N/m", from(p + "stiffness"));
+    put(p + "tension_stiffness", a.tension_stiffness_N_per_m, "N/m",
+        from(p + "tension_stiffness", "default (= stiffness)"));
+    put(p + "mass", opt(a.mass_kg), "kg", from(p + "mass", "not given"));
+    put(p + "damping", a.damping_N_s_per_m, "N s/m", from(p + "damping", "default (no soil dashpot)"));
+    put(p + "restitution", opt(a.restitution), "", from(p + "restitution", "not given"));
+    if (a.equivalent_damping_ratio)
+      put(p + "equivalent_damping_ratio", *a.equivalent_damping_ratio, "", from(p + "equivalent_damping_ratio"));
+    put(p + "equivalent_damping",
+        a.equivalent_damping_ratio || a.equivalent_damping_N_s_per_m ? json(model::equivalent_damping(b, a)) : json(nullptr),
+        "N s/m",
+        a.equivalent_damping_ratio ? "ratio x 2 sqrt(k m_d), from equivalent_damping_ratio"
+                                   : from(p + "equivalent_damping", "not given"));
+    if (a.impact_stiffness_N_per_m) put(p + "impact_stiffness", *a.impact_stiffness_N_per_m, "N/m", from(p + "impact_stiffness"));
+    if (a.hertz_stiffness_N_per_m1_5)
+      put(p + "hertz_stiffness", *a.hertz_stiffness_N_per_m1_5, "N/m^1.5", from(p + "hertz_stiffness"));
+    const std::string ip = std::string("initial.") + side + ".";
+    put(ip + "abutment_displacement", a.initial_displacement_m, "m", from(ip + "abutment_displacement"));
+    put(ip + "abutment_velocity", a.initial_velocity_m_s, "m/s", from(ip + "abutment_velocity"));
+  }
+  put("abutments.equivalent_damper", b.damper == model::DamperVariant::kPlain ? "plain" : "compression-only", "",
+      from("abutments.equivalent_damper"));
+  put("motion.source", b.motion.source, "", from("motion.source", "default (builtin:synthetic)"));
+  put("motion.format", format_name(b.motion.format), "", from("motion.format"));
+  put("motion.units", motion::accel_units_name(b.motion.units), "", from("motion.units", "default (g, where the file does not say)"));
+  if (b.motion.dt_s > 0.0) put("motion.dt", b.motion.dt_s, "s", from("motion.dt"));
+  put("motion.scale", b.motion_scale, "", from("motion.scale"));
+  put("motion.duration", b.motion_duration_s > 0.0 ? json(b.motion_duration_s) : json("the whole record"), "s",
+      from("motion.duration"));
+  put("motion.pad", b.motion_pad_s, "s", from("motion.pad"));
+  put("initial.deck_displacement", b.initial_deck_displacement_m, "m", from("initial.deck_displacement"));
+  put("initial.deck_velocity", b.initial_deck_velocity_m_s, "m/s", from("initial.deck_velocity"));
+  put("analysis.integrator", model::integrator_name(b.analysis.integrator), "", from("analysis.integrator"));
+  if (b.analysis.integrator == model::IntegratorKind::kWilsonTheta)
+    put("analysis.theta", b.analysis.theta, "", from("analysis.theta"));
+  if (b.analysis.integrator == model::IntegratorKind::kNewmark) {
+    put("analysis.gamma", b.analysis.gamma, "", from("analysis.gamma"));
+    put("analysis.beta", b.analysis.beta, "", from("analysis.beta"));
+  }
+  if (b.analysis.integrator == model::IntegratorKind::kHht) put("analysis.alpha", b.analysis.alpha, "", from("analysis.alpha"));
+  put("analysis.dt", settings ? settings->dt_s : b.analysis.dt_s, "s",
+      from("analysis.dt", "default (the record's dt)"));
+  put("analysis.output_stride", b.analysis.output_stride, "", from("analysis.output_stride"));
+  return j;
+}
+
 nlohmann::json summary_json(const run::Analysis& a) {
   using nlohmann::json;
   const auto& r = a.result;
@@ -186,6 +271,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
   j["title"] = a.bridge.title;
   j["bridge_file"] = a.bridge.file;
   j["warnings"] = a.bridge.warnings;
+  j["bridge"] = bridge_json(a.bridge, &a.settings);
   json integ = {{"name", model::integrator_name(a.settings.integrator)},
                 {"dt_s", a.settings.dt_s},
                 {"event_location", a.settings.locate_events}};
@@ -249,6 +335,44 @@ nlohmann::json summary_json(const run::Analysis& a) {
                          : std::string("none needed");
   j["coarse"] = h > integrate::kMaxStepOverPeriod * r.shortest_period_s * (1 + 1e-9) ||
                 h > integrate::kMaxStepOverDampingTime * r.shortest_damping_time_s * (1 + 1e-9);
+  if (!r.x_max_m.empty()) {
+    const auto p = run::response(a);
+    const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+    json periods = {{"deck_on_pier", p.periods.deck_on_pier_s},
+                    {"deck_on_pier_and_right_abutment", p.periods.deck_on_pier_and_right_abutment_s},
+                    {"deck_on_pier_and_left_abutment", p.periods.deck_on_pier_and_left_abutment_s}};
+    if (impacts) {
+      periods["right_abutment_on_soil"] = opt(p.periods.right_abutment_on_soil_s);
+      periods["right_abutment_on_soil_tension"] = opt(p.periods.right_abutment_on_soil_tension_s);
+      periods["left_abutment_on_soil"] = opt(p.periods.left_abutment_on_soil_s);
+      periods["left_abutment_on_soil_tension"] = opt(p.periods.left_abutment_on_soil_tension_s);
+      periods["deck_with_right_abutment"] = opt(p.periods.deck_with_right_abutment_s);
+      periods["deck_with_left_abutment"] = opt(p.periods.deck_with_left_abutment_s);
+    }
+    j["periods_s"] = periods;
+    auto side = [&](const run::AbutmentResponse& s) {
+      json o = {{"spring_N", s.spring_N}};
+      if (impacts) {
+        o["spring_tension_N"] = s.spring_tension_N;
+        o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);
+        o["displacement_away_from_fill_m"] = opt(s.displacement_away_m);
+      } else {
+        o["closure_beyond_gap_m"] = s.penetration_m;
+        if (a.model.kind == model::ModelKind::kEquivalentDamper) o["damper_N"] = s.damper_N;
+      }
+      return o;
+    };
+    json peaks = {{"pier_spring_N", p.pier_spring_N}, {"pier_damper_N", p.pier_damper_N},
+                  {"left_abutment", side(p.left)}, {"right_abutment", side(p.right)},
+                  {"deck_max_velocity_m_s", std::max(std::abs(r.v_max_m_s[a.model.deck]), std::abs(r.v_min_m_s[a.model.deck]))}};
+    if (impacts) {
+      peaks["max_impact_impulse_N_s"] = opt(p.max_impact_impulse_N_s);
+      peaks["max_closing_speed_m_s"] = opt(p.max_closing_speed_m_s);
+    }
+    peaks["note"] = "magnitudes over the run, inside steps too; a spring's and its damper's peaks come at "
+                    "different times, so their sum bounds the total force from above";
+    j["peaks"] = peaks;
+  }
   return j;
 }
 

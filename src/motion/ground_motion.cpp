@@ -3,6 +3,8 @@
 
 #include "bridgepound/motion/ground_motion.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -157,8 +159,12 @@ std::string read_file(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
+    const std::filesystem::path full = std::filesystem::absolute(path, ec);
+    const bool there = std::filesystem::exists(path, ec);
     throw InputError(InputErrorInfo{path, 0, "motion.source", "",
-                                    "a ground-motion file that can be read: cannot open it"});
+                                    std::string("a ground-motion file that can be read: cannot open it (") +
+                                        (there ? "" : "no such file: ") + full.lexically_normal().string() +
+                                        ")"});
   }
   std::ostringstream content;
   content << in.rdbuf();
@@ -216,7 +222,24 @@ GroundMotion read_motion(const MotionRequest& request) {
   return m;
 }
 
-GroundMotion prepare(const GroundMotion& record, double scale, double duration_s) {
+GroundMotion prepare(const GroundMotion& raw, double scale, double duration_s, double pad_s) {
+  if (!std::isfinite(pad_s) || pad_s < 0.0 || pad_s > kMaxPad_s) {
+    throw InputError(InputErrorInfo{"", 0, "motion.pad", format_double(pad_s),
+                                    "seconds of zero ground acceleration after the record, 0 to " +
+                                        format_double(kMaxPad_s)});
+  }
+  GroundMotion padded;
+  if (pad_s > 0.0 && !raw.accel_m_s2.empty()) {
+    padded = raw;
+    const double extra = std::ceil(pad_s / raw.dt_s - 1e-9);
+    if (!(extra < static_cast<double>(kMaxPoints)) || static_cast<double>(raw.points()) + extra > kMaxPoints)
+      throw InputError(InputErrorInfo{"", 0, "motion.pad", format_double(pad_s),
+                                      fmt::format("a record of at most {:g} points with its padding (dt {} s)",
+                                                  kMaxPoints, format_double(raw.dt_s))});
+    padded.accel_m_s2.resize(raw.points() + static_cast<std::size_t>(extra), 0.0);
+    padded.description += fmt::format(" + {} s of zeros (motion.pad)", format_double(pad_s));
+  }
+  const GroundMotion& record = pad_s > 0.0 && !raw.accel_m_s2.empty() ? padded : raw;
   if (!std::isfinite(scale)) {
     throw InputError(InputErrorInfo{"", 0, "motion.scale", format_double(scale),
                                     "a finite scale factor"});
@@ -233,7 +256,10 @@ GroundMotion prepare(const GroundMotion& record, double scale, double duration_s
           "", 0, "motion.duration", format_double(duration_s),
           "at most the record's duration, " + format_double(last_t) + " s (" +
               std::to_string(record.points()) + " points at dt " + format_double(record.dt_s) +
-              " s, " + record.source + "); asked for " + format_double(duration_s) + " s"});
+              " s, " + record.source + (pad_s > 0.0 ? ", with motion.pad" : "") + "); asked for " +
+              format_double(duration_s) + " s. For free vibration after the record, add seconds of zero "
+              "ground acceleration with motion.pad (--set motion.pad=" +
+              format_double(std::ceil(duration_s - last_t + pad_s)) + ")"});
     }
     // Keep samples 0..k, k the first index with k dt >= duration (to within 1e-9 dt).
     const double dt = record.dt_s;

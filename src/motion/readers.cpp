@@ -475,8 +475,8 @@ GroundMotion parse_single_column(const std::string& text, const std::string& nam
   if (!usable_dt(dt_s)) {
     throw InputError(InputErrorInfo{
         name, 0, "motion.dt", dt_s == 0.0 ? std::string() : format_double(dt_s),
-        "a positive, finite time step in seconds: dt is required for a single-column record, "
-        "which does not give it"});
+        "a positive, finite time step in seconds: the record's sample interval, which a "
+        "single-column record does not give (motion.dt; not analysis.dt or --dt, the analysis step)"});
   }
   GroundMotion m;
   m.dt_s = dt_s;

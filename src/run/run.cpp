@@ -23,13 +23,14 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
   a.model = model::build_model(bridge, kind);
   a.record = record;
   try {
-    a.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s);
+    a.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
   } catch (const InputError& e) {
     throw with_origin(bridge, e);
   }
   a.settings = solver_settings(bridge, a.motion);
   a.settings.record_history = record_history;
   a.settings.history_sink = record_history ? history_sink : nullptr;
+  a.settings.track_extremes = true;  // the summary's forces and abutment displacements
   a.history_streamed = a.settings.history_sink != nullptr;
   try {
     a.result = integrate::simulate(a.model, a.motion, a.settings);

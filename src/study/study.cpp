@@ -428,7 +428,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
   }
   // Each record is read once, and scaled and cut once for each (scale, duration) of it.
   std::map<std::string, motion::GroundMotion> records;
-  std::map<std::tuple<const motion::GroundMotion*, double, double>, motion::GroundMotion> motions;
+  std::map<std::tuple<const motion::GroundMotion*, double, double, double>, motion::GroundMotion> motions;
   const Prepared* previous = nullptr;  // most cases ask for the motion the case before them did
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
@@ -437,7 +437,8 @@ std::string run_study(const StudySpec& s, const Options& options) {
       const auto& pm = previous->bridge.motion;
       if (mr.source == pm.source && mr.format == pm.format && mr.units == pm.units && mr.dt_s == pm.dt_s &&
           pc.bridge.motion_scale == previous->bridge.motion_scale &&
-          pc.bridge.motion_duration_s == previous->bridge.motion_duration_s) {
+          pc.bridge.motion_duration_s == previous->bridge.motion_duration_s &&
+          pc.bridge.motion_pad_s == previous->bridge.motion_pad_s) {
         pc.record = previous->record, pc.motion = previous->motion;
         continue;
       }
@@ -448,11 +449,13 @@ std::string run_study(const StudySpec& s, const Options& options) {
     auto it = records.find(key);
     if (it == records.end()) it = records.emplace(key, run::read_record(pc.bridge)).first;
     pc.record = &it->second;
-    const auto mkey = std::make_tuple(pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s);
+    const auto mkey =
+        std::make_tuple(pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s, pc.bridge.motion_pad_s);
     auto mt = motions.find(mkey);
     if (mt == motions.end()) {
       try {
-        mt = motions.emplace(mkey, motion::prepare(*pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s))
+        mt = motions.emplace(mkey, motion::prepare(*pc.record, pc.bridge.motion_scale, pc.bridge.motion_duration_s,
+                                                 pc.bridge.motion_pad_s))
                  .first;
       } catch (const InputError& e) {
         throw run::with_origin(pc.bridge, e);

@@ -68,8 +68,13 @@ struct SolverSettings {
   std::span<const double> sampled_ag;
   double sampled_dt_s = 0.0;
   /// Analyses that are the same until a gap first closes (SharedStart): their first run of
-  /// the recurrence kernel made once. Not owned; outlives the analysis.
+  /// the recurrence kernel made once. Not owned; outlives the analysis. Not with
+  /// track_extremes.
   SharedStart* shared_start = nullptr;
+  /// Keep RunResult's extremes of every dof and gap (what a summary reports: the abutments'
+  /// displacements, the forces); false: the deck's only (sweeps and calibration scans, which
+  /// report the deck, take the AVX lanes then).
+  bool track_extremes = false;
 };
 
 /// The steps an analysis of duration_s takes at dt_s: ceil(duration / dt) less 1e-9 of a
@@ -157,6 +162,15 @@ struct RunResult {
   /// these the ones its AVX lanes took (model 2 between impacts, on a CPU with AVX).
   long kernel_steps = 0;
   long wide_kernel_steps = 0;
+  /// With SolverSettings::track_extremes, per dof (model.masses' order): the extremes of its
+  /// displacement and velocity over the run, at step ends, events and inside the steps (the
+  /// displacement as the deck's; the velocity at the stationary points of its step's cubic
+  /// Hermite interpolant, within about (omega h)^4 / 384 of the exact trajectory's). The
+  /// deck's displacement extremes are deck_max_x_m and deck_min_x_m. Empty otherwise.
+  std::vector<double> x_max_m, x_min_m, v_max_m_s, v_min_m_s;
+  /// ... and per gap (model.gaps): the largest |u'| while it is engaged, its damper's force
+  /// being c times that (0 if it never engaged).
+  std::vector<double> gap_rate_max_m_s;
 };
 
 /// Where analyses' first run of the recurrence kernel ended, for others that would make

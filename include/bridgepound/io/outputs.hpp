@@ -41,6 +41,10 @@ class OutputDir {
 /// then "STEM-SUFFIX-2", ... whichever does not exist yet.
 std::filesystem::path default_output_dir(const std::string& input, const std::string& suffix);
 
+/// The bridge as read: every key's value in SI, its unit and where it came from (file and
+/// line, the option, or the default), with the step `settings` used where given.
+nlohmann::json bridge_json(const model::BridgeSpec& bridge, const integrate::SolverSettings* settings = nullptr);
+
 /// summary.json as a JSON value.
 nlohmann::json summary_json(const run::Analysis& a);
 

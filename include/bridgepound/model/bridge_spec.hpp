@@ -78,6 +78,7 @@ struct BridgeSpec {
   motion::MotionRequest motion;   ///< source resolved against the bridge file's folder
   double motion_scale = 1.0;
   double motion_duration_s = 0.0;  ///< 0: the whole record
+  double motion_pad_s = 0.0;       ///< seconds of zero acceleration appended to the record
 
   double initial_deck_displacement_m = 0.0;
   double initial_deck_velocity_m_s = 0.0;

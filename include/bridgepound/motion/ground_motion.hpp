@@ -90,7 +90,14 @@ std::vector<BuiltinInfo> builtin_list();
 /// naming both). The last sample kept is the first at or after duration_s, and end_s is
 /// set to duration_s so the analysis stops exactly there. Fewer than two samples left is an
 /// InputError.
-GroundMotion prepare(const GroundMotion& record, double scale, double duration_s);
+/// `pad_s` seconds of zero acceleration are appended first (ceil(pad / dt) samples; the
+/// last sample ramps to zero over one dt, a_g being linear between samples), so duration_s
+/// may reach into them (free vibration after the record).
+GroundMotion prepare(const GroundMotion& record, double scale, double duration_s, double pad_s = 0.0);
+
+/// The longest padding, s, and the most samples a record may have (padding included).
+inline constexpr double kMaxPad_s = 1e5;
+inline constexpr double kMaxPoints = 1e8;
 
 /// a_g(t) linear between samples; t is clamped to [0, duration]. O(1), no allocation.
 class Excitation {

@@ -1,0 +1,53 @@
+#pragma once
+/// What an engineer reads first in an analysis (beyond the deck's peak): the bridge's
+/// periods in each contact state, and the peak forces and abutment displacements, each
+/// from the run's extremes (SolverSettings::track_extremes) and events.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bridgepound/run/run.hpp"
+
+namespace bridgepound::run {
+
+/// Natural periods, s, of the linear systems the model moves in (undamped, each one state;
+/// 0 where a stiffness is 0).
+struct Periods {
+  double deck_on_pier_s = 0.0;                     ///< 2 pi sqrt(m_d / k_p)
+  double deck_on_pier_and_right_abutment_s = 0.0;  ///< the right gap closed: k_p + k_R
+  double deck_on_pier_and_left_abutment_s = 0.0;   ///< the left gap closed: k_p + k_L
+  /// Model 2: each abutment mass on its soil spring, pushed into the fill (k) and pulled
+  /// away from it (tension_stiffness); the deck and an abutment moving together.
+  std::optional<double> right_abutment_on_soil_s, right_abutment_on_soil_tension_s;
+  std::optional<double> left_abutment_on_soil_s, left_abutment_on_soil_tension_s;
+  std::optional<double> deck_with_right_abutment_s, deck_with_left_abutment_s;
+};
+Periods periods(const model::BridgeSpec& bridge, model::ModelKind kind);
+
+/// One abutment's peak forces, N (magnitudes), and displacements, m.
+struct AbutmentResponse {
+  double spring_N = 0.0;           ///< the abutment (soil) spring pushed into the fill
+  double spring_tension_N = 0.0;   ///< model 2: its soil spring pulled away from the fill
+  double damper_N = 0.0;           ///< model 3: c_eq |u'| while the gap is closed
+  /// Model 2: the abutment mass's largest displacement into the fill and away from it.
+  std::optional<double> displacement_into_fill_m, displacement_away_m;
+  /// The gap's largest closure beyond contact (models 1, 3: deck displacement past the gap).
+  double penetration_m = 0.0;
+};
+
+struct Response {
+  Periods periods;
+  double pier_spring_N = 0.0;   ///< k_p max |x_d|
+  double pier_damper_N = 0.0;   ///< c_p max |x_d'|
+  AbutmentResponse left, right;
+  /// Model 2: the largest impulse on the deck of one impact (m_d |dv_d|, N s), and the
+  /// largest closing speed, m/s, of an impact.
+  std::optional<double> max_impact_impulse_N_s, max_closing_speed_m_s;
+};
+
+/// From an analysis run with track_extremes (run::analyze does); throws std::logic_error
+/// for one without.
+Response response(const Analysis& a);
+
+}  // namespace bridgepound::run

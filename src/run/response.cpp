@@ -1,0 +1,73 @@
+#include "bridgepound/run/response.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace bridgepound::run {
+
+namespace {
+
+double period(double m, double k) { return k > 0.0 && m > 0.0 ? 2.0 * std::numbers::pi * std::sqrt(m / k) : 0.0; }
+
+}  // namespace
+
+Periods periods(const model::BridgeSpec& b, model::ModelKind kind) {
+  Periods p;
+  const double md = b.deck_mass_kg, kp = b.pier_stiffness_N_per_m;
+  p.deck_on_pier_s = period(md, kp);
+  p.deck_on_pier_and_right_abutment_s = period(md, kp + b.right.stiffness_N_per_m);
+  p.deck_on_pier_and_left_abutment_s = period(md, kp + b.left.stiffness_N_per_m);
+  if (kind == model::ModelKind::kClassicalImpact && b.right.mass_kg && b.left.mass_kg) {
+    p.right_abutment_on_soil_s = period(*b.right.mass_kg, b.right.stiffness_N_per_m);
+    p.right_abutment_on_soil_tension_s = period(*b.right.mass_kg, b.right.tension_stiffness_N_per_m);
+    p.left_abutment_on_soil_s = period(*b.left.mass_kg, b.left.stiffness_N_per_m);
+    p.left_abutment_on_soil_tension_s = period(*b.left.mass_kg, b.left.tension_stiffness_N_per_m);
+    p.deck_with_right_abutment_s = period(md + *b.right.mass_kg, kp + b.right.stiffness_N_per_m);
+    p.deck_with_left_abutment_s = period(md + *b.left.mass_kg, kp + b.left.stiffness_N_per_m);
+  }
+  return p;
+}
+
+Response response(const Analysis& a) {
+  const auto& r = a.result;
+  if (r.x_max_m.empty()) throw std::logic_error("run::response needs an analysis run with track_extremes");
+  const auto& m = a.model;
+  const auto& b = a.bridge;
+  Response out;
+  out.periods = periods(b, m.kind);
+  const int d = m.deck;
+  out.pier_spring_N = b.pier_stiffness_N_per_m * r.deck_peak_abs_x_m;
+  out.pier_damper_N = b.pier_damping() * std::max(std::abs(r.v_max_m_s[d]), std::abs(r.v_min_m_s[d]));
+  if (m.kind == model::ModelKind::kClassicalImpact) {
+    // dofs 0 = left abutment, 2 = right; the fill is x > 0 on the right and x < 0 on the left.
+    auto soil = [&](AbutmentResponse& s, const model::AbutmentSpec& spec, double into, double away) {
+      s.displacement_into_fill_m = std::max(0.0, into);
+      s.displacement_away_m = std::max(0.0, away);
+      s.spring_N = spec.stiffness_N_per_m * *s.displacement_into_fill_m;
+      s.spring_tension_N = spec.tension_stiffness_N_per_m * *s.displacement_away_m;
+    };
+    soil(out.right, b.right, r.x_max_m[2], -r.x_min_m[2]);
+    soil(out.left, b.left, -r.x_min_m[0], r.x_max_m[0]);
+    double impulse = 0.0, closing = 0.0;
+    for (const auto& e : r.events) {
+      if (e.kind != integrate::EventKind::kImpact && e.kind != integrate::EventKind::kContactBegin) continue;
+      impulse = std::max(impulse, m.masses[d].mass_kg * std::abs(e.deck_v_after_m_s - e.deck_v_before_m_s));
+      if (e.kind == integrate::EventKind::kImpact) closing = std::max(closing, e.closing_speed_m_s);
+    }
+    out.max_impact_impulse_N_s = impulse;
+    out.max_closing_speed_m_s = closing;
+    return out;  // (the impacts keep every separation >= 0: no penetration)
+  }
+  // Models 1 and 3: gaps[0] is the right abutment (closed while x_d > g_R), gaps[1] the left.
+  const double right = std::max(0.0, r.deck_max_x_m - b.right.gap_m), left = std::max(0.0, -r.deck_min_x_m - b.left.gap_m);
+  out.right.penetration_m = right, out.left.penetration_m = left;
+  out.right.spring_N = m.gaps[0].stiffness_N_per_m * right;
+  out.left.spring_N = m.gaps[1].stiffness_N_per_m * left;
+  out.right.damper_N = m.gaps[0].damping_N_s_per_m * r.gap_rate_max_m_s[0];
+  out.left.damper_N = m.gaps[1].damping_N_s_per_m * r.gap_rate_max_m_s[1];
+  return out;
+}
+
+}  // namespace bridgepound::run
