@@ -160,7 +160,7 @@ class KeywordBridges(Base):
     def test_keywords_give_the_example_bridge(self):
         a = bp.run(bp.load_bridge(EXAMPLE), 2, history=False)["summary"]
         b = bp.run(bp.bridge(**EXAMPLE_KWARGS), 2, history=False)["summary"]
-        self.assert_same(a, b, "summary", skip=("bridge_file",))
+        self.assert_same(a, b, "summary", skip=("bridge_file", "bridge"))  # (origins differ)
         self.assertEqual(b["bridge_file"], "bridgepound.bridge()")
 
     def test_units_sides_and_set(self):
