@@ -53,6 +53,9 @@ add_library(bridgepound
   src/study/study.cpp
   src/study/journal.cpp
   src/report/paper.cpp
+  src/report/paper_study.cpp
+  src/report/paper_beyond.cpp
+  src/report/paper_inverse.cpp
   src/export/opensees.cpp
   src/report/verify.cpp
   src/contact/contact.cpp

@@ -82,6 +82,7 @@ const std::map<std::string, std::string>& keyword_keys() {
       {"equivalent_damping", "abutments.equivalent_damping"},
       {"equivalent_damping_ratio", "abutments.equivalent_damping_ratio"},
       {"equivalent_damper", "abutments.equivalent_damper"},
+      {"equivalent_damping_basis", "abutments.equivalent_damping_basis"},
       {"motion", "motion.source"},
       {"motion_format", "motion.format"},
       {"motion_units", "motion.units"},
@@ -517,7 +518,7 @@ PYBIND11_MODULE(bridgepound, m) {
       "SI numbers or strings with a unit, e.g. gap=\"1 in\"): title, deck_mass, pier_stiffness, "
       "pier_damping_ratio, pier_damping, gap, abutment_stiffness, abutment_tension_stiffness, "
       "abutment_mass, abutment_damping, restitution, equivalent_damping, equivalent_damping_ratio, "
-      "equivalent_damper, motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
+      "equivalent_damping_basis, equivalent_damper, motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
       "scale, duration, pad, initial_deck_displacement, initial_deck_velocity, "
       "initial_abutment_displacement, initial_abutment_velocity, integrator, theta, gamma, beta, "
       "alpha, dt, output_stride; left_NAME / right_NAME for one side of an abutment keyword "

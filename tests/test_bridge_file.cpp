@@ -1147,3 +1147,19 @@ TEST(BridgeFile, Model3WithoutItsDamperIsAnErrorUnlessZeroIsWritten) {
     EXPECT_EQ(e.info().key, "abutments.left.equivalent_damping");
   }
 }
+
+TEST(BridgeFile, ADampingRatioSaysWhichBasisItIsOn) {
+  namespace model = bridgepound::model;
+  const std::string ratio = insert_after(kBase, "[abutments]", "equivalent_damping_ratio = 0.03");
+  const double md = 8e5, kp = 4.93e7, ka = 1.5e8;
+  const auto abut = io::parse_bridge(ratio, kName);
+  EXPECT_EQ(abut.damping_basis, model::DampingBasis::kDeckOnAbutment) << "the default";
+  EXPECT_DOUBLE_EQ(model::equivalent_damping(abut, abut.right), 0.03 * 2 * std::sqrt(ka * md));
+  const auto pier = io::parse_bridge(insert_after(ratio, "[abutments]", "equivalent_damping_basis = \"deck-on-pier\""), kName);
+  EXPECT_DOUBLE_EQ(model::equivalent_damping(pier, pier.right), 0.03 * 2 * std::sqrt(kp * md)) << "the source study's";
+  const auto both =
+      io::parse_bridge(insert_after(ratio, "[abutments]", "equivalent_damping_basis = \"deck-on-pier-and-abutment\""), kName);
+  EXPECT_DOUBLE_EQ(model::equivalent_damping(both, both.left), 0.03 * 2 * std::sqrt((kp + ka) * md));
+  expect_insertion_rejected("[abutments]", "equivalent_damping_basis = \"deck\"", "abutments.equivalent_damping_basis",
+                            "deck");
+}

@@ -558,7 +558,7 @@ TEST(Builtin, ErrorsNameTheWholeSource) {
   for (const std::string spec :
        {"elcentro", "sine?amplitude=3&freq=1", "sine?amplitude=abc", "sine?duration=0",
         "sine?dt=-0.01", "sine?amplitude=inf", "sine?amplitude=nan", "quiet?duration=1e999",
-        "quiet?dt", "quiet?dt=0.01&dt=0.02", "quiet?amplitude=1", "synthetic?seed=3",
+        "quiet?dt", "quiet?dt=0.01&dt=0.02", "quiet?amplitude=1", "synthetic?seed=-3", "synthetic?seed=1.5", "synthetic?pga=3",
         "sine?frequency=-1", "sine?amplitude=", "quiet?duration=5&"}) {
     const auto e = expect_input_error([&] { bm::builtin_motion(spec); });
     EXPECT_EQ(e.info().key, "motion.source") << spec;
@@ -829,4 +829,15 @@ TEST(Motion, PaddingAppendsZerosForFreeVibrationAfterTheRecord) {
   EXPECT_EQ(bm::prepare(r, 1.0, 0.0, 0.5).points(), 53u) << "the whole padded record";
   const auto neg = expect_input_error([&] { (void)bm::prepare(r, 1.0, 0.0, -1.0); });
   EXPECT_EQ(neg.info().key, "motion.pad");
+}
+
+TEST(Builtin, ASeedGivesAnotherRecordOfTheSameKind) {
+  const auto a = bm::builtin_motion("synthetic"), b = bm::builtin_motion("synthetic?seed=7");
+  const auto same = bm::builtin_motion("synthetic?seed=19400519");
+  EXPECT_EQ(same.accel_m_s2, a.accel_m_s2) << "the default seed";
+  ASSERT_EQ(b.points(), a.points());
+  EXPECT_NE(b.accel_m_s2, a.accel_m_s2);
+  EXPECT_EQ(b.pga_m_s2(), a.pga_m_s2()) << "scaled to the same PGA";
+  EXPECT_EQ(bm::builtin_motion("synthetic?seed=7").accel_m_s2, b.accel_m_s2) << "deterministic";
+  EXPECT_NE(b.description.find("seed 7"), std::string::npos);
 }

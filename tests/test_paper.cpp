@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
@@ -33,14 +34,28 @@ TEST(Paper, EmbeddedExampleIsTheExampleFile) {
   EXPECT_EQ(a.right.restitution, b.right.restitution);
 }
 
+/// Every mention of the paper's records in `text` is as a stand-in's ("synthetic stand-in for
+/// El Centro 1940"), where no record was found.
+bool only_as_stand_in(const std::string& text) {
+  for (const std::string name : {"El Centro 1940", "Whittier 1987"}) {
+    const std::string as = "stand-in for " + name;
+    for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1))
+      if (at < as.size() - name.size() || text.compare(at - (as.size() - name.size()), as.size(), as) != 0) return false;
+  }
+  return true;
+}
+
 TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
   const fs::path d = fresh_dir("paper-synthetic");
   bp::report::PaperOptions o;
   o.figures = false;  // data and scripts only: the PNG path is tested in Plot.*
+  o.inverse_study = false;
   const auto r = bp::report::run_paper(o, d);
   EXPECT_EQ(r.el_centro_source.rfind("builtin:synthetic", 0), 0u);
+  // Two stand-ins are two different records, each named as a stand-in wherever it appears.
+  EXPECT_EQ(r.whittier_source.rfind("builtin:synthetic?seed=", 0), 0u) << r.whittier_source;
   const std::string md = bptest::slurp(d / "report.md");
-  EXPECT_NE(md.find("The real records were not found"), std::string::npos);
+  EXPECT_NE(md.find("A real record was not found"), std::string::npos);
   ASSERT_GE(r.figures.size(), 12u);
   for (const char* fig : {"fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
                           "fig14", "fig15"}) {
@@ -52,9 +67,57 @@ TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
       EXPECT_TRUE(fs::exists(d / (f.name + ".gp"))) << f.name;
       EXPECT_FALSE(f.sentence.empty()) << f.name;
       EXPECT_NE(md.find(f.sentence), std::string::npos) << f.name;
+      // (Its sentence may name the paper's own figure's record: "The paper's figure 4: ... Whittier 1987".)
+      for (const std::string& text : {f.caption, bptest::slurp(d / (f.name + ".gp"))})
+        EXPECT_TRUE(only_as_stand_in(text)) << f.name << ": " << text.substr(0, 300);
     }
     EXPECT_TRUE(found) << fig;
   }
+  for (const auto& f : r.figures) {
+    if (f.name.rfind("fig06", 0) == 0) {
+      EXPECT_NE(f.caption.find("synthetic stand-in for Whittier 1987"), std::string::npos);
+    }
+  }
+  fs::remove_all(d);
+}
+
+TEST(Paper, FiguresFourToElevenAreThePapersOneToOne) {
+  const fs::path d = fresh_dir("paper-one-to-one");
+  bp::report::PaperOptions o;
+  o.motions_dir = BRIDGEPOUND_SHARED_MOTIONS;  // (stand-ins where absent: the names still say which record)
+  o.figures = false;
+  o.inverse_study = false;
+  const auto r = bp::report::run_paper(o, d);
+  std::map<std::string, const bp::report::PaperFigure*> by_number;
+  for (const auto& f : r.figures) by_number[f.name.substr(0, 5)] = &f;
+  // The paper: "Figure 6. Variation of deck displacement with abutment stiffness for the
+  // Whittier earthquake", "Figure 7. ... for the El Centro earthquake".
+  ASSERT_TRUE(by_number.count("fig06") && by_number.count("fig07"));
+  EXPECT_NE(by_number["fig06"]->caption.find("Figure 6: maximum deck displacement against abutment stiffness"), std::string::npos);
+  EXPECT_NE(by_number["fig06"]->caption.find("Whittier 1987"), std::string::npos) << by_number["fig06"]->caption;
+  EXPECT_NE(by_number["fig07"]->caption.find("El Centro 1940"), std::string::npos) << by_number["fig07"]->caption;
+  for (const char* fig : {"fig04", "fig05"})
+    EXPECT_NE(by_number[fig]->caption.find("Whittier 1987"), std::string::npos) << fig;
+  // Figures 8 to 11: model 3 with the paper's assumed damping ratio beside the calibrated one.
+  const std::pair<const char*, const char*> assumed[] = {{"fig08", "3"}, {"fig09", "3"}, {"fig10", "6"}, {"fig11", "6"}};
+  for (const auto& [fig, zeta] : assumed) {
+    ASSERT_TRUE(by_number.count(fig)) << fig;
+    const auto* f = by_number[fig];
+    EXPECT_NE(f->caption.find(std::string("Figure ") + (fig[4] == '8' ? "8" : fig[4] == '9' ? "9" : fig[3] == '1' && fig[4] == '0' ? "10" : "11")),
+              std::string::npos) << f->caption;
+    EXPECT_NE(f->caption.find("El Centro 1940"), std::string::npos) << f->caption;
+    const std::string gp = bptest::slurp(d / (f->name + ".gp"));
+    EXPECT_NE(gp.find(std::string("model 3, the paper's ") + zeta + " %"), std::string::npos) << f->name;
+    EXPECT_NE(gp.find("model 3, calibrated"), std::string::npos) << f->name;
+  }
+  const std::string md = bptest::slurp(d / "report.md");
+  for (const char* row : {"| assumed 3 % (the paper's) |", "| assumed 6 % (the paper's) |", "| calibrated (L3 = L2) |"})
+    EXPECT_NE(md.find(row), std::string::npos) << row;
+  // The header states the bridge, the damping and the integrator; each conclusion is tested.
+  for (const char* s : {"- **Bridge**:", "- **Damping**: none in the structure", "- **Integrator**: figures 4 to 11 with "
+                        "the study's method, Wilson theta = 1.4 at dt = 0.005 s", "(i) *", "(ii) *", "(iii) *"})
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+  EXPECT_GT(r.analyses, 1000);
   fs::remove_all(d);
 }
 
@@ -70,7 +133,7 @@ TEST(Paper, WithTheSharedRecordsNamesThem) {
   EXPECT_NE(r.el_centro_source.find("elcentro-1940"), std::string::npos);
   EXPECT_NE(r.whittier_source.find("whittier-1987"), std::string::npos);
   const std::string md = bptest::slurp(d / "report.md");
-  EXPECT_EQ(md.find("The real records were not found"), std::string::npos);
+  EXPECT_EQ(md.find("A real record was not found"), std::string::npos);
   if (o.figures) {
     for (const auto& f : r.figures) EXPECT_GT(fs::file_size(d / (f.name + ".png")), 1000u) << f.name;
   }

@@ -21,6 +21,7 @@
 #include <toml++/toml.h>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/model/model.hpp"
 #include "bridgepound/units/units.hpp"
 #include "toml_input.hpp"
 
@@ -562,7 +563,18 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   // [abutments], [abutments.left], [abutments.right]
   const toml::table* ab = table_at(r, root, "abutments", "abutments");
   if (!ab) missing("abutments.gap", "the [abutments] table (gap and stiffness)");
-  check_keys(r, *ab, "abutments.", kSideKeys, {"left", "right", "equivalent_damper"});
+  check_keys(r, *ab, "abutments.", kSideKeys, {"left", "right", "equivalent_damper", "equivalent_damping_basis"});
+  if (const toml::node* n = ab->get("equivalent_damping_basis")) {
+    b.origins["abutments.equivalent_damping_basis"] = r.origin(*n);
+    const std::string v = r.string(*n, "abutments.equivalent_damping_basis");
+    if (v == "deck-on-abutment") b.damping_basis = model::DampingBasis::kDeckOnAbutment;
+    else if (v == "deck-on-pier") b.damping_basis = model::DampingBasis::kDeckOnPier;
+    else if (v == "deck-on-pier-and-abutment") b.damping_basis = model::DampingBasis::kDeckOnPierAndAbutment;
+    else
+      r.fail(n, "abutments.equivalent_damping_basis",
+             "expected \"deck-on-abutment\" (2 sqrt(k m_d), k the abutment's), \"deck-on-pier\" (k_p: the "
+             "source study's) or \"deck-on-pier-and-abutment\"");
+  }
   SideKeys common;
   model::AbutmentSpec both;
   read_side(r, *ab, "abutments.", both, common);
@@ -609,13 +621,14 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   for (const char* side : {"left", "right"}) {
     const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
     if (!a.equivalent_damping_ratio) continue;
-    const double c = *a.equivalent_damping_ratio * 2.0 * std::sqrt(a.stiffness_N_per_m * b.deck_mass_kg);
+    const double c = model::equivalent_damping(b, a);
     if (std::isfinite(c)) continue;
     const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
     const bool own = st && st->get("equivalent_damping_ratio");
     r.fail(own ? st->get("equivalent_damping_ratio") : ab->get("equivalent_damping_ratio"),
            own ? "abutments." + std::string(side) + ".equivalent_damping_ratio" : "abutments.equivalent_damping_ratio",
-           "a damping ratio for which 2 zeta sqrt(abutment stiffness x deck.mass) is finite "
+           "a damping ratio for which 2 zeta sqrt(k x deck.mass) is finite (k on its basis, "
+           "abutments.equivalent_damping_basis) "
            "(the stiffness and mass are too large)");
   }
 

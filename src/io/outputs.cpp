@@ -226,8 +226,10 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
     put(p + "equivalent_damping",
         a.equivalent_damping_ratio || a.equivalent_damping_N_s_per_m ? json(model::equivalent_damping(b, a)) : json(nullptr),
         "N s/m",
-        a.equivalent_damping_ratio ? "ratio x 2 sqrt(k m_d), from equivalent_damping_ratio"
-                                   : from(p + "equivalent_damping", "not given"));
+        a.equivalent_damping_ratio
+            ? std::string("ratio x 2 sqrt(k m_d) on the ") + model::damping_basis_name(b.damping_basis) +
+                  " basis, from equivalent_damping_ratio"
+            : from(p + "equivalent_damping", "not given"));
     if (a.impact_stiffness_N_per_m) put(p + "impact_stiffness", *a.impact_stiffness_N_per_m, "N/m", from(p + "impact_stiffness"));
     if (a.hertz_stiffness_N_per_m1_5)
       put(p + "hertz_stiffness", *a.hertz_stiffness_N_per_m1_5, "N/m^1.5", from(p + "hertz_stiffness"));
@@ -237,6 +239,8 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
   }
   put("abutments.equivalent_damper", b.damper == model::DamperVariant::kPlain ? "plain" : "compression-only", "",
       from("abutments.equivalent_damper"));
+  put("abutments.equivalent_damping_basis", model::damping_basis_name(b.damping_basis), "",
+      from("abutments.equivalent_damping_basis"));
   put("motion.source", b.motion.source, "", from("motion.source", "default (builtin:synthetic)"));
   put("motion.format", format_name(b.motion.format), "", from("motion.format"));
   put("motion.units", motion::accel_units_name(b.motion.units), "", from("motion.units", "default (g, where the file does not say)"));

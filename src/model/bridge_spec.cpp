@@ -14,6 +14,15 @@ const char* integrator_name(IntegratorKind kind) {
   return "?";
 }
 
+const char* damping_basis_name(DampingBasis basis) {
+  switch (basis) {
+    case DampingBasis::kDeckOnAbutment: return "deck-on-abutment";
+    case DampingBasis::kDeckOnPier: return "deck-on-pier";
+    case DampingBasis::kDeckOnPierAndAbutment: return "deck-on-pier-and-abutment";
+  }
+  return "?";
+}
+
 double BridgeSpec::pier_damping() const {
   if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
   if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);

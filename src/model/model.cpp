@@ -26,8 +26,13 @@ ModelKind parse_model_kind(const std::string& text) {
 }
 
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
-  if (side.equivalent_damping_ratio)
-    return *side.equivalent_damping_ratio * 2.0 * std::sqrt(side.stiffness_N_per_m * bridge.deck_mass_kg);
+  if (side.equivalent_damping_ratio) {
+    const double kp = bridge.pier_stiffness_N_per_m, ka = side.stiffness_N_per_m;
+    const double k = bridge.damping_basis == DampingBasis::kDeckOnAbutment ? ka
+                     : bridge.damping_basis == DampingBasis::kDeckOnPier  ? kp
+                                                                          : kp + ka;
+    return *side.equivalent_damping_ratio * 2.0 * std::sqrt(k * bridge.deck_mass_kg);
+  }
   return side.equivalent_damping_N_s_per_m.value_or(0.0);
 }
 

@@ -30,7 +30,7 @@ namespace bridgepound::motion {
 namespace {
 
 constexpr std::string_view kAccepted =
-    "builtin:synthetic, builtin:sine?amplitude=A&frequency=F&duration=D&dt=H&phase=P "
+    "builtin:synthetic[?seed=N], builtin:sine?amplitude=A&frequency=F&duration=D&dt=H&phase=P "
     "(m/s2, Hz, s, s, rad; each optional, defaults 1, 1, 10, 0.005, 0) or "
     "builtin:quiet?duration=D&dt=H (s, s; defaults 10, 0.01), with duration and dt "
     "positive and every value a finite number";
@@ -105,8 +105,8 @@ double envelope(double t) {
   return arithmetic_exp(-kDecay * (t - kStrongEnd));
 }
 
-std::vector<double> make_synthetic() {
-  SplitMix64 rng(kSyntheticSeed);
+std::vector<double> make_synthetic(std::uint64_t seed) {
+  SplitMix64 rng(seed);
   std::vector<double> noise(kSyntheticPoints);
   for (double& w : noise) w = rng.gaussian();
 
@@ -245,12 +245,16 @@ GroundMotion builtin_motion(const std::string& spec) {
   GroundMotion m;
   m.source = source;
   if (name == "synthetic") {
-    std::map<std::string, double> none;
-    parse_parameters(query, none, name, source);
-    static const std::vector<double> kRecord = make_synthetic();
+    std::map<std::string, double> p{{"seed", static_cast<double>(kSyntheticSeed)}};
+    parse_parameters(query, p, name, source);
+    const double seed = p["seed"];
+    if (!(seed >= 0.0 && seed < 9007199254740992.0 && seed == std::floor(seed)))
+      fail(source, "a whole number 0 <= seed < 2^53, not " + format_double(seed));
+    static const std::vector<double> kRecord = make_synthetic(kSyntheticSeed);
     m.dt_s = kSyntheticDt;
-    m.accel_m_s2 = kRecord;
+    m.accel_m_s2 = seed == static_cast<double>(kSyntheticSeed) ? kRecord : make_synthetic(static_cast<std::uint64_t>(seed));
     m.description = kSyntheticDescription;
+    if (seed != static_cast<double>(kSyntheticSeed)) m.description += ", seed " + format_double(seed);
     return m;
   }
   if (name == "sine") {
@@ -298,7 +302,7 @@ GroundMotion builtin_motion(const std::string& spec) {
 
 std::vector<BuiltinInfo> builtin_list() {
   return {
-      {"synthetic", kSyntheticDescription},
+      {"synthetic", std::string(kSyntheticDescription) + "; synthetic?seed=N: another record of the same kind"},
       {"sine",
        "sine?amplitude=A&frequency=F&duration=D&dt=H&phase=P: A sin(2 pi F t + P) "
        "(m/s2, Hz, s, s, rad; defaults 1, 1, 10, 0.005, 0)"},

@@ -28,6 +28,17 @@ enum class DamperVariant {
   kCompressionOnly,  ///< total abutment force (spring + dashpot) clamped at >= 0
 };
 
+/// What a damping ratio of model 3's damper is a fraction of: 2 sqrt(k m_d), k being
+/// (physics.md, Calibration) the abutment's spring, the pier's (the source study's "mass
+/// and stiffness properties of the middle mass"), or both.
+enum class DampingBasis {
+  kDeckOnAbutment,         ///< k = k of that abutment (the default)
+  kDeckOnPier,             ///< k = k_p
+  kDeckOnPierAndAbutment,  ///< k = k_p + k of that abutment
+};
+/// "deck-on-abutment", "deck-on-pier", "deck-on-pier-and-abutment".
+const char* damping_basis_name(DampingBasis basis);
+
 /// One abutment: the gap in front of it and its backfill.
 struct AbutmentSpec {
   double gap_m = 0.0;
@@ -74,6 +85,8 @@ struct BridgeSpec {
   AbutmentSpec left;
   AbutmentSpec right;
   DamperVariant damper = DamperVariant::kPlain;
+  /// What abutments.equivalent_damping_ratio is a fraction of.
+  DampingBasis damping_basis = DampingBasis::kDeckOnAbutment;
 
   motion::MotionRequest motion;   ///< source resolved against the bridge file's folder
   double motion_scale = 1.0;

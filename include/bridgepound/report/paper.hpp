@@ -14,6 +14,10 @@ struct PaperOptions {
   /// files; empty or missing files: builtin:synthetic stands in, and the report says so.
   std::filesystem::path motions_dir;
   bool figures = true;  ///< false: data, scripts and report only (no gnuplot)
+  int jobs = 0;         ///< threads (0: every core); the report does not depend on them
+  /// The inverse study (which bridge calibrates near the paper's 3 % and 6 %); false leaves
+  /// it out (quicker, for tests of the other parts).
+  bool inverse_study = true;
 };
 
 struct PaperFigure {
