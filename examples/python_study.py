@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """A small study with the Python module: the deck's peak displacement against the abutment
-stiffness, for model 1 (gap-spring) and model 2 (classical impact), on the example bridge.
+stiffness, for model 1 (gap-spring) and model 2 (classical impact), on the example bridge,
+with the exact integrator (the default: its answers do not depend on the step).
 
     cmake --build build                     # builds build/python/bridgepound*.so
     PYTHONPATH=build/python /usr/bin/python3 examples/python_study.py [--out DIR] [--points N]
@@ -39,12 +40,14 @@ def main():
     try:
         base = bp.load_bridge(args.bridge)
         peaks = {1: [], 2: []}
+        integrator = None
         for k in stiffness:
             # Any bridge-file key can be varied as the command line's --set does it.
             bridge = bp.load_bridge(args.bridge, set=[f"abutments.stiffness={float(k)!r}"])
             for model in (1, 2):
                 r = bp.run(bridge, model, history=False)
                 peaks[model].append(r["summary"]["deck"]["peak_abs_displacement_m"])
+                integrator = r["summary"]["integrator"]
         # With no abutments at all (gaps never close): the deck on its pier alone.
         free = bp.run(bp.load_bridge(args.bridge, set=["abutments.gap=1e3"]), 1, history=False)
         free_peak = free["summary"]["deck"]["peak_abs_displacement_m"]
@@ -58,6 +61,7 @@ def main():
         f.write("abutment_stiffness_N_m,model1_peak_m,model2_peak_m\n")
         for k, p1, p2 in zip(stiffness, peaks[1], peaks[2]):
             f.write(f"{float(k)!r},{p1!r},{p2!r}\n")
+    print(f"integrator: {integrator['name']} at dt = {integrator['dt_s']} s")
     print(f"{'k_abutment N/m':>14}  {'model 1 peak m':>14}  {'model 2 peak m':>14}")
     for k, p1, p2 in zip(stiffness, peaks[1], peaks[2]):
         print(f"{k:14.4g}  {p1:14.5f}  {p2:14.5f}")

@@ -1,6 +1,9 @@
 // Model 3 (equivalent damper) and its calibration against model 2.
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
@@ -263,3 +266,69 @@ TEST(FindRoots, AJumpAcrossZeroIsNotARoot) {
 }
 
 }  // namespace
+
+TEST(Calibration, TheDefaultsGiveTheConvergedDamperToOnePercent) {
+  // The example bridge as a user runs it (the exact integrator at the file's dt of 0.005 s)
+  // against the exact integrator at a quarter of that, under both of the paper's records.
+  const auto ec = el_centro_10s();
+  const std::string wh_path = shared_motion("whittier-1987-bell-gardens-jaboneria-207.at2");
+  if (!ec || !std::filesystem::exists(wh_path)) GTEST_SKIP() << "shared records absent: skipped";
+  bp::motion::MotionRequest q;
+  q.source = wh_path;
+  const auto wh = bp::motion::read_motion(q);
+  for (const auto* g : {&*ec, &wh})
+    for (double e : {0.4, 0.6, 0.8}) {
+      auto b = example_bridge();  // (its AnalysisSpec: the defaults)
+      b.left.restitution = b.right.restitution = e;
+      b.analysis.dt_s = 0.005;
+      ASSERT_EQ(b.analysis.integrator, bp::model::IntegratorKind::kExact);
+      const auto user = bp::calibrate::calibrate(b, *g);
+      b.analysis.dt_s = 0.00125;
+      const auto fine = bp::calibrate::calibrate(b, *g);
+      SCOPED_TRACE(g->source + fmt::format(", e = {}", e));
+      ASSERT_EQ(user.reached, fine.reached);
+      const double d = std::abs(user.c_eq_N_s_per_m - fine.c_eq_N_s_per_m) / fine.c_eq_N_s_per_m;
+      BP_MEASURED("%s e %.1f: c_eq %.6g (dt 0.005) and %.6g (dt 0.00125) N s/m, %.1e apart%s", g->description.c_str(), e,
+                  user.c_eq_N_s_per_m, fine.c_eq_N_s_per_m, d, user.reached ? "" : " (both unreached)");
+      if (user.reached) {
+        EXPECT_LT(d, 0.01);
+      }
+      EXPECT_FALSE(user.step_check.done) << "the exact integrator needs no check";
+    }
+}
+
+TEST(Calibration, AnIntegratorThatIsNotExactIsCheckedAtHalfTheStep) {
+  const auto g = el_centro_10s();
+  if (!g) GTEST_SKIP() << "El Centro record absent: skipped";
+  auto b = example_bridge();
+  b.left.restitution = b.right.restitution = 0.8;
+  b.analysis.integrator = bp::model::IntegratorKind::kWilsonTheta;
+  b.analysis.dt_s = 0.005;
+  const auto c = bp::calibrate::calibrate(b, *g);
+  ASSERT_TRUE(c.step_check.done);
+  EXPECT_EQ(c.step_check.dt_s, 0.0025);
+  auto half = b;
+  half.analysis.dt_s = 0.0025;
+  bp::calibrate::Settings once;
+  once.step_check = false;
+  EXPECT_EQ(c.step_check.c_eq_N_s_per_m, bp::calibrate::calibrate(half, *g, once).c_eq_N_s_per_m);
+  // Wilson at dt 0.005 is not converged here (3.3e6 against 1.40e6 with the exact integrator).
+  EXPECT_GT(c.step_check.change_rel, bp::calibrate::kStepCheckTolerance);
+  EXPECT_FALSE(c.step_check.converged);
+  BP_MEASURED("Wilson, e 0.8: c_eq %.4g N s/m at dt 0.005, %.4g at 0.0025 (%.0f %% apart)", c.c_eq_N_s_per_m,
+              c.step_check.c_eq_N_s_per_m, 100 * c.step_check.change_rel);
+  // The certainty of the chosen root: the slope by central differences agrees with a
+  // wider one, and a 1 % larger target asks for 0.01 L2 / (c slope).
+  EXPECT_TRUE(c.certainty.smooth);
+  EXPECT_NEAR(c.certainty.c_change_per_percent_target,
+              0.01 * c.target_deck_loss_J / (c.c_eq_N_s_per_m * c.certainty.slope_J_per_N_s_m), 1e-12);
+  // ... and the slope is L3's: a wider central difference by two more model-3 runs.
+  auto l3 = [&](double cc) {
+    auto m3 = b;
+    for (auto* a : {&m3.left, &m3.right}) a->equivalent_damping_N_s_per_m = cc;
+    return bp::run::analyze(m3, bp::model::ModelKind::kEquivalentDamper, *g, false).result.energy.equivalent_damper_J;
+  };
+  const double up = 1.01 * c.c_eq_N_s_per_m, down = c.c_eq_N_s_per_m / 1.01;
+  const double wide = (l3(up) - l3(down)) / (up - down);
+  EXPECT_NEAR(c.certainty.slope_J_per_N_s_m, wide, 0.05 * std::abs(wide));
+}
