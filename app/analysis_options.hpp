@@ -21,7 +21,7 @@ struct AnalysisOptions {
     app->add_option("--scale", scale, "Factor on the record's accelerations (motion.scale)");
     app->add_option("--dt", dt, "Time step, s (analysis.dt; default: the record's)");
     app->add_option("--integrator", integrator,
-                    "Integrator: wilson-theta (default), newmark, hht or exact (analysis.integrator)");
+                    "Integrator: exact (the default: converged at any dt that divides the record's), wilson-theta (the source study's), newmark or hht (analysis.integrator)");
     app->add_option("--theta", theta, "Wilson's theta, >= 1.37 (analysis.theta)");
     app->add_option("--gamma", gamma, "Newmark's gamma, default 0.5 (analysis.gamma)");
     app->add_option("--beta", beta, "Newmark's beta: 0.25 average, 1/6 linear acceleration (analysis.beta)");
