@@ -36,6 +36,8 @@ endif()
 
 add_library(bridgepound
   src/core/error.cpp
+  src/core/input_file.cpp
+  src/core/interrupt.cpp
   src/units/units.cpp
   src/motion/ground_motion.cpp
   src/motion/readers.cpp
@@ -79,7 +81,7 @@ target_link_libraries(bridgepound
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp src/integrate/simulate.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
-add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp)
+add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/signals.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 

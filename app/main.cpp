@@ -20,10 +20,14 @@
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "analysis_options.hpp"
 #include "contacts_command.hpp"
 #include "export_command.hpp"
 #include "console_units.hpp"
+#include "signals.hpp"
 #include "warnings.hpp"
 #include "mpi_sweep.hpp"
 #include "bridgepound/io/bridge_file.hpp"
@@ -317,23 +321,23 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// What a sweep's journal is tied to: the program, the study file, its bridge file and [set].
-/// Every MPI rank must compute the same (it must read the same inputs).
-std::string sweep_fingerprint(const std::string& study_file, const bp::study::StudySpec& study) {
-  std::string inputs_bytes = std::string(kVersion) + "\n" + file_bytes(study_file) + "\n" + file_bytes(study.bridge_file);
-  for (const auto& o : study.set) inputs_bytes += "\n" + o.first + "=" + o.second;
-  return bp::study::fingerprint(inputs_bytes);
+/// What a sweep's journal is tied to: the contents of every input (the program, the study
+/// file, its bridge file, [set] and every record as read). Every MPI rank must compute the
+/// same (it must read the same inputs).
+std::string sweep_fingerprint(const std::string& study_file, const bp::study::PreparedStudy& prepared) {
+  std::string bytes = std::string(kVersion) + "\n" +
+                      bp::core::read_input_file(study_file, bp::limits::kStudyFileBytes, "", "the study file") + "\n" +
+                      prepared.bridge_text() + "\n";
+  for (const auto& o : prepared.spec().set) bytes += o.first + "=" + o.second + "\n";
+  bytes += prepared.records_digest();
+  return bp::study::fingerprint(bytes);
 }
 
 int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, bool force, bool resume) {
   namespace mpi = bp::cli::mpi;
+  if (jobs < 0 || jobs > bp::limits::kJobs)
+    throw bp::InputError({"command line", 0, "--jobs", std::to_string(jobs),
+                          fmt::format("expected 1 to {} jobs (0: every core)", bp::limits::kJobs)});
 #ifdef BRIDGEPOUND_WITH_MPI
   // Under mpirun (or srun) the ranks share the sweep (app/mpi_sweep.hpp); started directly,
   // this is one process and MPI is never initialised.
@@ -341,9 +345,9 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
   if (mpi::launched_by_mpi()) session.emplace();
   if (session && session->rank() > 0) {
     session->work([&] {
-      auto study = bp::study::load_study(study_file);
-      auto fp = sweep_fingerprint(study_file, study);
-      return std::pair{std::move(study), std::move(fp)};
+      auto prepared = std::make_unique<bp::study::PreparedStudy>(bp::study::load_study(study_file), std::max(0, jobs));
+      auto fp = sweep_fingerprint(study_file, *prepared);
+      return std::pair{std::move(prepared), std::move(fp)};
     }, std::max(0, jobs));
     return 0;  // rank 0 reports the sweep, and any error
   }
@@ -355,45 +359,47 @@ int cmd_sweep(const std::string& study_file, int jobs, const std::string& out, b
                           "with MPI (cmake -DBRIDGEPOUND_MPI=ON, docs/cluster.md) or run it without mpirun"});
   }
 #endif
-  if (jobs < 0) throw bp::InputError({"command line", 0, "--jobs", std::to_string(jobs), "expected a number of jobs >= 1 (0: every core)"});
+  // Every input checked before anything is written: the study, every case's bridge, every
+  // record, the --out folder; only then the journal.
   const auto study = bp::study::load_study(study_file);
-  const fs::path target = out.empty() ? bp::io::default_output_dir(study_file, "sweep") : fs::path(out);
+  bp::study::PreparedStudy prepared(study, jobs);
+  for (const auto& w : prepared.warnings()) bp::cli::print_warnings({w});
   std::vector<fs::path> inputs = {study_file, study.bridge_file};
   for (const auto& m : study.motions)
     if (m.rfind("builtin:", 0) != 0) inputs.push_back(m);
+  const fs::path target = bp::io::OutputDir::check(
+      out.empty() ? bp::io::default_output_dir(study_file, "sweep") : fs::path(out), force, inputs);
   // Each finished case goes to a journal beside the results folder, so a crash or a kill
-  // loses nothing: --resume runs only the cases missing.
+  // loses nothing: --resume runs only the cases missing. The journal is the sweep's lock.
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const fs::path journal_path = parent / ("." + target.filename().string() + ".sweep-journal");
-  const std::string fingerprint = sweep_fingerprint(study_file, study);
-  if (std::error_code ec; resume && !fs::exists(journal_path, ec))
-    throw bp::InputError({"command line", 0, "--resume", "",
-                          "nothing to resume: no interrupted sweep left a journal for --out " + target.string() +
-                              " (" + journal_path.string() + "); run it without --resume"});
-  if (resume) {  // a killed run's half-written staging folder is of no use now
+  const std::string fingerprint = sweep_fingerprint(study_file, prepared);
+  bp::study::Journal journal(journal_path, fingerprint, resume);
+  if (resume) {  // a killed run's half-written staging folder is of no use now (the lock is ours)
     const std::string stale = "." + target.filename().string() + ".partial-";
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(parent, ec))
       if (e.path().filename().string().rfind(stale, 0) == 0) fs::remove_all(e.path(), ec);
   }
-  // The results folder before the journal: a refused --out leaves no journal behind.
   bp::io::OutputDir dir(target, force, inputs);
-  bp::study::Journal journal(journal_path, fingerprint, resume);
   bp::study::Options opt;
   opt.jobs = jobs;
   opt.done = &journal.done();
   opt.on_row = [&journal](std::size_t i, const std::string& row) { journal.append(i, row); };
-  opt.warn = [](const std::string& w) { bp::cli::print_warnings({w}); };
   if (resume && !journal.done().empty())
-    fmt::print("resuming {}: {} cases already finished\n", study_file, journal.done().size());
+    fmt::print("resuming {}: {} cases already finished{}\n", study_file, journal.done().size(),
+               journal.rejected() ? fmt::format(", {} journal row(s) that failed their checksum run again",
+                                                journal.rejected())
+                                  : std::string());
   ProgressBar bar;
   if (isatty(STDERR_FILENO)) opt.progress = [&bar](std::size_t d, std::size_t t) { bar(d, t); };
   const auto t0 = std::chrono::steady_clock::now();
+  bp::cli::note_sweep(study_file, target, journal_path);
 #ifdef BRIDGEPOUND_WITH_MPI
   mpi::Stats stats;
-  const std::string csv = session ? session->coordinate(study, opt, fingerprint, stats) : bp::study::run_study(study, opt);
+  const std::string csv = session ? session->coordinate(prepared, opt, fingerprint, stats) : bp::study::run_study(prepared, opt);
 #else
-  const std::string csv = bp::study::run_study(study, opt);
+  const std::string csv = bp::study::run_study(prepared, opt);
 #endif
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bp::io::write_text(dir.staging() / "results.csv", csv);
@@ -498,6 +504,7 @@ int cmd_motion(const std::string& source, const std::string& format, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
+  const bridgepound::cli::SignalWatch signals;  // before any thread
   CLI::App app{"bridgepound: deck-abutment pounding of seat-type bridges by the classical impact "
                "formulation, and the equivalent viscous damper that stands in for it."};
   app.set_version_flag("--version", kVersion);
@@ -609,6 +616,11 @@ int main(int argc, char** argv) {
       return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
     }
     if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
+  } catch (const bp::core::Interrupted& e) {
+    const std::string note = bp::cli::interruption_note();
+    std::fprintf(stderr, "bridgepound: interrupted by %s: stopped, and the unfinished results removed.%s%s\n",
+                 bp::cli::signal_name(e.signal()).c_str(), note.empty() ? "" : " ", note.c_str());
+    return 128 + e.signal();
   } catch (const bp::InputError& e) {
     std::fprintf(stderr, "bridgepound: error: %s\n", e.what());
     return 2;

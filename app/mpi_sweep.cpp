@@ -286,7 +286,7 @@ Session::~Session() {
   MPI_Finalize();
 }
 
-std::string Session::coordinate(const study::StudySpec& s, const study::Options& local,
+std::string Session::coordinate(study::PreparedStudy& s, const study::Options& local,
                                 const std::string& fingerprint, Stats& stats) {
   started_ = true;
   {
@@ -295,7 +295,7 @@ std::string Session::coordinate(const study::StudySpec& s, const study::Options&
     w.put(fingerprint);
     for (int r = 1; r < size_; ++r) send(w.bytes, r, kTagStart);
   }
-  const std::size_t total = study::cases(s).size();
+  const std::size_t total = s.size();
   const int threads = local.jobs > 0 ? local.jobs : cpus_available();
 
   // What is left to hand out, and every row (those of a resumed journal first).
@@ -445,7 +445,8 @@ std::string Session::coordinate(const study::StudySpec& s, const study::Options&
   return csv;
 }
 
-void Session::work(const std::function<std::pair<study::StudySpec, std::string>()>& load, int jobs) {
+void Session::work(const std::function<std::pair<std::unique_ptr<study::PreparedStudy>, std::string>()>& load,
+                   int jobs) {
   const std::string start = receive(0, kTagStart);
   Reader sr{start};
   if (sr.get<std::uint8_t>() == 0) return;  // rank 0 failed before the sweep; it says why
@@ -462,12 +463,12 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
     send(w.bytes, 0, kTagReport);
   };
 
-  study::StudySpec spec;
+  std::unique_ptr<study::PreparedStudy> spec;
   try {
     auto loaded = load();
     if (loaded.second != fingerprint)
       throw std::runtime_error(fmt::format(
-          "rank {} reads other inputs than rank 0 (the study file, its bridge file or the program differ): every "
+          "rank {} reads other inputs than rank 0 (the study file, its bridge file, a record or the program differ): every "
           "rank must see the same files, e.g. on a shared file system",
           rank_));
     spec = std::move(loaded.first);
@@ -508,7 +509,7 @@ void Session::work(const std::function<std::pair<study::StudySpec, std::string>(
   std::thread compute([&] {
     std::exception_ptr e;
     try {
-      (void)study::run_study(spec, o);
+      (void)study::run_study(*spec, o);
     } catch (...) {
       e = std::current_exception();
     }

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -85,13 +86,13 @@ class Session {
   /// called for every new row, from any rank, on this process), progress (over all ranks).
   /// `fingerprint` identifies the inputs; a rank that reads other inputs is an error. Throws
   /// what run_study throws for the failing case of lowest index on whatever rank it ran.
-  std::string coordinate(const study::StudySpec& s, const study::Options& local, const std::string& fingerprint,
+  std::string coordinate(study::PreparedStudy& s, const study::Options& local, const std::string& fingerprint,
                          Stats& stats);
 
   /// Every other rank: waits for rank 0, then `load` (the study and its fingerprint) and
   /// runs the chunks it is given on `jobs` threads (0: the cores this process may use).
   /// Errors go to rank 0, which reports them; nothing is printed here.
-  void work(const std::function<std::pair<study::StudySpec, std::string>()>& load, int jobs);
+  void work(const std::function<std::pair<std::unique_ptr<study::PreparedStudy>, std::string>()>& load, int jobs);
 
  private:
   int rank_ = 0;

@@ -7,15 +7,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/model/bridge_spec.hpp"
@@ -328,14 +332,46 @@ void warn_about(const bp::model::BridgeSpec& bridge) {
   for (const auto& w : bridge.warnings) warn(w, py::module_::import("builtins").attr("UserWarning"), 2);
 }
 
+/// Runs `work` (no Python in it) on a thread of its own while this one, the interpreter's,
+/// waits with the GIL released and looks at Python's signals every 50 ms: Ctrl-C asks the
+/// work to stop (core::request_stop; every analysis under way in the process stops) and
+/// raises KeyboardInterrupt once it has. Its errors are rethrown here.
+template <class Work>
+void interruptibly(Work&& work) {
+  std::exception_ptr error;
+  std::atomic<bool> done{false};
+  std::thread worker([&] {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    done = true;
+  });
+  bool interrupted = false;
+  while (!done) {
+    {
+      py::gil_scoped_release release;
+      for (int i = 0; i < 50 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!interrupted && PyErr_CheckSignals() != 0) {
+      interrupted = true;  // (the KeyboardInterrupt stays set: raised once the work has stopped)
+      bp::core::request_stop(0);
+    }
+  }
+  worker.join();
+  if (interrupted) {
+    bp::core::clear_stop();
+    throw py::error_already_set();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
 py::dict run(const bp::model::BridgeSpec& bridge, const py::handle& model, bool history) {
   const auto kind = model_kind(model);
   warn_about(bridge);
   bp::run::Analysis a;
-  {
-    py::gil_scoped_release release;
-    a = bp::run::analyze(bridge, kind, history);
-  }
+  interruptibly([&] { a = bp::run::analyze(bridge, kind, history); });
   return analysis_dict(a);
 }
 
@@ -378,8 +414,7 @@ py::object calibrate(const bp::model::BridgeSpec& bridge, const py::object& rest
                             "expected a coefficient of restitution 0 <= e <= 1"});
 
   std::vector<bp::calibrate::Result> results;
-  {
-    py::gil_scoped_release release;
+  interruptibly([&] {
     const auto record = bp::run::read_record(bridge);
     if (es.empty()) {
       results.push_back(bp::calibrate::calibrate(bridge, record, settings));
@@ -390,7 +425,7 @@ py::object calibrate(const bp::model::BridgeSpec& bridge, const py::object& rest
         results.push_back(bp::calibrate::calibrate(b, record, settings));
       }
     }
-  }
+  });
   if (!many) return calibration_dict(results.front(), settings);
   py::list l;
   for (const auto& c : results) l.append(calibration_dict(c, settings));

@@ -420,7 +420,7 @@ TEST_F(Cli, ExampleRunWritesResultsIntoANewFolder) {
   const fs::path dir = folders[0];
   EXPECT_EQ(dir.filename().string().rfind("two-span-overcrossing", 0), 0u) << "named after the input: " << dir;
   EXPECT_TRUE(contains(r.out, dir.filename().string())) << "stdout names the folder: " << r.out;
-  EXPECT_EQ(entries(dir), (std::set<std::string>{"summary.json", "history.csv", "events.csv"}));
+  EXPECT_EQ(entries(dir), (std::set<std::string>{".bridgepound-results", "summary.json", "history.csv", "events.csv"}));
   EXPECT_TRUE(staging_left().empty());
 
   const auto j = nlohmann::json::parse(bptest::slurp(dir / "summary.json"));
@@ -500,7 +500,7 @@ TEST_F(Cli, OutToANewFolderWritesThere) {
   const auto r = run({"run", kExample, "--model", "1", "--duration", "2", "--out", "mine"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(entries(), std::set<std::string>{"mine"});
-  EXPECT_EQ(entries(work_ / "mine"), (std::set<std::string>{"summary.json", "history.csv", "events.csv"}));
+  EXPECT_EQ(entries(work_ / "mine"), (std::set<std::string>{".bridgepound-results", "summary.json", "history.csv", "events.csv"}));
 }
 
 TEST_F(Cli, RelativeRecordIsTakenFromTheBridgeFilesFolder) {

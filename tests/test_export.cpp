@@ -999,3 +999,45 @@ TEST_F(ExportCli, CalibrationAndOverrides) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The golden model-2 script of a bridge whose title tries to end the comment and run code.
+std::string injected(os::Language language, const std::string& title) {
+  auto b = golden_bridge(ModelKind::kClassicalImpact);
+  b.title = title;
+  return os::script(b, ModelKind::kClassicalImpact, bp::motion::builtin_motion(kGoldenSine),
+                    golden_options(ModelKind::kClassicalImpact, language));
+}
+
+}  // namespace
+
+TEST_F(ExportLanguages, ATitleThatTriesToRunCodeStaysAComment) {
+  const std::string tcl_title = "x\nputs INJECTED\r\nexec touch injected.txt\nlast line ends \\";
+  const std::string py_title = "x\nprint('INJECTED')\nopen('injected.txt', 'w')\u2028print('INJECTED')";
+  if (have("tclsh")) {
+    const std::string s = injected(os::Language::kTcl, tcl_title);
+    EXPECT_FALSE(contains(s, "\nputs INJECTED")) << "the title's line break ends no comment";
+    write_file(dir_ / "script.tcl", s);
+    write_file(dir_ / "stub.tcl", kTclStub);
+    const Shell r = sh("tclsh stub.tcl", dir_);
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_FALSE(contains(r.out, "INJECTED")) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "injected.txt"));
+    // Nothing swallowed either (a trailing backslash would continue a Tcl comment): every step ran.
+    EXPECT_TRUE(contains(r.out, "analysis done: t = 0.2 s")) << r.out;
+  } else {
+    std::printf("[ SKIPPED  ] tclsh not found: the Tcl script was not run\n");
+  }
+  if (have("python3")) {
+    write_file(dir_ / "script.py", injected(os::Language::kPython, py_title));
+    write_file(dir_ / "stub.py", kPyStub);
+    const Shell r = sh("python3 stub.py", dir_);
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_FALSE(contains(r.out, "INJECTED")) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "injected.txt"));
+    EXPECT_TRUE(contains(r.out, "analysis done")) << r.out;
+  } else {
+    std::printf("[ SKIPPED  ] python3 not found: the Python script was not run\n");
+  }
+}

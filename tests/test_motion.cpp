@@ -467,9 +467,10 @@ TEST_F(MotionFiles, UnreadableFile) {
   const std::string missing = (dir_ / "no-such-file.at2").string();
   const auto e = expect_input_error([&] { bm::read_motion({missing}); });
   EXPECT_EQ(e.info().file, missing);
-  EXPECT_TRUE(contains(e.what(), "cannot open")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "cannot be read: no such file: " + missing)) << e.what();
   const auto e2 = expect_input_error([&] { bm::read_motion({dir_.string()}); });
   EXPECT_EQ(e2.info().file, dir_.string());
+  EXPECT_TRUE(contains(e2.what(), "is a folder")) << e2.what();
   expect_input_error([] { bm::read_motion({""}); });
 }
 

@@ -212,7 +212,7 @@ TEST(MpiSweep, ErrorsAreThoseOfOneProcessReportedOnce) {
   { std::ofstream(d.path / ".again.sweep-journal") << "# bridgepound sweep journal 1 0\n"; }
   const Exit refused = run(mpirun(2, {"sweep", "study.toml", "--out", "again"}), d.path);
   EXPECT_EQ(refused.status, 2);
-  EXPECT_EQ(count(refused.err, "continue it with --resume"), 1) << refused.err;
+  EXPECT_EQ(count(refused.err, "delete it to start again"), 1) << refused.err;
 }
 
 }  // namespace

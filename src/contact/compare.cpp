@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
 #include "bridgepound/integrate/simulate.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/report/plot.hpp"
@@ -495,8 +496,8 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
   }
 
   // The report.
-  std::string md = fmt::format("# Contact laws side by side\n\nBridge: {}. Record: {}, {} s.\n\n", r.bridge, r.record,
-                               r.duration_s);
+  std::string md = fmt::format("# Contact laws side by side\n\nBridge: {}. Record: {}, {} s.\n\n",
+                               core::one_line(r.bridge), core::one_line(r.record), r.duration_s);
   md += "## On the record\n\n" + cmp_md +
         "\nEffective e: sum of separation speeds over sum of closing speeds of the complete contact episodes. "
         "Deck energy loss: 1/2 m_d (v_before^2 - v_after^2) per episode. Contact damping: the elements' "

@@ -13,6 +13,8 @@
 
 #include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/integrate/simulate.hpp"
 #include "bridgepound/run/run.hpp"
 
@@ -586,8 +588,10 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
 
 // ---------------------------------------------------------------- writers
 
+/// Comment lines: each one line (core::one_line: a user's title cannot end the comment and
+/// start a command, nor continue it onto the next line).
 void comment_lines(std::string& out, const std::vector<std::string>& lines, const std::string& indent = "") {
-  for (const auto& l : lines) out += l.empty() ? indent + "#\n" : indent + "# " + l + "\n";
+  for (const auto& l : lines) out += l.empty() ? indent + "#\n" : indent + "# " + core::one_line(l) + "\n";
 }
 
 std::string join(const std::vector<double>& v) {
@@ -800,13 +804,12 @@ double contact_stiffness(const model::BridgeSpec& b, const Options& options) {
 }
 
 Calibration read_calibration(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, "", "", "expected a calibration.json that can be read (bridgepound calibrate writes it)"});
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text =
+      core::read_input_file(path, limits::kCalibrationFileBytes, "--calibration",
+                            "the calibration (a calibration.json that bridgepound calibrate writes)");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError({path, 0, "", "", std::string("expected a JSON file (") + e.what() + ")"});
   }

@@ -14,6 +14,8 @@
 #include <numbers>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/core/limits.hpp"
 
 namespace bridgepound::integrate {
 
@@ -1086,15 +1088,17 @@ class Engine {
   /// where it is for this dt, else from one of the engine's two blocks (steps of dt, and
   /// macro steps), each filled with up to kGridBlock values at a time, as far as `last`.
   static constexpr long kGridBlock = 1024;
+  static constexpr long kSharedBlock = 65536;  ///< of the caller's sampled record at a time
   struct GridBlock {
     std::array<double, kGridBlock> ag;  ///< (not cleared: only the first `count` are read)
     long first = 0, stride = 0, count = 0;  ///< stride 0: empty
   };
   GridBlock grid_[2];
   const double* grid_from(long n, long m, long last, long& avail) {
+    core::check_stop();  // (at most every kSharedBlock steps: the kernels' only check)
     const auto& shared = s_.sampled_ag;
     if (m == 1 && s_.sampled_dt_s == s_.dt_s && n < static_cast<long>(shared.size())) {
-      avail = static_cast<long>(shared.size()) - n;
+      avail = std::min(static_cast<long>(shared.size()) - n, kSharedBlock);
       return shared.data() + n;
     }
     GridBlock& b = grid_[m == 1 ? 0 : 1];
@@ -2290,6 +2294,7 @@ RunResult Engine::run() {
       out.kernel_steps += n - n0;
     }
     const double t_next = n + 1 == nsteps ? T : static_cast<double>(n + 1) * dt;
+    if ((n & 255) == 0) core::check_stop();
     impacts_this_step_ = 0;
     int events = 0;
     bool nominal = n + 1 < nsteps;  // a whole step of length dt: cached factorization
@@ -2707,21 +2712,43 @@ int substeps_for(const std::pair<double, double>& scales, double dt_s) {
 
 int substeps_needed(const model::Model& model, double dt_s) { return substeps_for(time_scales(model), dt_s); }
 
+void check_run(const motion::GroundMotion& motion, const SolverSettings& settings) {
+  const double dt = settings.dt_s, T = motion.analysis_end_s();
+  const std::string dt_text = fmt::format("{}", dt);
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError({"", 0, "analysis.dt", dt_text, "expected a time step > 0"});
+  if (dt > T * (1.0 + 1e-12))
+    throw InputError({"", 0, "analysis.dt", dt_text,
+                      fmt::format("a step no longer than the analysis ({} s); for fewer output rows, "
+                                  "analysis.output_stride (--output-stride)",
+                                  T)});
+  if (settings.integrator == model::IntegratorKind::kExact) {
+    // Exact only where every step lies between two samples of the record.
+    const double k = motion.dt_s / dt;
+    if (std::abs(k - std::round(k)) > 1e-9 * k || std::round(k) < 1.0)
+      throw InputError({"", 0, "analysis.dt", dt_text,
+                        fmt::format("the exact integrator needs dt = the record's dt ({} s) divided by a whole number "
+                                    "(it steps on the record's samples); for coarser output, analysis.output_stride",
+                                    motion.dt_s)});
+  }
+  const double steps = std::ceil(T / dt - 1e-9);
+  if (steps > limits::kSteps)
+    throw InputError({"", 0, "analysis.dt", dt_text,
+                      fmt::format("at most {:g} steps in one analysis; dt = {} s over {} s makes {:.3g}", limits::kSteps,
+                                  dt, T, steps)});
+  if (settings.record_history && steps / settings.output_stride > limits::kHistoryRows)
+    throw InputError({"", 0, "analysis.output_stride", fmt::format("{}", settings.output_stride),
+                      fmt::format("at most {:g} history rows; {:.3g} steps need an output stride of at least {:.0f}, "
+                                  "or no history (--no-history)",
+                                  limits::kHistoryRows, steps, std::ceil(steps / limits::kHistoryRows))});
+}
+
 RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
                    const SolverSettings& settings) {
-  if (!(settings.dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
   if (motion.points() < 2) throw NumericalError("the ground motion has fewer than two samples", 0.0);
+  check_run(motion, settings);
   // Steps too long for the fastest contact state are split into equal sub-steps; the
   // history is still written at the requested dt.
   const bool exact = settings.integrator == model::IntegratorKind::kExact;
-  if (exact) {
-    // Exact only where every step lies between two samples of the record.
-    const double k = motion.dt_s / settings.dt_s;
-    if (std::abs(k - std::round(k)) > 1e-9 * k || std::round(k) < 1.0)
-      throw InputError({"", 0, "analysis.dt", fmt::format("{}", settings.dt_s),
-                        fmt::format("the exact integrator needs dt = the record's dt ({} s) divided by a whole number",
-                                    motion.dt_s)});
-  }
   // The exact integrator is exact at any step; the others are split where too coarse.
   Engine engine(model, motion, settings);
   const auto scales = engine.time_scales();

@@ -21,6 +21,8 @@
 #include <toml++/toml.h>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/model/model.hpp"
 #include "bridgepound/units/units.hpp"
 #include "toml_input.hpp"
@@ -777,13 +779,9 @@ std::vector<Override> set_overrides(const std::vector<std::string>& assignments)
 }
 
 model::BridgeSpec load_bridge_file(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || fs::is_directory(path))
-    throw InputError({path, 0, "", "", "cannot open the bridge file for reading"});
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = core::read_input_file(path, limits::kBridgeFileBytes, "", "the bridge file");
   const fs::path dir = fs::path(path).parent_path();
-  return parse_bridge(text.str(), path, overrides, dir.empty() ? "." : dir.string());
+  return parse_bridge(text, path, overrides, dir.empty() ? "." : dir.string());
 }
 
 }  // namespace bridgepound::io

@@ -9,6 +9,8 @@
 #include <system_error>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/run/response.hpp"
 
 namespace bridgepound::io {
@@ -118,38 +120,58 @@ void write_events(const run::Analysis& a, const fs::path& file) {
 
 }  // namespace
 
-OutputDir::OutputDir(fs::path target, bool replace, const std::vector<fs::path>& inputs)
-    : target_(std::move(target)), replace_(replace) {
+fs::path OutputDir::check(const fs::path& given, bool replace, const std::vector<fs::path>& inputs) {
+  auto fail = [&](const std::string& why) { throw InputError({"command line", 0, "--out", given.string(), why}); };
+  if (given.empty()) fail("expected a folder name (an empty --out names none)");
+  fs::path target = given;
+  while (!target.empty() && target.filename().empty() && target != target.root_path()) target = target.parent_path();
+  const std::string name = target.filename().string();
+  if (name.empty() || name == "." || name == "..")
+    fail("names an existing folder itself (\".\", \"..\" or \"/\"); give a new folder for the results, e.g. --out results");
+  if (name.size() > limits::kOutNameChars)
+    fail(fmt::format("a folder name of at most {} characters (this one has {})", limits::kOutNameChars, name.size()));
   std::error_code ec;
-  if (fs::exists(target_, ec)) {
-    if (!replace_)
-      throw InputError({"command line", 0, "--out", target_.string(),
-                        "already exists; bridgepound never writes over existing files: choose a new "
-                        "folder, or add --force to replace a folder of results"});
-    if (!fs::is_directory(target_))
-      throw InputError({"command line", 0, "--out", target_.string(), "exists and is not a folder"});
-    if (contains_input(target_, inputs))
-      throw InputError({"command line", 0, "--out", target_.string(),
-                        "holds an input of this run; it is never replaced"});
+  if (fs::exists(fs::symlink_status(target, ec))) {
+    if (!replace)
+      fail("already exists; bridgepound never writes over existing files: choose a new folder, or add --force to "
+           "replace a folder of results");
+    if (!fs::is_directory(fs::symlink_status(target, ec))) fail("exists and is not a folder; it is never replaced");
+    if (contains_input(target, inputs)) fail("holds an input of this run; it is never replaced");
+    const bool marked = fs::exists(target / kMarker, ec);
+    if (!marked && !fs::is_empty(target, ec))
+      fail(std::string("is not a folder of bridgepound's results (it has no ") + kMarker +
+           "); --force replaces only those: remove it yourself, or choose another --out");
   }
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(parent, ec)) fail("its parent folder, " + parent.string() + ", does not exist");
+  return target;
+}
+
+OutputDir::OutputDir(fs::path target, bool replace, const std::vector<fs::path>& inputs)
+    : target_(check(target, replace, inputs)), replace_(replace) {
   const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InputError({"command line", 0, "--out", target_.string(), "its parent folder does not exist"});
+  std::error_code ec;
   std::random_device rd;
   for (int attempt = 0; attempt < 100; ++attempt) {
     staging_ = parent / fmt::format(".{}.partial-{:08x}", target_.filename().string(), rd());
-    if (fs::create_directory(staging_, ec)) return;
+    if (fs::create_directory(staging_, ec)) {
+      core::add_staging(staging_);
+      write_text(staging_ / kMarker, "a folder of bridgepound's results: bridgepound --force may replace it\n");
+      return;
+    }
   }
-  throw std::runtime_error("cannot create a temporary folder beside " + target_.string());
+  throw std::runtime_error("cannot create a temporary folder beside " + target_.string() + ": " + ec.message());
 }
 
 OutputDir::~OutputDir() {
+  core::remove_staging_entry(staging_);
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
 }
 
 void OutputDir::commit() {
+  core::check_stop();  // a stop asked for before the results are in place: none appear
   std::error_code ec;
   if (replace_ && fs::exists(target_, ec)) {
     const fs::path old = staging_.string() + ".old";

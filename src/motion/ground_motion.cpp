@@ -19,6 +19,8 @@
 #include <system_error>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/units/units.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -152,28 +154,7 @@ std::size_t peak_index(const std::vector<double>& a) {
 }
 
 std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
-                                    "a ground-motion file: cannot open a folder as a record"});
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const std::filesystem::path full = std::filesystem::absolute(path, ec);
-    const bool there = std::filesystem::exists(path, ec);
-    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
-                                    std::string("a ground-motion file that can be read: cannot open it (") +
-                                        (there ? "" : "no such file: ") + full.lexically_normal().string() +
-                                        ")"});
-  }
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad() || content.bad()) {
-    throw InputError(InputErrorInfo{path, 0, "motion.source", "",
-                                    "a ground-motion file that can be read: cannot open it "
-                                    "(reading failed)"});
-  }
-  return std::move(content).str();
+  return core::read_input_file(path, limits::kRecordFileBytes, "motion.source", "the ground-motion record");
 }
 
 }  // namespace

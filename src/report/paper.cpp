@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "bridgepound/core/input_file.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "../core/parallel.hpp"
@@ -113,8 +114,8 @@ void PaperContext::write_report(double seconds) const {
   md += "- **Integrator**: figures 4 to 11 with the study's method, Wilson theta = 1.4 at dt = 0.005 s, each with "
         "its distance from the exact solution (the same analyses with the exact integrator: peak and rms "
         "difference of the deck displacement); every chart beyond the study with the exact integrator.\n";
-  md += fmt::format("- **Records**: {} ({}); {} ({}).\n", el_centro_.name, el_centro_.source, whittier_.name,
-                    whittier_.source);
+  md += fmt::format("- **Records**: {} ({}); {} ({}).\n", el_centro_.name, core::one_line(el_centro_.source),
+                    whittier_.name, core::one_line(whittier_.source));
   if (el_centro_.stand_in || whittier_.stand_in)
     md += "\n**A real record was not found: the built-in synthetic record stands in for it, under a seed of its "
           "own for each, and every title says so. These figures show the method, not the study's records.** "

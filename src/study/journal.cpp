@@ -1,16 +1,21 @@
 #include "bridgepound/study/journal.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <boost/crc.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/limits.hpp"
 
 namespace bridgepound::study {
 
@@ -18,7 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kHeader = "# bridgepound sweep journal 1 ";
+const char* kHeader = "# bridgepound sweep journal 2 ";
+const char* kOldHeader = "# bridgepound sweep journal ";
 
 void write_all(int fd, const std::string& s, const fs::path& path) {
   std::size_t off = 0;
@@ -40,6 +46,14 @@ void sync_data(int fd, const fs::path& path) {
   }
 }
 
+/// The last "#pid N" of a journal's text, or 0.
+long last_pid(const std::string& text) {
+  long pid = 0;
+  for (std::size_t at = text.find("\n#pid "); at != std::string::npos; at = text.find("\n#pid ", at + 1))
+    pid = std::strtol(text.c_str() + at + 6, nullptr, 10);
+  return pid;
+}
+
 }  // namespace
 
 std::string fingerprint(const std::string& bytes) {
@@ -48,61 +62,110 @@ std::string fingerprint(const std::string& bytes) {
   return fmt::format("{:016x}", h);
 }
 
+std::string row_checksum(std::size_t index, const std::string& row) {
+  boost::crc_32_type crc;
+  const std::string head = std::to_string(index) + "\t";
+  crc.process_bytes(head.data(), head.size());
+  crc.process_bytes(row.data(), row.size());
+  return fmt::format("{:08x}", crc.checksum());
+}
+
 Journal::Journal(fs::path path, const std::string& fp, bool resume) : path_(std::move(path)) {
-  std::error_code ec;
-  const bool exists = fs::exists(path_, ec);
-  if (exists && !resume)
-    throw InputError({"command line", 0, "--resume", "",
-                      "an interrupted sweep of this study left its journal " + path_.string() +
-                          ": continue it with --resume, or delete the journal to start again"});
-  std::string keep;  // the journal's complete lines
-  if (exists) {
-    std::ifstream in(path_, std::ios::binary);
-    std::ostringstream all;
-    all << in.rdbuf();
-    const std::string text = all.str();
+  // Open (or create) and lock first: nothing of another sweep's is read or touched.
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open the sweep journal " + path_.string() + ": " + std::strerror(errno));
+  struct stat st {};
+  const bool fresh = ::fstat(fd_, &st) == 0 && st.st_size == 0;
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const std::string text = core::read_input_file(path_, limits::kJournalBytes, "", "the sweep journal");
+    ::close(fd_), fd_ = -1;
+    const long pid = last_pid(text);
+    throw InputError({"command line", 0, "--out", "",
+                      fmt::format("in use by another sweep ({}), whose journal is {}: wait for it to finish, or give "
+                                  "another --out",
+                                  pid > 0 ? fmt::format("process {}", pid) : std::string("a running process"),
+                                  path_.string())});
+  }
+  auto fail = [&](InputErrorInfo info) {
+    if (fresh) ::unlink(path_.c_str());  // made by this call: not left behind
+    ::close(fd_), fd_ = -1;
+    throw InputError(std::move(info));
+  };
+  if (fresh && resume) fail({"command line", 0, "--resume", "", "nothing to resume: no journal at " + path_.string()});
+  std::string keep;  // the journal's complete, sound lines
+  if (!fresh) {
+    const std::string text = core::read_input_file(path_, limits::kJournalBytes, "", "the sweep journal");
     const std::size_t eol = text.find('\n');
-    if (eol == std::string::npos || text.compare(0, std::strlen(kHeader), kHeader) != 0)
-      throw InputError({path_.string(), 1, "", "", "is not a bridgepound sweep journal"});
-    if (text.substr(std::strlen(kHeader), eol - std::strlen(kHeader)) != fp)
-      throw InputError({path_.string(), 1, "", "",
-                        "was written for other inputs (the study, bridge file or program changed since); "
-                        "delete it to start again"});
+    const std::size_t h = std::strlen(kHeader);
+    const bool ours = eol != std::string::npos && text.compare(0, h, kHeader) == 0;
+    const bool same = ours && text.substr(h, eol - h) == fp;
+    if (!resume) {
+      const std::size_t rows = ours ? static_cast<std::size_t>(std::count(text.begin(), text.end(), '\t') / 2) : 0;
+      fail({"command line", 0, "--resume", "",
+            same ? fmt::format("an interrupted sweep of these inputs left its journal {} ({} case(s) finished): "
+                               "continue it with --resume, or delete the journal to start again",
+                               path_.string(), rows)
+                 : fmt::format("a sweep of other inputs left its journal {} for this --out: delete it to start again, "
+                               "or give another --out",
+                               path_.string())});
+    }
+    if (!ours) {
+      const bool old = text.compare(0, std::strlen(kOldHeader), kOldHeader) == 0;
+      fail({path_.string(), 1, "", "",
+            old ? "is a journal of an older bridgepound, which this one cannot resume: delete it to start again"
+                : "is not a bridgepound sweep journal: delete it to start again"});
+    }
+    if (!same)
+      fail({path_.string(), 1, "", "",
+            "was written for other inputs (the study, the bridge file, a record or the program changed since its "
+            "sweep ran): delete it to start again"});
     std::size_t pos = eol + 1;
     keep = text.substr(0, pos);
     while (true) {
       const std::size_t end = text.find('\n', pos);
       if (end == std::string::npos) break;  // a line cut short by the kill: dropped
       const std::string line = text.substr(pos, end - pos);
-      const std::size_t tab = line.find('\t');
-      std::size_t index = 0;
-      bool ok = tab != std::string::npos && tab > 0;
-      for (std::size_t i = 0; ok && i < tab; ++i) ok = line[i] >= '0' && line[i] <= '9';
-      if (!ok) throw InputError({path_.string(), 0, "", line.substr(0, 40), "a journal line: INDEX<tab>ROW"});
-      index = std::stoull(line.substr(0, tab));
-      done_[index] = line.substr(tab + 1) + "\n";
       pos = end + 1;
-      keep = text.substr(0, pos);
+      if (line.rfind("#pid ", 0) == 0) {
+        keep += line + "\n";
+        continue;
+      }
+      const std::size_t t1 = line.find('\t'), t2 = t1 == std::string::npos ? t1 : line.find('\t', t1 + 1);
+      bool ok = t1 != std::string::npos && t1 > 0 && t2 != std::string::npos && t2 == t1 + 9;
+      for (std::size_t i = 0; ok && i < t1; ++i) ok = line[i] >= '0' && line[i] <= '9';
+      ok = ok && t1 <= 18;
+      const std::size_t index = ok ? std::stoull(line.substr(0, t1)) : 0;
+      const std::string row = ok ? line.substr(t2 + 1) : std::string();
+      if (!ok || line.compare(t1 + 1, 8, row_checksum(index, row)) != 0) {
+        ++rejected_;  // edited or damaged: the case runs again
+        continue;
+      }
+      done_[index] = row + "\n";
+      keep += line + "\n";
     }
-    // Drop a torn last line so new rows start on a line of their own.
-    fs::resize_file(path_, keep.size(), ec);
+    // What stays: the sound lines (a torn or rejected one would confuse the next resume).
+    if (::ftruncate(fd_, 0) != 0)
+      throw std::runtime_error("cannot rewrite the sweep journal " + path_.string() + ": " + std::strerror(errno));
+    write_all(fd_, keep, path_);
+  } else {
+    write_all(fd_, kHeader + fp + "\n", path_);
   }
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open the sweep journal " + path_.string() + ": " + std::strerror(errno));
-  if (!exists) write_all(fd_, kHeader + fp + "\n", path_);
+  write_all(fd_, fmt::format("#pid {}\n", ::getpid()), path_);
+  sync_data(fd_, path_);
   synced_ = std::chrono::steady_clock::now();
 }
 
 Journal::~Journal() {
   if (fd_ >= 0) {
     ::fdatasync(fd_);  // a sweep that failed keeps its rows for --resume; best effort here
-    ::close(fd_);
+    ::close(fd_);      // (and with it the lock)
   }
 }
 
 void Journal::append(std::size_t index, const std::string& row) {
-  std::string line = std::to_string(index) + "\t" + row;
-  if (line.empty() || line.back() != '\n') line += '\n';
+  std::string body = row;
+  if (!body.empty() && body.back() == '\n') body.pop_back();
+  const std::string line = fmt::format("{}\t{}\t{}\n", index, row_checksum(index, body), body);
   std::lock_guard<std::mutex> lock(mutex_);
   write_all(fd_, line, path_);
   const auto now = std::chrono::steady_clock::now();
@@ -113,9 +176,9 @@ void Journal::append(std::size_t index, const std::string& row) {
 }
 
 void Journal::remove() {
-  if (fd_ >= 0) ::close(fd_), fd_ = -1;
   std::error_code ec;
-  fs::remove(path_, ec);
+  fs::remove(path_, ec);  // (while still held: no other sweep can have opened it meanwhile)
+  if (fd_ >= 0) ::close(fd_), fd_ = -1;
 }
 
 }  // namespace bridgepound::study

@@ -20,6 +20,8 @@
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/units/units.hpp"
@@ -32,8 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The most cases a study may have (each case's bridge is built before any runs).
-constexpr std::size_t kMaxCases = 1000000;
+constexpr std::size_t kMaxCases = limits::kCases;
 
 long line_of(const toml::node& n) { return static_cast<long>(n.source().begin.line); }
 
@@ -336,12 +337,9 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
 }
 
 StudySpec load_study(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || fs::is_directory(path)) throw InputError({path, 0, "", "", "cannot open the study file for reading"});
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = core::read_input_file(path, limits::kStudyFileBytes, "", "the study file");
   const fs::path dir = fs::path(path).parent_path();
-  return parse_study(text.str(), path, dir.empty() ? "." : dir.string());
+  return parse_study(text, path, dir.empty() ? "." : dir.string());
 }
 
 std::vector<Case> cases(const StudySpec& s) {
@@ -375,15 +373,37 @@ struct Prepared {
   integrate::SolverSettings settings;            ///< with the motion sampled on its step grid
 };
 
+/// 64-bit FNV-1a, continued over more bytes.
+std::uint64_t fnv(std::uint64_t h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
 }  // namespace
 
-std::string run_study(const StudySpec& s, const Options& options) {
-  std::ifstream in(s.bridge_file, std::ios::binary);
-  if (!in || fs::is_directory(s.bridge_file))
-    throw InputError({s.file, 0, "bridge", s.bridge_file, "cannot open the bridge file for reading"});
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string bridge_text = text.str();
+struct PreparedStudy::Impl {
+  StudySpec spec;
+  std::string bridge_text;
+  std::vector<Case> all;
+  std::vector<Prepared> prepared;
+  std::map<std::string, motion::GroundMotion> records;
+  std::map<std::tuple<const motion::GroundMotion*, double, double, double>, motion::GroundMotion> motions;
+  std::map<std::pair<const motion::GroundMotion*, double>, std::vector<double>> grids;
+  std::vector<std::string> warnings;
+  std::uint64_t digest = 1469598103934665603ull;
+  int jobs = 1;
+};
+
+PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.spec = s;
+  try {
+    m.bridge_text = core::read_input_file(s.bridge_file, limits::kBridgeFileBytes, "bridge", "the study's bridge file");
+  } catch (const InputError& e) {  // named by the study file's key
+    throw InputError({s.file, 0, "bridge", s.bridge_file, e.info().expected});
+  }
+  const std::string& bridge_text = m.bridge_text;
   const fs::path bdir = fs::path(s.bridge_file).parent_path();
   const std::string base_dir = bdir.empty() ? "." : bdir.string();
 
@@ -391,12 +411,15 @@ std::string run_study(const StudySpec& s, const Options& options) {
   // case its own bridge, the first failing case (in case order) reported. Each thread
   // applies the case's overrides to its own copy of the parsed bridge file, on which the
   // overrides every case shares ([set], the duration, a single motion) are applied once.
-  const std::vector<Case> all = cases(s);
-  std::vector<Prepared> prepared(all.size());
-  const int jobs = core::thread_count(options.jobs, all.size());
-  auto motion_override = [&](std::size_t m) {
-    return io::Override{"motion.source=" + as_toml(toml::value<std::string>(s.motions[m])),
-                        s.file + ": motions = " + s.motions[m]};
+  m.all = cases(s);
+  const std::vector<Case>& all = m.all;
+  std::vector<Prepared>& prepared = m.prepared;
+  prepared.resize(all.size());
+  const int jobs = core::thread_count(jobs_asked, all.size());
+  m.jobs = jobs;
+  auto motion_override = [&](std::size_t mi) {
+    return io::Override{"motion.source=" + as_toml(toml::value<std::string>(s.motions[mi])),
+                        s.file + ": motions = " + s.motions[mi]};
   };
   std::vector<io::Override> shared;
   for (const auto& [k, v] : s.set) shared.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
@@ -420,15 +443,15 @@ std::string run_study(const StudySpec& s, const Options& options) {
     if (!calibrated) (void)model::build_model(pc.bridge, c.model);
   });
   // What the cases' bridges say has no effect, each once (most cases repeat their neighbours').
-  if (options.warn) {
+  {
     std::set<std::string> said;
     for (const auto& pc : prepared)
       for (const auto& w : pc.bridge.warnings)
-        if (said.insert(w).second) options.warn(w);
+        if (said.insert(w).second) m.warnings.push_back(w);
   }
   // Each record is read once, and scaled and cut once for each (scale, duration) of it.
-  std::map<std::string, motion::GroundMotion> records;
-  std::map<std::tuple<const motion::GroundMotion*, double, double, double>, motion::GroundMotion> motions;
+  auto& records = m.records;
+  auto& motions = m.motions;
   const Prepared* previous = nullptr;  // most cases ask for the motion the case before them did
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
@@ -467,7 +490,7 @@ std::string run_study(const StudySpec& s, const Options& options) {
   // all (beyond it a case's engine samples the record itself as it goes).
   constexpr std::size_t kSampledBudget = std::size_t{8} << 20;  // 64 MB of doubles
   std::size_t sampled = 0;
-  std::map<std::pair<const motion::GroundMotion*, double>, std::vector<double>> grids;
+  auto& grids = m.grids;
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
     pc.settings = run::solver_settings(pc.bridge, *pc.motion);
@@ -485,6 +508,41 @@ std::string run_study(const StudySpec& s, const Options& options) {
     pc.settings.sampled_dt_s = pc.settings.dt_s;
   }
 
+  // Each case's run is within the limits (steps, history rows) before any runs; and what
+  // the records hold goes into the digest (a --resume must run on the same values).
+  for (const Case& c : all) {
+    const Prepared& pc = prepared[c.index];
+    try {
+      integrate::check_run(*pc.motion, pc.settings);
+    } catch (const InputError& e) {
+      throw run::with_origin(pc.bridge, e);
+    }
+  }
+  for (const auto& [key, r] : records) {
+    m.digest = fnv(m.digest, key.data(), key.size());
+    m.digest = fnv(m.digest, &r.dt_s, sizeof r.dt_s);
+    m.digest = fnv(m.digest, r.accel_m_s2.data(), r.accel_m_s2.size() * sizeof(double));
+  }
+}
+
+PreparedStudy::~PreparedStudy() = default;
+PreparedStudy::PreparedStudy(PreparedStudy&&) noexcept = default;
+const StudySpec& PreparedStudy::spec() const { return impl_->spec; }
+std::size_t PreparedStudy::size() const { return impl_->all.size(); }
+const std::vector<std::string>& PreparedStudy::warnings() const { return impl_->warnings; }
+const std::string& PreparedStudy::bridge_text() const { return impl_->bridge_text; }
+std::string PreparedStudy::records_digest() const { return fmt::format("{:016x}", impl_->digest); }
+
+std::string run_study(const StudySpec& s, const Options& options) {
+  PreparedStudy p(s, options.jobs);
+  return run_study(p, options);
+}
+
+std::string run_study(PreparedStudy& p, const Options& options) {
+  const StudySpec& s = p.impl_->spec;
+  const std::vector<Case>& all = p.impl_->all;
+  std::vector<Prepared>& prepared = p.impl_->prepared;
+  const int jobs = p.impl_->jobs;
   // Run in parallel; each case writes only its own row.
   std::vector<std::string> rows(all.size());
   std::vector<std::exception_ptr> errors(all.size());

@@ -210,9 +210,16 @@ class SharedStart {
   long reused_ = 0;
 };
 
+/// What simulate() refuses before it starts, as InputError naming analysis.dt or
+/// analysis.output_stride (the caller adds the file and line): a step that is not > 0, is
+/// longer than the analysis, or (exact integrator) does not divide the record's dt; more than
+/// limits::kSteps steps; with history, more than limits::kHistoryRows rows.
+void check_run(const motion::GroundMotion& motion, const SolverSettings& settings);
+
 /// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).
 /// Throws NumericalError (with the time) for a non-finite state or an event that cannot
-/// be located, InputError for an initial state that violates a contact constraint.
+/// be located, InputError for what check_run refuses and for an initial state that violates
+/// a contact constraint, core::Interrupted where a stop is requested (core/interrupt.hpp).
 RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
                    const SolverSettings& settings);
 

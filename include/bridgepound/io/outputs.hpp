@@ -13,11 +13,20 @@
 
 namespace bridgepound::io {
 
-/// A results folder being written. The destructor removes it unless commit() succeeded.
+/// A results folder being written. The destructor removes it unless commit() succeeded; it is
+/// listed with core::add_staging meanwhile, so a process stopped by a signal removes it too.
+/// Every results folder holds a marker file, kMarker, by which --force knows a folder of
+/// results from any other.
 class OutputDir {
  public:
-  /// `target` must not exist (or, with `replace`, must be a folder of results that holds
-  /// none of `inputs`). Throws InputError otherwise.
+  static constexpr const char* kMarker = ".bridgepound-results";
+  /// `target` must be a usable name (not empty, not "." or "..", its last part at most
+  /// limits::kOutNameChars long; a trailing '/' is dropped) that does not exist, or with
+  /// `replace` a folder of results (its marker, or empty) that holds none of `inputs`.
+  /// Throws InputError naming --out otherwise.
+  static std::filesystem::path check(const std::filesystem::path& target, bool replace,
+                                     const std::vector<std::filesystem::path>& inputs = {});
+  /// check(), then the staging folder beside the target.
   OutputDir(std::filesystem::path target, bool replace,
             const std::vector<std::filesystem::path>& inputs = {});
   ~OutputDir();

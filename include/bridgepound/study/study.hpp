@@ -21,6 +21,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,13 +79,39 @@ struct Options {
   /// text returned then holds the header and the rows of the cases taken (and of `done`'s
   /// cases taken), in case order; a failing case is still rethrown at the end.
   std::function<bool(std::size_t&)> next_case;
-  /// Called once for each distinct warning of the cases' bridges (BridgeSpec::warnings),
-  /// before any case runs; may be empty.
-  std::function<void(const std::string&)> warn;
 };
 
-/// Runs the study and returns results.csv's text. Throws InputError for a bad case (the
-/// message names the case's overrides) and NumericalError as an analysis does.
+/// A study ready to run: every case's bridge built and checked, every record read, scaled,
+/// cut and sampled, every case's run within the limits (core/limits.hpp). Whatever is wrong
+/// with the inputs is thrown here (InputError naming the case's overrides), before anything
+/// runs or is written.
+class PreparedStudy {
+ public:
+  PreparedStudy(const StudySpec& s, int jobs);
+  ~PreparedStudy();
+  PreparedStudy(PreparedStudy&&) noexcept;
+  PreparedStudy(const PreparedStudy&) = delete;
+  PreparedStudy& operator=(const PreparedStudy&) = delete;
+  const StudySpec& spec() const;
+  std::size_t size() const;  ///< cases
+  /// What the cases' bridges said has no effect (BridgeSpec::warnings), each once.
+  const std::vector<std::string>& warnings() const;
+  /// The bridge file's text, as the cases were built from it.
+  const std::string& bridge_text() const;
+  /// 16 hex digits over every record's source, dt and samples as read: what the cases run on.
+  std::string records_digest() const;
+
+ private:
+  friend std::string run_study(PreparedStudy& p, const Options& options);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs a prepared study (once: its cases' bridges are freed as they finish) and returns
+/// results.csv's text. Throws NumericalError as an analysis does, and Interrupted where a
+/// stop was requested (core/interrupt.hpp).
+std::string run_study(PreparedStudy& p, const Options& options);
+/// The same, prepared here.
 std::string run_study(const StudySpec& s, const Options& options);
 
 }  // namespace bridgepound::study

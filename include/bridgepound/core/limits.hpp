@@ -1,0 +1,36 @@
+#pragma once
+/// Every bound on what a user can ask for, in one place (docs/robustness.md lists them with
+/// the message a user gets): input files are read up to a size, and every count is checked
+/// before the work starts.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace bridgepound::limits {
+
+/// Input files, bytes: a bridge or study file, a record, an OpenSees export's calibration.json.
+inline constexpr std::uintmax_t kBridgeFileBytes = std::uintmax_t{4} << 20;
+inline constexpr std::uintmax_t kStudyFileBytes = std::uintmax_t{4} << 20;
+inline constexpr std::uintmax_t kRecordFileBytes = std::uintmax_t{512} << 20;
+inline constexpr std::uintmax_t kCalibrationFileBytes = std::uintmax_t{16} << 20;
+/// A sweep's journal (bridgepound's own file, re-read by --resume).
+inline constexpr std::uintmax_t kJournalBytes = std::uintmax_t{8} << 30;
+
+/// Samples of one record, its padding included (motion.pad).
+inline constexpr double kRecordPoints = 1e8;
+/// Steps of one analysis at its dt.
+inline constexpr double kSteps = 1e9;
+/// Rows of one analysis's history (with history: history.csv, or kept in memory).
+inline constexpr double kHistoryRows = 2e7;
+/// Calibration: points of the bracketing scan, restitutions of one `calibrate --restitution`.
+inline constexpr int kScanPoints = 10000;
+inline constexpr int kRestitutions = 1000;
+/// Threads of one process (--jobs).
+inline constexpr int kJobs = 1024;
+/// Cases of one study (each case's bridge is built before any runs).
+inline constexpr std::size_t kCases = 1000000;
+/// The last component of an --out folder's name, characters (its staging folder beside it
+/// adds 18 and must fit the file system's 255).
+inline constexpr std::size_t kOutNameChars = 200;
+
+}  // namespace bridgepound::limits
