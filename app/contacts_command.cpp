@@ -49,6 +49,16 @@ void check_rtol(double rtol) {
 int ContactsCommand::operator()() const {
   const State& s = *state_;
   check_rtol(s.rtol);
+  if (s.factors.size() > 100)
+    throw InputError({"command line", 0, "--stiffness-factors", fmt::format("{} values", s.factors.size()),
+                      "at most 100 factors"});
+  for (double f : s.factors)
+    if (!(f >= 1e-6 && f <= 1e6))
+      throw InputError({"command line", 0, "--stiffness-factors", fmt::format("{}", f),
+                        "factors on the bridge's contact stiffnesses from 1e-6 to 1e6"});
+  if (s.restitutions.size() > 100)
+    throw InputError({"command line", 0, "--restitution", fmt::format("{} values", s.restitutions.size()),
+                      "at most 100 coefficients of restitution"});
   const auto bridge = io::load_bridge_file(s.bridge, s.analysis.overrides());
   print_warnings(bridge.warnings);
   contact::CompareOptions opt;

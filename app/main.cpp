@@ -226,18 +226,22 @@ void print_calibration(const bp::calibrate::Result& c, const bp::cli::ConsoleUni
 int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>& restitutions,
                   const bp::calibrate::Settings& settings, const CommonOptions& opt) {
   std::vector<double> es;
+  if (restitutions.size() > static_cast<std::size_t>(bp::limits::kRestitutions))
+    throw bp::InputError({"command line", 0, "--restitution", fmt::format("{} values", restitutions.size()),
+                          fmt::format("at most {} coefficients of restitution", bp::limits::kRestitutions)});
   for (const auto& t : restitutions) es.push_back(parse_restitution(t));
-  const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
-  bp::cli::print_warnings(bridge.warnings);
-  if (!(settings.zeta_min > 0.0 && settings.zeta_max > settings.zeta_min))
+  if (!(settings.zeta_min >= 1e-12 && settings.zeta_max > settings.zeta_min && settings.zeta_max <= 1e6))
     throw bp::InputError({"command line", 0, "--zeta-min/--zeta-max",
                           fmt::format("{} .. {}", settings.zeta_min, settings.zeta_max),
-                          "expected 0 < zeta-min < zeta-max"});
-  if (settings.jobs < 0)
+                          "expected 1e-12 <= zeta-min < zeta-max <= 1e6"});
+  if (settings.jobs < 0 || settings.jobs > bp::limits::kJobs)
     throw bp::InputError({"command line", 0, "--jobs", std::to_string(settings.jobs),
-                          "expected a number of threads >= 1 (0: every core)"});
-  if (settings.scan_points < 3)
-    throw bp::InputError({"command line", 0, "--scan-points", std::to_string(settings.scan_points), "expected >= 3"});
+                          fmt::format("expected 1 to {} threads (0: every core)", bp::limits::kJobs)});
+  if (settings.scan_points < 3 || settings.scan_points > bp::limits::kScanPoints)
+    throw bp::InputError({"command line", 0, "--scan-points", std::to_string(settings.scan_points),
+                          fmt::format("expected 3 to {} points", bp::limits::kScanPoints)});
+  const auto bridge = bp::io::load_bridge_file(bridge_file, opt.overrides());
+  bp::cli::print_warnings(bridge.warnings);
   const fs::path target = opt.out.empty() ? bp::io::default_output_dir(bridge_file, "calibration") : fs::path(opt.out);
   std::vector<fs::path> inputs = {bridge_file};
   if (bridge.motion.source.rfind("builtin:", 0) != 0) inputs.push_back(bridge.motion.source);
@@ -599,6 +603,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // An --out given empty would silently mean the default folder.
+    for (const CLI::App* sub : app.get_subcommands())
+      if (const CLI::Option* o = sub->get_option_no_throw("--out"); o && o->count() > 0 && o->as<std::string>().empty())
+        throw bp::InputError({"command line", 0, "--out", "", "expected a folder name (an empty --out names none)"});
     if (*run) return cmd_run(run_bridge, run_model, run_contact, run_opt);
     if (contacts_cmd) return contacts_cmd();
     if (export_cmd) return export_cmd();

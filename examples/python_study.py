@@ -49,7 +49,7 @@ def main():
                 peaks[model].append(r["summary"]["deck"]["peak_abs_displacement_m"])
                 integrator = r["summary"]["integrator"]
         # With no abutments at all (gaps never close): the deck on its pier alone.
-        free = bp.run(bp.load_bridge(args.bridge, set=["abutments.gap=1e3"]), 1, history=False)
+        free = bp.run(bp.load_bridge(args.bridge, set=["abutments.gap=100"]), 1, history=False)
         free_peak = free["summary"]["deck"]["peak_abs_displacement_m"]
     except bp.InputError as e:
         sys.exit(f"python_study.py: error: {e}")

@@ -20,6 +20,7 @@
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/model/bridge_spec.hpp"
@@ -390,11 +391,12 @@ py::object calibrate(const bp::model::BridgeSpec& bridge, const py::object& rest
   settings.zeta_min = zeta_min;
   settings.zeta_max = zeta_max;
   settings.scan_points = scan_points;
-  if (!(settings.zeta_min > 0.0 && settings.zeta_max > settings.zeta_min))
+  if (!(settings.zeta_min >= 1e-12 && settings.zeta_max > settings.zeta_min && settings.zeta_max <= 1e6))
     throw bp::InputError({where, 0, "zeta_min/zeta_max", py::repr(py::make_tuple(zeta_min, zeta_max)).cast<std::string>(),
-                          "expected 0 < zeta_min < zeta_max"});
-  if (settings.scan_points < 3)
-    throw bp::InputError({where, 0, "scan_points", std::to_string(settings.scan_points), "expected >= 3"});
+                          "expected 1e-12 <= zeta_min < zeta_max <= 1e6"});
+  if (settings.scan_points < 3 || settings.scan_points > bp::limits::kScanPoints)
+    throw bp::InputError({where, 0, "scan_points", std::to_string(settings.scan_points),
+                          "expected 3 to " + std::to_string(bp::limits::kScanPoints) + " points"});
 
   std::vector<double> es;
   const bool many = !restitution.is_none() && !py::isinstance<py::str>(restitution) &&

@@ -1,8 +1,12 @@
 #pragma once
-// Shared helpers for the test suite: the example bridge in code, records, runs, fits.
+// Shared helpers for the test suite: the example bridge in code, records, runs, fits, child
+// processes.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -137,6 +141,37 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The command line as a child process in `dir`, its stdout to /dev/null and its stderr to
+/// `err` (or /dev/null); returns its pid.
+inline pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                   const std::filesystem::path& err = {}) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!freopen("/dev/null", "w", stdout)) _exit(127);
+    if (!freopen(err.empty() ? "/dev/null" : err.c_str(), "w", stderr)) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+/// A child's exit status, or minus the signal that ended it.
+inline int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+/// Lines of a file.
+inline int lines(const std::filesystem::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 /// Least-squares slope of log(err) against log(dt).

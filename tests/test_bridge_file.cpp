@@ -841,16 +841,19 @@ TEST(BridgeFile, RejectsSetIntoAValue) {
 // ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------
 
 // Finding B1: the pier damping 2 zeta sqrt(k m) was infinite for a finite (if absurd)
-// stiffness and mass, and reached the model as an infinite dashpot.
+// stiffness and mass, and reached the model as an infinite dashpot; it was then blamed on
+// pier.damping_ratio. The absurd values are refused where they are written.
 TEST(FuzzRegression, APierDampingThatOverflowsIsRefused) {
-  const Rejection r = reject(kBase, io::set_overrides({"pier.stiffness=1e308", "deck.mass=1e308"}));
+  const Rejection r = reject(kBase, io::set_overrides({"pier.stiffness=1e308"}));
   ASSERT_TRUE(r.thrown);
-  EXPECT_EQ(r.info.key, "pier.damping_ratio");
-  EXPECT_EQ(r.info.line, line_of(kBase, "damping_ratio"));
-  EXPECT_TRUE(contains(r.what, "2 zeta sqrt")) << r.what;
-  // Given as a coefficient, nothing is derived: accepted.
-  EXPECT_NO_THROW((void)io::parse_bridge(bptest::replace_once(kBase, "damping_ratio = 0.05", "damping = 1e6"), kName,
-                                         io::set_overrides({"pier.stiffness=1e308", "deck.mass=1e308"})));
+  EXPECT_EQ(r.info.key, "pier.stiffness");
+  EXPECT_TRUE(contains(r.what, "at most 1e+16 N/m")) << r.what;
+  const Rejection m = reject(bptest::replace_once(kBase, "damping_ratio = 0.05", "damping = 1e6"),
+                             io::set_overrides({"deck.mass=1.7e308"}));
+  ASSERT_TRUE(m.thrown);
+  EXPECT_EQ(m.info.key, "deck.mass") << "blamed on the key that holds it";
+  // The largest values allowed do not overflow anything derived from them.
+  EXPECT_NO_THROW((void)io::parse_bridge(kBase, kName, io::set_overrides({"pier.stiffness=1e16", "deck.mass=1e12"})));
 }
 
 // Finding B2: the same for model 3's damper given as a ratio.

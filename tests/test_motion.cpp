@@ -713,9 +713,10 @@ TEST(FuzzRegression, ASubnormalTimeStepIsRefused) {
                 .key,
             "motion.dt");
   expect_input_error([] { bm::builtin_motion("quiet?duration=1e-310&dt=1e-310"); });
-  // The smallest normal step is still a step.
-  EXPECT_EQ(bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 2.2250738585072014e-308).points(),
-            2u);
+  // A record's sample interval is 1e-6 to 10 s.
+  expect_input_error([] { bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 9e-7); });
+  EXPECT_EQ(bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 1e-6).points(), 2u);
+  EXPECT_EQ(bm::parse_single_column("1\n2\n", "t.txt", bm::AccelUnits::kG, 10.0).points(), 2u);
 }
 
 // Finding M4: builtin:sine with a huge frequency gave NaN samples (sin of an infinite
@@ -750,7 +751,7 @@ TEST(FuzzRegression, ARecordWhoseDurationOverflowsIsRefused) {
   const auto e = expect_input_error(
       [] { bm::parse_at2("\n\n\nNPTS=5, DT=1.7976931348623157e308\n1 2 3 4 5\n", "long.at2"); });
   EXPECT_EQ(e.info().line, 4);
-  EXPECT_TRUE(contains(e.what(), "duration")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "DT as the record's sample interval")) << e.what() << ": blamed on DT, not the duration";
   expect_input_error([] { bm::parse_two_column("-1e308 0\n0 0\n1e308 0\n", "long.csv", bm::AccelUnits::kG); });
   expect_input_error([] { bm::parse_single_column("1 2 3\n", "long.txt", bm::AccelUnits::kG, 1e308); });
   expect_input_error([] { bm::builtin_motion("quiet?duration=1.7976931348623157e308&dt=7e307"); });

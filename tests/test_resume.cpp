@@ -18,30 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 
-int lines(const fs::path& p) {
-  const std::string s = bptest::slurp(p);
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stdout);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
+using bptest::lines;
+using bptest::spawn;
+using bptest::wait_for;
 
 TEST(SweepResume, KilledAndResumedEqualsUninterrupted) {
   const fs::path d = fs::temp_directory_path() / ("bridgepound-resume-" + std::to_string(getpid()));
@@ -65,7 +44,7 @@ TEST(SweepResume, KilledAndResumedEqualsUninterrupted) {
   kill(pid, SIGKILL);
   EXPECT_EQ(wait_for(pid), -SIGKILL);
   ASSERT_TRUE(fs::exists(journal));
-  const int finished = lines(journal) - 1;
+  const int finished = lines(journal) - 2;  // (its header and one #pid line)
   EXPECT_LT(finished, 2000) << "the sweep finished before it was killed: make it longer";
   EXPECT_FALSE(fs::exists(d / "killed"));  // nothing half-written in place
 

@@ -1,5 +1,7 @@
 #include "bridgepound/calibrate/calibrate.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
@@ -11,6 +13,8 @@
 #include <vector>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "../core/parallel.hpp"
 
 namespace bridgepound::calibrate {
@@ -90,6 +94,15 @@ std::vector<double> find_roots(const std::function<double(double)>& f, std::vect
 }
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
+  // (The command line and the Python module check these first, naming their own options.)
+  if (!(s.zeta_min >= 1e-12 && s.zeta_max > s.zeta_min && s.zeta_max <= 1e6))
+    throw InputError({"calibrate", 0, "zeta_min/zeta_max", fmt::format("{} .. {}", s.zeta_min, s.zeta_max),
+                      "expected 1e-12 <= zeta_min < zeta_max <= 1e6"});
+  if (s.scan_points < 3 || s.scan_points > limits::kScanPoints)
+    throw InputError({"calibrate", 0, "scan_points", std::to_string(s.scan_points),
+                      fmt::format("expected 3 to {} points", limits::kScanPoints)});
+  if (s.jobs < 0 || s.jobs > limits::kJobs)
+    throw InputError({"calibrate", 0, "jobs", std::to_string(s.jobs), fmt::format("expected 0 to {}", limits::kJobs)});
   Result r;
   auto run_model2 = [&] { r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true); };
   if (!(bridge.right.stiffness_N_per_m > 0.0)) {

@@ -409,13 +409,22 @@ double hertz_stiffness(const Reader& r, const toml::node& n, const std::string& 
   return v;
 }
 
+/// A value above the largest its key takes (core/limits.hpp) is an error: surely a typing
+/// error, and its products (sqrt(k m), k g) could overflow and be blamed on another key.
+void at_most(const Reader& r, const toml::node* n, const std::string& key, double v, double most, Dimension d) {
+  if (std::abs(v) <= most) return;
+  const std::string unit = d == units::kDimensionless ? "" : " " + units::si_unit(d);
+  r.fail(n, key, fmt::format("expected at most {:g}{} in magnitude (a larger value is surely a typing error)", most, unit));
+}
+
 void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
                model::AbutmentSpec& a, SideKeys& given) {
-  auto num = [&](const char* k, Dimension d, auto&& check) -> std::optional<double> {
+  auto num = [&](const char* k, Dimension d, auto&& check, double most) -> std::optional<double> {
     const toml::node* n = t.get(k);
     if (!n) return std::nullopt;
     const double v = r.number(*n, prefix + k, d);
     check(n, prefix + k, v);
+    at_most(r, n, prefix + k, v, most, d);
     given.set(side_key(k));
     return v;
   };
@@ -428,20 +437,25 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
   auto unit_interval = [&](const toml::node* n, const std::string& key, double v) {
     if (v < 0.0 || v > 1.0) r.fail(n, key, "expected a coefficient of restitution 0 <= e <= 1");
   };
-  if (auto v = num("gap", units::kLength, non_negative)) a.gap_m = *v;
-  if (auto v = num("stiffness", units::kStiffness, non_negative)) a.stiffness_N_per_m = *v;
-  if (auto v = num("tension_stiffness", units::kStiffness, non_negative)) a.tension_stiffness_N_per_m = *v;
-  if (auto v = num("mass", units::kMass, positive)) a.mass_kg = *v;
-  if (auto v = num("damping", units::kDampingCoefficient, non_negative)) a.damping_N_s_per_m = *v;
-  if (auto v = num("restitution", units::kDimensionless, unit_interval)) a.restitution = *v;
-  if (auto v = num("equivalent_damping", units::kDampingCoefficient, non_negative))
+  using namespace limits;
+  if (auto v = num("gap", units::kLength, non_negative, kGap_m)) a.gap_m = *v;
+  if (auto v = num("stiffness", units::kStiffness, non_negative, kStiffness_N_per_m)) a.stiffness_N_per_m = *v;
+  if (auto v = num("tension_stiffness", units::kStiffness, non_negative, kStiffness_N_per_m))
+    a.tension_stiffness_N_per_m = *v;
+  if (auto v = num("mass", units::kMass, positive, kMass_kg)) a.mass_kg = *v;
+  if (auto v = num("damping", units::kDampingCoefficient, non_negative, kDamping_N_s_per_m)) a.damping_N_s_per_m = *v;
+  if (auto v = num("restitution", units::kDimensionless, unit_interval, 1.0)) a.restitution = *v;
+  if (auto v = num("equivalent_damping", units::kDampingCoefficient, non_negative, kDamping_N_s_per_m))
     a.equivalent_damping_N_s_per_m = *v;
-  if (auto v = num("equivalent_damping_ratio", units::kDimensionless, non_negative))
+  if (auto v = num("equivalent_damping_ratio", units::kDimensionless, non_negative, kDampingRatio))
     a.equivalent_damping_ratio = *v;
-  if (auto v = num("impact_stiffness", units::kStiffness, positive)) a.impact_stiffness_N_per_m = *v;
+  if (auto v = num("impact_stiffness", units::kStiffness, positive, kStiffness_N_per_m)) a.impact_stiffness_N_per_m = *v;
   if (const toml::node* n = t.get("hertz_stiffness")) {
     const double v = hertz_stiffness(r, *n, prefix + "hertz_stiffness");
     positive(n, prefix + "hertz_stiffness", v);
+    if (v > kHertzStiffness_N_per_m1_5)
+      r.fail(n, prefix + "hertz_stiffness", fmt::format("expected at most {:g} N/m^1.5 (a larger one is surely a "
+                                                        "typing error)", kHertzStiffness_N_per_m1_5));
     a.hertz_stiffness_N_per_m1_5 = v;
     given.set(side_key("hertz_stiffness"));
   }
@@ -536,6 +550,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   const toml::node* dm = deck->get("mass");
   if (!dm) missing("deck.mass", "the deck mass (kg)");
   b.deck_mass_kg = r.number(*dm, "deck.mass", units::kMass);
+  at_most(r, dm, "deck.mass", b.deck_mass_kg, limits::kMass_kg, units::kMass);
   b.origins["deck.mass"] = r.origin(*dm);
   if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
 
@@ -547,6 +562,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   const toml::node* ps = pier->get("stiffness");
   if (!ps) missing("pier.stiffness", "the pier stiffness (N/m)");
   b.pier_stiffness_N_per_m = r.number(*ps, "pier.stiffness", units::kStiffness);
+  at_most(r, ps, "pier.stiffness", b.pier_stiffness_N_per_m, limits::kStiffness_N_per_m, units::kStiffness);
   if (b.pier_stiffness_N_per_m < 0.0) r.fail(ps, "pier.stiffness", "expected a stiffness >= 0");
   const toml::node* pz = pier->get("damping_ratio");
   const toml::node* pc = pier->get("damping");
@@ -558,6 +574,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   }
   if (pc) {
     const double c = r.number(*pc, "pier.damping", units::kDampingCoefficient);
+    at_most(r, pc, "pier.damping", c, limits::kDamping_N_s_per_m, units::kDampingCoefficient);
     if (c < 0.0) r.fail(pc, "pier.damping", "expected a damping coefficient >= 0");
     b.pier_damping_N_s_per_m = c;
   }
@@ -652,9 +669,15 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
     }
     if (const toml::node* n = mo->get("dt")) {
       b.motion.dt_s = r.number(*n, "motion.dt", units::kTime);
+      if (b.motion.dt_s > 0.0 && !(b.motion.dt_s >= limits::kRecordDtMin_s && b.motion.dt_s <= limits::kRecordDtMax_s))
+        r.fail(n, "motion.dt", fmt::format("expected a record's sample interval of {:g} to {:g} s", limits::kRecordDtMin_s,
+                                           limits::kRecordDtMax_s));
       if (b.motion.dt_s <= 0.0) r.fail(n, "motion.dt", "expected a time step > 0");
     }
-    if (const toml::node* n = mo->get("scale")) b.motion_scale = r.number(*n, "motion.scale", units::kDimensionless);
+    if (const toml::node* n = mo->get("scale")) {
+      b.motion_scale = r.number(*n, "motion.scale", units::kDimensionless);
+      at_most(r, n, "motion.scale", b.motion_scale, limits::kScale, units::kDimensionless);
+    }
     if (const toml::node* n = mo->get("pad")) {
       b.motion_pad_s = r.number(*n, "motion.pad", units::kTime);
       if (!(b.motion_pad_s >= 0.0 && b.motion_pad_s <= motion::kMaxPad_s))
@@ -663,6 +686,7 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
     }
     if (const toml::node* n = mo->get("duration")) {
       b.motion_duration_s = r.number(*n, "motion.duration", units::kTime);
+      at_most(r, n, "motion.duration", b.motion_duration_s, limits::kDuration_s, units::kTime);
       if (b.motion_duration_s <= 0.0) r.fail(n, "motion.duration", "expected a duration > 0");
     }
   }
@@ -682,15 +706,24 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
         const toml::node* n = st && st->get(k) ? st->get(k) : in->get(k);
         if (n) b.origins["initial." + std::string(side) + "." + std::string(k)] = r.origin(*n);
       }
-    if (const toml::node* n = in->get("deck_displacement"))
+    if (const toml::node* n = in->get("deck_displacement")) {
       b.initial_deck_displacement_m = r.number(*n, "initial.deck_displacement", units::kLength);
-    if (const toml::node* n = in->get("deck_velocity"))
+      at_most(r, n, "initial.deck_displacement", b.initial_deck_displacement_m, limits::kInitialDisplacement_m, units::kLength);
+    }
+    if (const toml::node* n = in->get("deck_velocity")) {
       b.initial_deck_velocity_m_s = r.number(*n, "initial.deck_velocity", units::kVelocity);
+      at_most(r, n, "initial.deck_velocity", b.initial_deck_velocity_m_s, limits::kInitialVelocity_m_s, units::kVelocity);
+    }
     auto side_initial = [&](const toml::table& t, const std::string& prefix, model::AbutmentSpec& a) {
-      if (const toml::node* n = t.get("abutment_velocity"))
+      if (const toml::node* n = t.get("abutment_velocity")) {
         a.initial_velocity_m_s = r.number(*n, prefix + "abutment_velocity", units::kVelocity);
-      if (const toml::node* n = t.get("abutment_displacement"))
+        at_most(r, n, prefix + "abutment_velocity", a.initial_velocity_m_s, limits::kInitialVelocity_m_s, units::kVelocity);
+      }
+      if (const toml::node* n = t.get("abutment_displacement")) {
         a.initial_displacement_m = r.number(*n, prefix + "abutment_displacement", units::kLength);
+        at_most(r, n, prefix + "abutment_displacement", a.initial_displacement_m, limits::kInitialDisplacement_m,
+                units::kLength);
+      }
     };
     side_initial(*in, "initial.", b.left);
     side_initial(*in, "initial.", b.right);

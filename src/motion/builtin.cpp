@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/units/units.hpp"
 
@@ -218,10 +219,11 @@ void parse_parameters(std::string_view query, std::map<std::string, double>& par
 
 /// Number of intervals of a sine or quiet record, checking duration and dt.
 std::size_t intervals(double duration, double dt, const std::string& source) {
-  if (!(duration > 0.0)) fail(source, "a positive duration, not " + format_double(duration));
-  // Not subnormal either: the excitation divides by dt, and 1 / 1e-310 is infinite.
-  if (!(dt >= std::numeric_limits<double>::min())) {
-    fail(source, "a positive dt (at least 2.2e-308 s), not " + format_double(dt));
+  if (!(duration > 0.0 && duration <= limits::kDuration_s))
+    fail(source, "a positive duration of at most " + format_double(limits::kDuration_s) + " s, not " + format_double(duration));
+  if (!(dt >= limits::kRecordDtMin_s && dt <= limits::kRecordDtMax_s)) {
+    fail(source, "a dt of " + format_double(limits::kRecordDtMin_s) + " to " + format_double(limits::kRecordDtMax_s) +
+                     " s, not " + format_double(dt));
   }
   const double n = std::round(duration / dt);
   if (!(n >= 1.0)) fail(source, "a duration of at least one dt");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/limits.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/units/units.hpp"
 
@@ -150,8 +151,11 @@ double accel_value(std::string_view token, const std::string& name, long line, c
 
 /// A time step must be positive and finite, and so must its reciprocal (the excitation
 /// divides by it): subnormal steps such as 1e-320 s are refused.
-bool usable_dt(double dt) {
-  return dt >= std::numeric_limits<double>::min() && std::isfinite(dt);
+bool usable_dt(double dt) { return dt >= limits::kRecordDtMin_s && dt <= limits::kRecordDtMax_s; }
+
+/// "of 1e-06 to 10 s", the sample intervals a record may have.
+std::string dt_range() {
+  return "of " + format_double(limits::kRecordDtMin_s) + " to " + format_double(limits::kRecordDtMax_s) + " s";
 }
 
 /// The record's duration, (points - 1) dt, must be finite too (dt = 1e308 s, 5 points).
@@ -203,7 +207,7 @@ long long parse_npts(std::string_view token, const std::string& name, long line)
 double parse_dt(std::string_view token, const std::string& name, long line) {
   double dt = 0.0;
   if (parse_number(token, dt) != NumberStatus::kOk || !usable_dt(dt)) {
-    fail(name, line, token, "DT as a positive, finite time step in seconds (not subnormal: at least 2.2e-308 s)");
+    fail(name, line, token, "DT as the record's sample interval, in seconds, " + dt_range());
   }
   return dt;
 }
@@ -456,8 +460,7 @@ GroundMotion parse_two_column(const std::string& text, const std::string& name,
   }
   if (!usable_dt(dt)) {
     fail(name, line_numbers[1], format_double(times[1]),
-         "a time step (second time minus first) that is finite and not subnormal (at least "
-         "2.2e-308 s); got " + format_double(dt) + " s");
+         "a time step (second time minus first) " + dt_range() + "; got " + format_double(dt) + " s");
   }
   GroundMotion m;
   m.dt_s = dt;
@@ -475,8 +478,8 @@ GroundMotion parse_single_column(const std::string& text, const std::string& nam
   if (!usable_dt(dt_s)) {
     throw InputError(InputErrorInfo{
         name, 0, "motion.dt", dt_s == 0.0 ? std::string() : format_double(dt_s),
-        "a positive, finite time step in seconds: the record's sample interval, which a "
-        "single-column record does not give (motion.dt; not analysis.dt or --dt, the analysis step)"});
+        "the record's sample interval in seconds, " + dt_range() + ", which a single-column record does not give "
+        "(motion.dt; not analysis.dt or --dt, the analysis step)"});
   }
   GroundMotion m;
   m.dt_s = dt_s;

@@ -21,6 +21,7 @@
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/core/input_file.hpp"
+#include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
@@ -548,6 +549,7 @@ std::string run_study(PreparedStudy& p, const Options& options) {
   std::vector<std::exception_ptr> errors(all.size());
   std::atomic<std::size_t> next{0}, done{0};
   auto take = [&](std::size_t& i) {
+    if (core::stop_requested()) return false;  // (a stop: no new case; run_study throws below)
     if (options.next_case) return options.next_case(i) && i < all.size();
     i = next++;
     return i < all.size();
@@ -607,6 +609,7 @@ std::string run_study(PreparedStudy& p, const Options& options) {
     }
   };
   core::on_threads(jobs, [&](int) { worker(); });
+  core::check_stop();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);  // the first failing case, whatever the number of jobs
 

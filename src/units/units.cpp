@@ -319,6 +319,24 @@ std::string describe(Dimension d) {
   return out;
 }
 
+std::string si_unit(Dimension d) {
+  if (d == kLength) return "m";
+  if (d == kMass) return "kg";
+  if (d == kTime) return "s";
+  if (d == kForce) return "N";
+  if (d == kStiffness) return "N/m";
+  if (d == kDampingCoefficient) return "N s/m";
+  if (d == kVelocity) return "m/s";
+  if (d == kAcceleration) return "m/s2";
+  if (d == kEnergy) return "J";
+  if (d == kFrequency) return "Hz";
+  std::string out;
+  append_power(out, "kg", d.mass);
+  append_power(out, "m", d.length);
+  append_power(out, "s", d.time);
+  return out;
+}
+
 Quantity parse_quantity(std::string_view text) { return Parser(text).parse().quantity; }
 
 double parse_si(std::string_view text, Dimension expected) {

@@ -33,4 +33,21 @@ inline constexpr std::size_t kCases = 1000000;
 /// adds 18 and must fit the file system's 255).
 inline constexpr std::size_t kOutNameChars = 200;
 
+/// The largest values a bridge file's keys take (beyond them a value is surely a typing
+/// error, and products such as sqrt(k m) or k g could overflow): SI.
+inline constexpr double kMass_kg = 1e12;
+inline constexpr double kStiffness_N_per_m = 1e16;
+inline constexpr double kDamping_N_s_per_m = 1e16;
+inline constexpr double kHertzStiffness_N_per_m1_5 = 1e20;
+inline constexpr double kGap_m = 100.0;
+inline constexpr double kDampingRatio = 1e4;
+inline constexpr double kInitialDisplacement_m = 100.0;
+inline constexpr double kInitialVelocity_m_s = 1000.0;
+inline constexpr double kScale = 1e4;
+inline constexpr double kDuration_s = 1e7;
+/// A record's sample interval (motion.dt, an AT2 file's DT, a two-column file's times, a
+/// built-in's dt), s.
+inline constexpr double kRecordDtMin_s = 1e-6;
+inline constexpr double kRecordDtMax_s = 10.0;
+
 }  // namespace bridgepound::limits

@@ -40,6 +40,10 @@ struct Quantity {
 /// name exists.
 std::string describe(Dimension d);
 
+/// The SI unit of a dimension as the parser reads it: "m", "kg", "N", "N/m", "N s/m", "m/s",
+/// "m/s2", "s", "J", "Hz", or "kg^a m^b s^c".
+std::string si_unit(Dimension d);
+
 /// Parses "NUMBER [UNIT]" where UNIT is a product or quotient of known unit names, with
 /// optional integer powers: "850 kip/in", "1.2e5 kN*s/m", "9.81 m/s^2", "9.81 m/s2",
 /// "120 kN s/m" (a space multiplies). A bare number is dimensionless.
