@@ -59,7 +59,7 @@ void check_side(const bm::AbutmentSpec& a) {
     at_least(*a.restitution, 0.0, "restitution >= 0");
     if (*a.restitution > 1.0) contract_broken("restitution <= 1", *a.restitution);
   }
-  at_least(a.equivalent_damping_N_s_per_m, 0.0, "equivalent damping >= 0");
+  if (a.equivalent_damping_N_s_per_m) at_least(*a.equivalent_damping_N_s_per_m, 0.0, "equivalent damping >= 0");
   if (a.equivalent_damping_ratio) at_least(*a.equivalent_damping_ratio, 0.0, "damping ratio >= 0");
   finite(a.initial_velocity_m_s, "initial abutment velocity finite");
   finite(a.initial_displacement_m, "initial abutment displacement finite");
@@ -126,7 +126,8 @@ constexpr const char* kKeys[] = {
     "motion.dt", "motion.scale", "motion.duration", "initial.deck_displacement",
     "initial.deck_velocity", "initial.abutment_velocity", "initial.left.abutment_displacement",
     "analysis.integrator", "analysis.theta", "analysis.dt", "analysis.output_stride",
-    "abutments", "deck", "unknown.key", "analysis.gamma", "analysis.beta", "analysis.alpha"};
+    "abutments", "deck", "unknown.key", "analysis.gamma", "analysis.beta", "analysis.alpha", "motion.pad",
+    "abutments.equivalent_damping_basis"};
 
 }  // namespace
 

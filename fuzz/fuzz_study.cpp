@@ -128,8 +128,14 @@ void check(const std::string& text, const bs::StudySpec& s) {
   if (s.models.empty()) contract_broken("no models", "");
   if (!std::isfinite(s.duration_s) || s.duration_s < 0.0) contract_broken("duration", std::to_string(s.duration_s));
   double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size()));
-  for (const bs::Parameter& p : s.vary) {
+  for (std::size_t i = 0; i < s.vary.size(); ++i) {
+    const bs::Parameter& p = s.vary[i];
     if (p.values.empty()) contract_broken("a varied key without values", p.key);
+    // A [[together]] group is one dimension of the product: its keys have as many values.
+    if (i > 0 && p.dimension == s.vary[i - 1].dimension) {
+      if (p.values.size() != s.vary[i - 1].values.size()) contract_broken("a [[together]] group of unequal lengths", p.key);
+      continue;
+    }
     product *= static_cast<double>(p.values.size());
   }
   if (product > kMaxCases) {

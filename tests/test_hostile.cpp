@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/study/journal.hpp"
 #include "support.hpp"
 
 namespace {
@@ -249,3 +251,34 @@ TEST_F(Hostile, ASecondSweepOnTheSameOutIsRefusedAndTheFirstUnharmed) {
 }
 
 }  // namespace
+
+namespace {
+
+int open_descriptors() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+}  // namespace
+
+// Fuzzing finding J1: a journal refused while it was read (a NUL byte, another study's
+// fingerprint) kept its descriptor open; 1024 resumes later nothing could be opened.
+TEST(FuzzRegression, ARefusedJournalLeavesNoDescriptorOpen) {
+  const fs::path p = fs::temp_directory_path() / ("bridgepound-journal-fd-" + std::to_string(::getpid()));
+  const int before = open_descriptors();
+  static constexpr char kNul[] = "# bridgepound sweep journal 2 0123456789abcdef\n0\t0\tx\0y\n";
+  for (const std::string& text : {std::string(kNul, sizeof kNul - 1),
+                                 std::string("# bridgepound sweep journal 2 another\n"), std::string("not a journal\n")}) {
+    for (int i = 0; i < 50; ++i) {
+      std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
+      EXPECT_THROW(bridgepound::study::Journal(p, "0123456789abcdef", true), bridgepound::InputError);
+    }
+  }
+  EXPECT_EQ(open_descriptors(), before);
+  EXPECT_TRUE(fs::exists(p)) << "another's journal is never removed";
+  fs::remove(p);
+  // A journal made by a call that fails (nothing to resume) is not left behind.
+  EXPECT_THROW(bridgepound::study::Journal(p, "0123456789abcdef", true), bridgepound::InputError);
+  EXPECT_FALSE(fs::exists(p));
+}

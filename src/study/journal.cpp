@@ -72,13 +72,23 @@ std::string row_checksum(std::size_t index, const std::string& row) {
 
 Journal::Journal(fs::path path, const std::string& fp, bool resume) : path_(std::move(path)) {
   // Open (or create) and lock first: nothing of another sweep's is read or touched.
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  // Made here (O_EXCL), or another's: only one made here is ever removed on an error.
+  bool created = true;
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0 && errno == EEXIST) created = false, fd_ = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | O_NOFOLLOW);
   if (fd_ < 0) throw std::runtime_error("cannot open the sweep journal " + path_.string() + ": " + std::strerror(errno));
-  struct stat st {};
-  const bool fresh = ::fstat(fd_, &st) == 0 && st.st_size == 0;
+  try {
+    open_locked(fp, resume, created);
+  } catch (...) {  // every error: the descriptor closed, and a journal made by this call not left behind
+    if (created) ::unlink(path_.c_str());
+    ::close(fd_), fd_ = -1;
+    throw;
+  }
+}
+
+void Journal::open_locked(const std::string& fp, bool resume, bool fresh) {
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const std::string text = core::read_input_file(path_, limits::kJournalBytes, "", "the sweep journal");
-    ::close(fd_), fd_ = -1;
     const long pid = last_pid(text);
     throw InputError({"command line", 0, "--out", "",
                       fmt::format("in use by another sweep ({}), whose journal is {}: wait for it to finish, or give "
@@ -86,11 +96,7 @@ Journal::Journal(fs::path path, const std::string& fp, bool resume) : path_(std:
                                   pid > 0 ? fmt::format("process {}", pid) : std::string("a running process"),
                                   path_.string())});
   }
-  auto fail = [&](InputErrorInfo info) {
-    if (fresh) ::unlink(path_.c_str());  // made by this call: not left behind
-    ::close(fd_), fd_ = -1;
-    throw InputError(std::move(info));
-  };
+  auto fail = [&](InputErrorInfo info) { throw InputError(std::move(info)); };
   if (fresh && resume) fail({"command line", 0, "--resume", "", "nothing to resume: no journal at " + path_.string()});
   std::string keep;  // the journal's complete, sound lines
   if (!fresh) {
@@ -133,7 +139,7 @@ Journal::Journal(fs::path path, const std::string& fp, bool resume) : path_(std:
       const std::size_t t1 = line.find('\t'), t2 = t1 == std::string::npos ? t1 : line.find('\t', t1 + 1);
       bool ok = t1 != std::string::npos && t1 > 0 && t2 != std::string::npos && t2 == t1 + 9;
       for (std::size_t i = 0; ok && i < t1; ++i) ok = line[i] >= '0' && line[i] <= '9';
-      ok = ok && t1 <= 18;
+      ok = ok && t1 <= 18;  // (an index of at most 18 digits: no overflow)
       const std::size_t index = ok ? std::stoull(line.substr(0, t1)) : 0;
       const std::string row = ok ? line.substr(t2 + 1) : std::string();
       if (!ok || line.compare(t1 + 1, 8, row_checksum(index, row)) != 0) {

@@ -48,6 +48,7 @@ class Journal {
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  void open_locked(const std::string& fingerprint, bool resume, bool fresh);
   std::filesystem::path path_;
   int fd_ = -1;
   std::mutex mutex_;
