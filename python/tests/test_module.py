@@ -324,3 +324,36 @@ class Histories(Base):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class Interrupts(unittest.TestCase):
+    """Ctrl-C during a long call raises KeyboardInterrupt once the analysis has stopped."""
+
+    def test_ctrl_c_stops_a_long_run(self):
+        import signal
+        import sys
+        import time
+        code = (
+            "import sys, time, bridgepound as bp\n"
+            f"b = bp.load_bridge({EXAMPLE!r}, set=['motion.source=builtin:sine?duration=1000&dt=0.0002',"
+            " 'analysis.dt=0.0002', 'motion.duration=1000'])\n"
+            "print('started', flush=True)\n"
+            "t0 = time.monotonic()\n"
+            "try:\n"
+            "    bp.run(b, 2)\n"
+            "    print('finished', flush=True)\n"
+            "except KeyboardInterrupt:\n"
+            "    print('interrupted after %.2f s' % (time.monotonic() - t0), flush=True)\n"
+            "    r = bp.run(bp.load_bridge(" + repr(EXAMPLE) + ", set=['motion.duration=1']), 1, history=False)\n"
+            "    print('and runs again:', r['summary']['deck']['peak_abs_displacement_m'] > 0, flush=True)\n")
+        p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                             env=dict(os.environ))
+        self.assertEqual(p.stdout.readline().strip(), "started")
+        time.sleep(0.5)
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+        waited = time.monotonic() - sent
+        self.assertIn("interrupted after", out)
+        self.assertIn("and runs again: True", out, "the stop request is withdrawn afterwards")
+        self.assertLess(waited, 5.0)
