@@ -72,8 +72,11 @@ configure_file(cmake/example_bridge.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/two-span-overcrossing.toml)
 target_include_directories(bridgepound PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_definitions(bridgepound PRIVATE
-  BRIDGEPOUND_DEFAULT_MOTIONS="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/ground-motions")
+# Real records are read beside the repository (../shared), never copied into it; a build of
+# a copy elsewhere (tools/mutate) names the folder.
+set(BRIDGEPOUND_MOTIONS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/ground-motions" CACHE PATH
+    "The folder of real ground-motion records that `paper`, the tests and the benchmarks read")
+target_compile_definitions(bridgepound PRIVATE BRIDGEPOUND_DEFAULT_MOTIONS="${BRIDGEPOUND_MOTIONS_DIR}")
 target_link_libraries(bridgepound
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:bridgepound_warnings> tomlplusplus::tomlplusplus fmt::fmt Boost::headers)

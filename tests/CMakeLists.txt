@@ -12,7 +12,7 @@ target_link_libraries(bridgepound_tests PRIVATE bridgepound bridgepound_warnings
 # Real records live beside the repository (../shared); tests that need them skip, saying so,
 # where that folder is absent.
 target_compile_definitions(bridgepound_tests PRIVATE
-  BRIDGEPOUND_SHARED_MOTIONS="${CMAKE_SOURCE_DIR}/../shared/data/ground-motions"
+  BRIDGEPOUND_SHARED_MOTIONS="${BRIDGEPOUND_MOTIONS_DIR}"
   BRIDGEPOUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   BRIDGEPOUND_CLI="$<TARGET_FILE:bridgepound_cli>")
 add_dependencies(bridgepound_tests bridgepound_cli)
@@ -31,6 +31,10 @@ if(NOT BRIDGEPOUND_SANITIZE)
   add_executable(bridgepound_alloc_tests alloc/test_no_allocation.cpp)
   target_link_libraries(bridgepound_alloc_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main)
   target_compile_definitions(bridgepound_alloc_tests PRIVATE
-    BRIDGEPOUND_SHARED_MOTIONS="${CMAKE_SOURCE_DIR}/../shared/data/ground-motions")
+    BRIDGEPOUND_SHARED_MOTIONS="${BRIDGEPOUND_MOTIONS_DIR}")
   gtest_discover_tests(bridgepound_alloc_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The mutation harness's list (tools/mutate) is kept current: each pattern must still occur
+# exactly once in its file, so a move of the code shows here, not at the next mutation run.
+add_test(NAME mutation_list_current COMMAND ${CMAKE_SOURCE_DIR}/tools/mutate/run --check)

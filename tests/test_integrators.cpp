@@ -69,8 +69,11 @@ TEST(ExactIntegrator, GapClosesAtTheClosedFormTime) {
     ASSERT_FALSE(r.events.empty());
     const auto& e = r.events.front();
     EXPECT_EQ(e.kind, bp::integrate::EventKind::kClose);
-    BP_MEASURED("exact integrator at dt %g: first closing at %.15f s, closed form %.15f s", dt, e.t_s, t_star);
-    EXPECT_NEAR(e.t_s, t_star, 1e-12) << dt;
+    BP_MEASURED("exact integrator at dt %g: first closing at %.15f s, closed form %.15f s (%.1e s apart)", dt, e.t_s,
+                t_star, e.t_s - t_star);
+    // The location brackets the crossing to 4e-16 h, the rounding of t itself: a location
+    // loosened even a hundred times shows here.
+    EXPECT_NEAR(e.t_s, t_star, 1e-15) << dt;
   }
 }
 

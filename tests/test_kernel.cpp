@@ -256,4 +256,61 @@ TEST(SampledRecord, SameResultsToTheLastBit) {
       }
 }
 
+TEST(Kernel, AGrazingContactIsSeenAsTheGeneralStepSeesIt) {
+  // The deck alone undamped on its pier (model 1; model 2 with its abutments at rest),
+  // set moving at v0 = (g - d) omega: free vibration that swings to within d of the right
+  // gap. Where a step's ends are both clear but the deck passes the gap between them (a dip
+  // of the switch inside the step), a kernel must hand the step to the general path, which
+  // finds the contact. A sweep of d about the point where that happens at dt = 0.0137 s
+  // (Wilson's d ~ 4.8e-5 m), every integrator, every kernel (model 2: the SSE2 one and the
+  // AVX lanes where the CPU has them): the kernel and the general path record the same
+  // contacts, and where there is none the peak stays short of the gap.
+  auto b = example_bridge();
+  b.pier_damping_ratio.reset();
+  const double gap = b.right.gap_m, omega = std::sqrt(b.pier_stiffness_N_per_m / b.deck_mass_kg);
+  const auto g = quiet(2.0, 0.0137);
+  struct Path {
+    ModelKind model;
+    bp::integrate::VectorIsa isa;
+  };
+  for (const Path path : {Path{ModelKind::kGapSpring, bp::integrate::VectorIsa::kSse2},
+                          Path{ModelKind::kClassicalImpact, bp::integrate::VectorIsa::kSse2},
+                          Path{ModelKind::kClassicalImpact, bp::integrate::VectorIsa::kAvx512}})
+    for (auto integrator : {IntegratorKind::kWilsonTheta, IntegratorKind::kNewmark, IntegratorKind::kHht,
+                            IntegratorKind::kExact}) {
+      int touching = 0, clear = 0;
+      for (int i = -40; i <= 40; ++i) {
+        const double d = 4.8e-5 + 2.5e-6 * i;
+        b.initial_deck_velocity_m_s = (gap - d) * omega;
+        SCOPED_TRACE(std::string(bp::model::model_name(path.model)) + ", " + bp::model::integrator_name(integrator) +
+                     (path.isa == bp::integrate::VectorIsa::kSse2 ? ", SSE2" : ", widest") + ", d = " +
+                     std::to_string(d));
+        const auto m = bp::model::build_model(b, path.model);
+        auto run = [&](bool kernel) {
+          bp::integrate::SolverSettings s;
+          s.integrator = integrator;
+          s.dt_s = 0.0137;
+          s.record_history = false;
+          s.recurrence_kernel = kernel;
+          s.vector_isa = path.isa;
+          return bp::integrate::simulate(m, g, s);
+        };
+        const auto fast = run(true), slow = run(false);
+        ASSERT_GT(fast.kernel_steps, 0);
+        EXPECT_EQ(fast.closures_right, slow.closures_right);
+        EXPECT_EQ(fast.impacts_right, slow.impacts_right);
+        ASSERT_EQ(fast.events.size(), slow.events.size());
+        for (std::size_t e = 0; e < fast.events.size(); ++e) EXPECT_NEAR(fast.events[e].t_s, slow.events[e].t_s, 1e-9);
+        if (slow.events.empty()) {
+          EXPECT_LE(fast.deck_max_x_m, gap) << "no contact recorded, so the deck stays short of the gap";
+          ++clear;
+        } else {
+          ++touching;
+        }
+      }
+      EXPECT_GT(touching, 10) << bp::model::integrator_name(integrator);
+      EXPECT_GT(clear, 10) << bp::model::integrator_name(integrator);
+    }
+}
+
 }  // namespace

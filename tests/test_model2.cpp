@@ -128,8 +128,20 @@ TEST(Model2Energy, LedgerBalancesWithDissipativeImpacts) {
   const auto r = run(m, record_10s(), 0.001);
   EXPECT_GT(r.energy.impact_dissipated_J, 0.0);
   EXPECT_LT(r.balance_error_rel, 1e-4);
-  // The deck's loss is part of, and here less than, what the impacts dissipate and hand on.
-  EXPECT_GT(r.energy.deck_impact_loss_J, 0.0);
+  // What the deck loses the impacts dissipate or hand to the abutments: event by event,
+  // the deck's loss less the abutment's kinetic gain is the (1 - e^2) law's dissipation.
+  // (To the rounding of the kinetic energies whose differences these are.)
+  const double ma = *example_bridge().right.mass_kg, md = example_bridge().deck_mass_kg;
+  double handed = 0.0;
+  for (const auto& e : r.events) {
+    const double va0 = e.abut_v_before_m_s, va1 = e.abut_v_after_m_s, vd0 = e.deck_v_before_m_s;
+    const double gain = 0.5 * ma * (va1 * va1 - va0 * va0);
+    const double scale = ma * (va0 * va0 + va1 * va1) + md * (vd0 * vd0 + e.deck_v_after_m_s * e.deck_v_after_m_s);
+    EXPECT_NEAR(e.deck_loss_J - gain, e.dissipated_J, 1e-14 * scale);
+    handed += gain;
+  }
+  EXPECT_GT(r.energy.deck_impact_loss_J, r.energy.impact_dissipated_J);
+  EXPECT_NEAR(r.energy.deck_impact_loss_J, r.energy.impact_dissipated_J + handed, 1e-9 * r.energy.deck_impact_loss_J);
 }
 
 TEST(Model2RigidWall, HeavyStiffAbutmentActsAsAWall) {
@@ -358,3 +370,37 @@ TEST(Model2Events, WithoutLocationImpactsConvergeOnlyAtFirstOrder) {
 }
 
 }  // namespace
+
+TEST(Model2Energy, TheLedgerIsTheSumOfItsEventsToRounding) {
+  // Every joule the impacts take is booked by an event: the ledger's deck loss L2 is the sum
+  // of the events' deck losses and its impact dissipation the sum of theirs (impacts and
+  // plastic collapses, persistent contact included), to the rounding of the sums.
+  auto chatter = example_bridge();
+  chatter.left.restitution = chatter.right.restitution = 0.0;  // every impact a plastic collapse
+  auto low = example_bridge();
+  low.left.restitution = low.right.restitution = 0.3;
+  for (const auto& [name, b] : {std::pair<const char*, bp::model::BridgeSpec>{"e = 0.6", example_bridge()},
+                                {"e = 0 (collapses)", chatter}, {"e = 0.3", low}})
+    for (auto integrator : {bp::model::IntegratorKind::kWilsonTheta, bp::model::IntegratorKind::kExact}) {
+      SCOPED_TRACE(std::string(name) + ", " + bp::model::integrator_name(integrator));
+      bp::integrate::SolverSettings s;
+      s.integrator = integrator;
+      s.dt_s = 0.005;
+      s.record_history = false;
+      const auto r = bp::integrate::simulate(bp::model::build_model(b, bp::model::ModelKind::kClassicalImpact),
+                                             record_10s(), s);
+      double loss = 0.0, dissipated = 0.0, magnitude = 0.0;
+      int collapses = 0;
+      for (const auto& e : r.events) {
+        loss += e.deck_loss_J, dissipated += e.dissipated_J, magnitude += std::abs(e.deck_loss_J);
+        collapses += e.kind == bp::integrate::EventKind::kContactBegin;
+      }
+      ASSERT_GT(r.events.size(), 20u);
+      const double eps = 1e-13 * (magnitude + std::abs(r.energy.impact_dissipated_J));
+      EXPECT_NEAR(r.energy.deck_impact_loss_J, loss, eps);
+      EXPECT_NEAR(r.energy.impact_dissipated_J, dissipated, eps);
+      if (std::string(name).find("collapses") != std::string::npos) {
+        EXPECT_GT(collapses, 5);
+      }
+    }
+}

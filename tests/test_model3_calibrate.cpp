@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/run/run.hpp"
 #include "support.hpp"
 
 namespace {
@@ -117,7 +118,8 @@ TEST_P(Calibration, DamperTakesTheDecksImpactLossUnderElCentro) {
   for (std::size_t i = 1; i < c.roots.size(); ++i) EXPECT_LT(c.roots[i - 1], c.roots[i]);
   const double zeta = c.c_eq_N_s_per_m / (2.0 * std::sqrt(b.right.stiffness_N_per_m * b.deck_mass_kg));
   EXPECT_DOUBLE_EQ(c.zeta_deck_on_abutment, zeta);
-  EXPECT_GT(c.agreement.correlation, 0.0);
+  // (The root choice among several: OfSeveralRootsTheSmallestIsChosen...; the agreement
+  // measures: TheAgreementMeasuresAreThoseOfTheHistories.)
 }
 
 INSTANTIATE_TEST_SUITE_P(Restitution, Calibration, ::testing::Values(0.4, 0.6, 0.7, 0.8),
@@ -331,4 +333,51 @@ TEST(Calibration, AnIntegratorThatIsNotExactIsCheckedAtHalfTheStep) {
   const double up = 1.01 * c.c_eq_N_s_per_m, down = c.c_eq_N_s_per_m / 1.01;
   const double wide = (l3(up) - l3(down)) / (up - down);
   EXPECT_NEAR(c.certainty.slope_J_per_N_s_m, wide, 0.05 * std::abs(wide));
+}
+
+TEST(Calibration, OfSeveralRootsTheSmallestIsChosenAndEachIsARoot) {
+  // The paper's undamped bridge at e = 0.7 under El Centro: L3(c) crosses L2 several times.
+  BP_EL_CENTRO_OR_SKIP(g);
+  auto b = example_bridge();
+  b.pier_damping_ratio.reset();
+  b.left.restitution = b.right.restitution = 0.7;
+  b.analysis.dt_s = 0.005;
+  const auto c = bp::calibrate::calibrate(b, g);
+  ASSERT_TRUE(c.reached);
+  ASSERT_GE(c.roots.size(), 2u) << "the case must have more than one root";
+  EXPECT_EQ(c.c_eq_N_s_per_m, c.roots.front());
+  for (std::size_t i = 1; i < c.roots.size(); ++i) EXPECT_LT(c.roots[i - 1], c.roots[i]);
+  // Each is a root: model 3 at it takes L2 (a fresh run, not the calibration's own).
+  for (const double root : c.roots) {
+    auto m3 = b;
+    for (auto* a : {&m3.left, &m3.right}) a->equivalent_damping_N_s_per_m = root;
+    const double l3 = bp::run::analyze(m3, bp::model::ModelKind::kEquivalentDamper, g, false).result.energy.equivalent_damper_J;
+    EXPECT_NEAR(l3, c.target_deck_loss_J, 1e-8 * c.target_deck_loss_J) << root;
+  }
+  BP_MEASURED("undamped bridge, e 0.7, El Centro: %zu roots, from %.4g to %.4g N s/m", c.roots.size(), c.roots.front(),
+              c.roots.back());
+}
+
+TEST(Calibration, TheAgreementMeasuresAreThoseOfTheHistories) {
+  // Pearson's coefficient and the rms difference, computed here from the two histories.
+  BP_EL_CENTRO_OR_SKIP(g);
+  auto b = example_bridge();
+  b.analysis.dt_s = 0.005;
+  const auto c = bp::calibrate::calibrate(b, g);
+  const auto& h2 = c.model2.result.history;
+  const auto& h3 = c.model3.result.history;
+  ASSERT_EQ(h2.t_s.size(), h3.t_s.size());
+  const std::size_t n = h2.t_s.size();
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < n; ++i) ma += h2.x_m[i * h2.dof + 1], mb += h3.x_m[i * h3.dof];
+  ma /= static_cast<double>(n), mb /= static_cast<double>(n);
+  double sab = 0, saa = 0, sbb = 0, d2 = 0, a2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = h2.x_m[i * h2.dof + 1], bb = h3.x_m[i * h3.dof];
+    sab += (a - ma) * (bb - mb), saa += (a - ma) * (a - ma), sbb += (bb - mb) * (bb - mb);
+    d2 += (bb - a) * (bb - a), a2 += a * a;
+  }
+  EXPECT_NEAR(c.agreement.correlation, sab / std::sqrt(saa * sbb), 1e-12);
+  EXPECT_NEAR(c.agreement.rms_error_rel, std::sqrt(d2 / a2), 1e-12);
+  EXPECT_NEAR(c.agreement.peak_ratio, c.model3.result.deck_peak_abs_x_m / c.model2.result.deck_peak_abs_x_m, 1e-15);
 }
