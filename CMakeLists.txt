@@ -34,7 +34,34 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(bridgepound_warnings INTERFACE -Wno-restrict)
 endif()
 
+# The engine (src/integrate/, docs/theory.md): one object library, every file without fused
+# multiply-add contraction, so its results are the same to the last bit with every compiler
+# and on every machine (the kernels' AVX builds included).
+add_library(bridgepound_integrate OBJECT
+  src/integrate/simulate.cpp
+  src/integrate/assembly.cpp
+  src/integrate/general_step.cpp
+  src/integrate/recurrence_build.cpp
+  src/integrate/kernels.cpp
+  src/integrate/shared_start.cpp
+  src/integrate/elements/registry.cpp
+  src/integrate/elements/ground_spring.cpp
+  src/integrate/elements/ground_dashpot.cpp
+  src/integrate/elements/gap_spring.cpp
+  src/integrate/elements/impact_pair.cpp
+  src/integrate/elements/spring_dashpot.cpp
+  src/integrate/elements/cable.cpp
+  src/integrate/elements/elastoplastic_spring.cpp
+)
+# (-fno-semantic-interposition: the engine's functions are not replaced at run time, so the
+# compiler may inline and specialise them within a file although they are not file-local.)
+target_compile_options(bridgepound_integrate PRIVATE -ffp-contract=off -fno-semantic-interposition)
+target_include_directories(bridgepound_integrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bridgepound_integrate PRIVATE bridgepound_warnings Eigen3::Eigen fmt::fmt)
+set_target_properties(bridgepound_integrate PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(bridgepound
+  $<TARGET_OBJECTS:bridgepound_integrate>
   src/core/error.cpp
   src/core/input_file.cpp
   src/core/interrupt.cpp
@@ -44,7 +71,6 @@ add_library(bridgepound
   src/motion/builtin.cpp
   src/model/bridge_spec.cpp
   src/model/model.cpp
-  src/integrate/simulate.cpp
   src/io/bridge_file.cpp
   src/io/outputs.cpp
   src/run/run.cpp
@@ -82,7 +108,7 @@ target_link_libraries(bridgepound
   PRIVATE $<BUILD_INTERFACE:bridgepound_warnings> tomlplusplus::tomlplusplus fmt::fmt Boost::headers)
 # The synthetic record must be identical to the last bit with every compiler: no fused
 # multiply-add contraction in the code that draws it.
-set_source_files_properties(src/motion/builtin.cpp src/integrate/simulate.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/signals.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)

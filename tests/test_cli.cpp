@@ -598,6 +598,12 @@ TEST_F(Cli, TheSummaryGivesTheBridgeAsReadThePeriodsAndThePeakForces) {
   const double pi = 3.141592653589793;
   EXPECT_NEAR(j["periods_s"]["deck_on_pier"].get<double>(), 2 * pi * std::sqrt(8e5 / 4.93e7), 1e-12);
   EXPECT_NEAR(j["periods_s"]["right_abutment_on_soil"].get<double>(), 2 * pi * std::sqrt(1.5e5 / 1.5e8), 1e-12);
+  EXPECT_NEAR(j["periods_s"]["deck_on_pier_and_right_abutment"].get<double>(),
+              2 * pi * std::sqrt(8e5 / (4.93e7 + 1.5e8)), 1e-12);
+  EXPECT_NEAR(j["periods_s"]["deck_on_pier_and_left_abutment"].get<double>(),
+              2 * pi * std::sqrt(8e5 / (4.93e7 + 1.5e8)), 1e-12);
+  EXPECT_NEAR(j["periods_s"]["deck_with_right_abutment"].get<double>(),
+              2 * pi * std::sqrt((8e5 + 1.5e5) / (4.93e7 + 1.5e8)), 1e-12);
   const auto& p = j["peaks"];
   EXPECT_NEAR(p["pier_spring_N"].get<double>(), 4.93e7 * j["deck"]["peak_abs_displacement_m"].get<double>(), 1e-6);
   EXPECT_NEAR(p["right_abutment"]["spring_N"].get<double>(),

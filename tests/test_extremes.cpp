@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "../src/integrate/detail/extremes.hpp"
 #include "support.hpp"
 
 namespace {
@@ -146,6 +147,28 @@ TEST(Extremes, AGapsRateIsTheLargestSpeedWhileItIsEngaged) {
   EXPECT_GE(r.gap_rate_max_m_s[1], left * (1 - 1e-9));
   EXPECT_LT(r.gap_rate_max_m_s[0], right * 1.001);
   EXPECT_LT(r.gap_rate_max_m_s[1], left * 1.001);
+}
+
+TEST(Extremes, APeakInsideAStepThatStartsWithinTheRangeIsSeen) {
+  // The deck's range so far is [-1, 1] m; a step of h = 0.2 s from x0 = 0.9 m at
+  // v0 = 2 m/s, a0 = 0 to a1 = -80 m/s2 follows the cubic x0 + v0 s + (a1 - a0) s^3 / (6h),
+  // whose velocity 2 - 200 s^2 vanishes at s = 0.1 s, inside, at x = 1.033 m: a new maximum
+  // although the step starts inside the range (the reach bound must not skip it).
+  bp::integrate::RunResult r;
+  r.deck_max_x_m = 1.0, r.deck_min_x_m = -1.0, r.deck_peak_abs_x_m = 1.0, r.deck_peak_time_s = 0.0;
+  const double x0 = 0.9, v0 = 2.0, a0 = 0.0, h = 0.2, a1 = -80.0;
+  bp::integrate::detail::DeckExtremes e(r);
+  e.note_cubic(x0, v0, a0, a1, 5.0, h);
+  e.to(r);
+  const double s = 0.1, peak = x0 + v0 * s + (a1 - a0) * s * s * s / (6.0 * h);
+  ASSERT_GT(peak, 1.0);
+  EXPECT_NEAR(r.deck_max_x_m, peak, 1e-15);
+  EXPECT_NEAR(r.deck_peak_time_s, 5.0 + s, 1e-15);
+  // And a quantity's range on its cubic (Range::note_cubic), the same way.
+  bp::integrate::detail::Range q;
+  q.note(1.0), q.note(-1.0);
+  q.note_cubic(x0, v0, 0.5 * a0, (a1 - a0) / (6.0 * h), h);
+  EXPECT_NEAR(q.max, peak, 1e-15);
 }
 
 }  // namespace

@@ -190,3 +190,33 @@ TEST(Verify, EveryIntegratorConvergesToTheExactOneAtSecondOrder) {
 }
 
 }  // namespace
+
+TEST(Events, AContactShallowerThanAnyStepEndIsFoundInsideTheStep) {
+  // The undamped deck from x = 0 at v0 = (g + d) omega peaks d past its right gap, inside a
+  // step whose ends are both 1e-8 m short of it: the general path finds the dip on the
+  // step's cubic (its depth d far above the 1e-13 m tolerance) and locates the closing at
+  // the closed form's asin(g omega / v0) / omega; a peak d short of the gap closes nothing.
+  auto b = example_bridge();
+  b.pier_damping_ratio = 0.0;
+  const double gap = b.right.gap_m, w = std::sqrt(b.pier_stiffness_N_per_m / b.deck_mass_kg);
+  for (const bool kernel : {false, true})
+    for (const double d : {1e-11, 3e-11, -1e-11}) {
+      b.initial_deck_velocity_m_s = (gap + d) * w;
+      bp::integrate::SolverSettings s;
+      s.integrator = IntegratorKind::kExact;
+      s.dt_s = 0.01;
+      s.record_history = false;
+      s.recurrence_kernel = kernel;
+      const auto r = bp::integrate::simulate(bp::model::build_model(b, bp::model::ModelKind::kGapSpring), quiet(0.4, 0.01), s);
+      SCOPED_TRACE(std::string(kernel ? "kernel" : "general path") + ", d = " + std::to_string(d));
+      EXPECT_NEAR(r.deck_max_x_m, gap + d, 1e-15);
+      if (d < 0.0) {
+        EXPECT_EQ(r.closures_right, 0);
+        continue;
+      }
+      ASSERT_EQ(r.closures_right, 1);
+      const double t_close = std::asin(gap * w / b.initial_deck_velocity_m_s) / w;
+      // (At a closing speed of omega sqrt(2 g d), 5e-6 m/s, the tolerance is 2e-8 s.)
+      EXPECT_NEAR(r.events.front().t_s, t_close, 1e-7);
+    }
+}

@@ -404,3 +404,40 @@ TEST(Model2Energy, TheLedgerIsTheSumOfItsEventsToRounding) {
       }
     }
 }
+
+TEST(Model2Chatter, ReboundsAreResolvedUntilTheirChatterLastsATenthOfAMicrosecond) {
+  // A bouncing ball: a constant ground acceleration presses the deck into a heavy, stiff
+  // right abutment (at rest at its own static offset), e = 0.5. Each rebound's flight is
+  // t_next = 2 ws / |dd| (ws the separating speed, dd the separation's acceleration), the
+  // remaining chatter t_next / (1 - e); the engine resolves each rebound as an impact and
+  // collapses the sequence into persistent contact at the first whose chatter is under
+  // kChatterTime = 1e-7 s. So the flight before that last impact, t_next / e, had a chatter
+  // of 1e-7 to 2e-7 s: any other threshold shows here.
+  auto b = example_bridge();
+  b.pier_damping_ratio = 0.0;
+  const double md = b.deck_mass_kg, A = 1.0, e = 0.5;
+  b.right.mass_kg = 1e4 * md;
+  b.right.stiffness_N_per_m = b.right.tension_stiffness_N_per_m = 1e16;
+  b.right.restitution = e;
+  b.right.gap_m = 0.001;
+  b.right.initial_displacement_m = *b.right.mass_kg * A / b.right.stiffness_N_per_m;
+  b.left.gap_m = 10.0;  // never reached
+  bp::motion::GroundMotion g;
+  g.source = "constant -1 m/s2";
+  g.dt_s = 0.01;
+  g.accel_m_s2.assign(51, -A);  // the force m A toward the right abutment
+  bp::integrate::SolverSettings s;
+  s.integrator = bp::model::IntegratorKind::kExact;
+  s.dt_s = 0.01;
+  s.record_history = false;
+  const auto r = bp::integrate::simulate(bp::model::build_model(b, bp::model::ModelKind::kClassicalImpact), g, s);
+  std::size_t begin = 0;
+  while (begin < r.events.size() && r.events[begin].kind != EventKind::kContactBegin) ++begin;
+  ASSERT_LT(begin, r.events.size()) << "the chatter must end in persistent contact";
+  ASSERT_GE(begin, 10u) << "rebounds resolved one by one first";
+  for (std::size_t i = 0; i < begin; ++i) ASSERT_EQ(r.events[i].kind, EventKind::kImpact) << i;
+  const double flight = r.events[begin - 1].t_s - r.events[begin - 2].t_s;
+  BP_MEASURED("bouncing deck, e 0.5: %zu impacts, the chatter before the last %.3g s", begin, flight / (1.0 - e));
+  EXPECT_GT(flight / (1.0 - e), 0.9e-7);
+  EXPECT_LT(flight / (1.0 - e), 2.2e-7);
+}

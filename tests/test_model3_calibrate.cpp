@@ -118,6 +118,10 @@ TEST_P(Calibration, DamperTakesTheDecksImpactLossUnderElCentro) {
   for (std::size_t i = 1; i < c.roots.size(); ++i) EXPECT_LT(c.roots[i - 1], c.roots[i]);
   const double zeta = c.c_eq_N_s_per_m / (2.0 * std::sqrt(b.right.stiffness_N_per_m * b.deck_mass_kg));
   EXPECT_DOUBLE_EQ(c.zeta_deck_on_abutment, zeta);
+  EXPECT_DOUBLE_EQ(c.zeta_deck_on_pier, c.c_eq_N_s_per_m / (2.0 * std::sqrt(b.pier_stiffness_N_per_m * b.deck_mass_kg)));
+  EXPECT_DOUBLE_EQ(c.zeta_deck_on_pier_and_abutment,
+                   c.c_eq_N_s_per_m /
+                       (2.0 * std::sqrt((b.pier_stiffness_N_per_m + b.right.stiffness_N_per_m) * b.deck_mass_kg)));
   // (The root choice among several: OfSeveralRootsTheSmallestIsChosen...; the agreement
   // measures: TheAgreementMeasuresAreThoseOfTheHistories.)
 }

@@ -137,6 +137,63 @@ duration = 5.0
   EXPECT_NE(row.find("," + fmt::format("{}", a.result.deck_peak_abs_x_m) + ","), std::string::npos) << row;
 }
 
+TEST(Study, EachColumnIsTheResultItNames) {
+  // A bridge whose sides differ (the left gap twice the right), so that no two columns of
+  // results.csv could be swapped unseen: each column against the single run's field.
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [1, 2]
+duration = 10.0
+[set]
+"abutments.left.gap" = 0.05
+"abutments.right.gap" = 0.01
+)");
+  const std::string csv = bp::study::run_study(s, {});
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < rows[0].size(); ++i)
+      if (rows[0][i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return std::size_t{0};
+  };
+  for (int row = 1; row <= 2; ++row) {
+    auto b = bptest::example_bridge();
+    b.left.gap_m = 0.05, b.right.gap_m = 0.01;
+    b.analysis.dt_s = 0.005;
+    b.motion.source = "builtin:synthetic";
+    b.motion_duration_s = 10.0;
+    const auto kind = row == 1 ? bp::model::ModelKind::kGapSpring : bp::model::ModelKind::kClassicalImpact;
+    const auto r = bp::run::analyze(b, kind, false).result;
+    const auto& cells = rows[static_cast<std::size_t>(row)];
+    auto expect = [&](const std::string& name, auto value) {
+      EXPECT_EQ(cells[column(name)], fmt::format("{}", value)) << name << ", model " << row;
+    };
+    EXPECT_NE(r.closures_left + r.impacts_left, r.closures_right + r.impacts_right) << "the sides must differ";
+    expect("peak_abs_displacement_m", r.deck_peak_abs_x_m);
+    expect("max_displacement_m", r.deck_max_x_m);
+    expect("min_displacement_m", r.deck_min_x_m);
+    expect("peak_time_s", r.deck_peak_time_s);
+    expect("closures_left", r.closures_left);
+    expect("closures_right", r.closures_right);
+    expect("impacts_left", r.impacts_left);
+    expect("impacts_right", r.impacts_right);
+    expect("input_J", r.energy.input_J);
+    expect("impact_dissipated_J", r.energy.impact_dissipated_J);
+    expect("deck_impact_loss_J", r.energy.deck_impact_loss_J);
+    expect("equivalent_damper_J", r.energy.equivalent_damper_J);
+    expect("damping_J", r.energy.damping_J);
+    expect("balance_error_rel", r.balance_error_rel);
+  }
+}
+
 // ---- Fuzzing findings (fuzz/README.md) ---------------------------------------------------
 
 // Finding S1: a linear range whose ends are 3.4e308 apart gave nan values, a log range

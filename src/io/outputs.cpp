@@ -340,6 +340,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
                  {"equivalent_damper_J", e.equivalent_damper_J},
                  {"balance_residual_J", e.residual_J()},
                  {"balance_error_rel", r.balance_error_rel}};
+  if (!a.model.plastic_springs.empty()) j["energy"]["plastic_J"] = e.plastic_J;  // (yielding springs only)
   if (a.model.kind == model::ModelKind::kEquivalentDamper) {
     j["equivalent_damper"] = {
         {"variant", a.model.damper == model::DamperVariant::kPlain ? "plain" : "compression-only"},

@@ -2,16 +2,16 @@
 /// One analysis: a model stepped through a prepared ground motion.
 ///
 /// Between events every model is linear with a constant offset force, one system per
-/// contact state (docs/theory.md). Wilson's theta method in its total form (Bathe,
-/// Finite Element Procedures, 9.2.3) advances a step; a gap closing or opening, a soil
-/// spring changing branch, an impact or the end of persistent contact inside the step is
-/// located by root finding on the step length (Boost.Math TOMS 748), the step is split
-/// there, the state switched (or Newton's impact law applied) and the integration restarted
-/// with accelerations from equilibrium.
+/// contact state (docs/theory.md §2-3). The chosen integrator (the exact step by default in
+/// a bridge file; Wilson theta, Newmark, HHT) advances a step; where an element's switching
+/// function crosses zero inside it (a gap closing or opening, a soil spring changing branch,
+/// an impact or the end of persistent contact, a cable going taut, a spring yielding) the
+/// crossing is located on the step length (Newton and secant steps in a bracket), the step
+/// is split there, the element's rule applied (Newton's impact law, a new branch) and the
+/// integration restarted with accelerations from equilibrium. The engine: src/integrate/.
 
-#include <array>
 #include <cstdint>
-#include <mutex>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,12 +37,14 @@ class SharedStart;
 /// Instruction sets of the recurrence kernels' builds (SolverSettings::vector_isa).
 enum class VectorIsa { kSse2, kAvx, kAvx512 };
 
+/// How simulate() runs: run::solver_settings makes them from a bridge's AnalysisSpec; the
+/// defaults here are those of the C++ API (the source study's Wilson theta at dt 0.01 s).
 struct SolverSettings {
   model::IntegratorKind integrator = model::IntegratorKind::kWilsonTheta;
-  double theta = 1.4;
-  double gamma = 0.5;   ///< Newmark
-  double beta = 0.25;   ///< Newmark
-  double alpha = -0.05; ///< HHT
+  double theta = model::kDefaultTheta;
+  double gamma = model::kDefaultGamma;  ///< Newmark
+  double beta = model::kDefaultBeta;    ///< Newmark
+  double alpha = model::kDefaultAlpha;  ///< HHT
   double dt_s = 0.01;
   int output_stride = 1;        ///< history every n-th step (and the last)
   bool record_history = true;
@@ -96,6 +98,10 @@ enum class EventKind {
   kImpact,        ///< Newton's law applied (model 2)
   kContactBegin,  ///< deck and abutment move as one body from here (e = 0 or chatter)
   kContactEnd,    ///< the contact force reached zero: they part
+  kTaut,          ///< a cable takes up its slack
+  kSlack,         ///< a cable goes slack
+  kYield,         ///< an elastic-plastic spring yields
+  kUnload,        ///< ... and unloads elastically
 };
 const char* event_kind_name(EventKind kind);
 
@@ -123,7 +129,8 @@ struct Energy {
   double impact_dissipated_J = 0.0;  ///< model 2
   double deck_impact_loss_J = 0.0;   ///< model 2, L2
   double equivalent_damper_J = 0.0;  ///< model 3, L3
-  /// E_0 + E_in - (E_k + E_s + E_c + E_imp + E_eq)
+  double plastic_J = 0.0;            ///< yielding springs' plastic work
+  /// E_0 + E_in - (E_k + E_s + E_c + E_imp + E_eq + E_p)
   double residual_J() const;
 };
 
@@ -182,32 +189,18 @@ struct RunResult {
 /// take it from there: the same numbers as making that stretch themselves. Thread-safe.
 class SharedStart {
  public:
-  /// An analysis' state where its first kernel run ended (the engine's, for resume).
-  struct State {
-    double dt_s = 0.0;  ///< the key: the engine's step, its macro step, the integrator
-    int macro = 0;      ///< (and the exact one's bound on its series), the initial state
-    int integrator = 0;
-    double series_rate = 0.0;
-    std::array<double, 2 * model::kMaxDof> initial{};
-    long n = 0;  ///< the rest: where the kernel stopped, and what it had changed
-    double t_s = 0.0;
-    std::array<double, 3 * model::kMaxDof> xva{};
-    Energy energy;
-    double max_residual_J = 0.0, max_abs_input_J = 0.0;
-    double deck_max_x_m = 0.0, deck_min_x_m = 0.0, deck_peak_abs_x_m = 0.0, deck_peak_time_s = 0.0;
-    long wide_kernel_steps = 0;
-  };
-  /// The state kept for `key`'s key fields, into key; false where none is.
-  bool find(State& key);
-  /// Keeps s unless one with its key is kept already (up to 16 keys).
-  void keep(const State& s);
+  SharedStart();
+  ~SharedStart();
+  SharedStart(const SharedStart&) = delete;
+  SharedStart& operator=(const SharedStart&) = delete;
   /// How many analyses started from a kept state.
   long reused() const;
+  /// The kept states (the engine's: src/integrate/detail/shared_start.hpp).
+  struct Kept;
+  Kept& kept() { return *kept_; }
 
  private:
-  mutable std::mutex mutex_;
-  std::vector<State> kept_;
-  long reused_ = 0;
+  std::unique_ptr<Kept> kept_;
 };
 
 /// What simulate() refuses before it starts, as InputError naming analysis.dt or

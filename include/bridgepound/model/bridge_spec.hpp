@@ -57,13 +57,19 @@ struct AbutmentSpec {
   double initial_displacement_m = 0.0;     ///< model 2
 };
 
+/// The integrators' parameters unless set (AnalysisSpec's and integrate::SolverSettings').
+inline constexpr double kDefaultTheta = 1.4;   ///< Wilson (the source study's)
+inline constexpr double kDefaultGamma = 0.5;   ///< Newmark: the average acceleration rule
+inline constexpr double kDefaultBeta = 0.25;
+inline constexpr double kDefaultAlpha = -0.05; ///< HHT
+
 /// Solver settings, apart from the model so a sweep can vary them.
 struct AnalysisSpec {
   IntegratorKind integrator = IntegratorKind::kExact;  ///< converged at any dt; the source study used kWilsonTheta
-  double theta = 1.4;
-  double gamma = 0.5;       ///< Newmark
-  double beta = 0.25;       ///< Newmark
-  double alpha = -0.05;     ///< HHT, -1/3 <= alpha <= 0
+  double theta = kDefaultTheta;
+  double gamma = kDefaultGamma;  ///< Newmark
+  double beta = kDefaultBeta;    ///< Newmark
+  double alpha = kDefaultAlpha;  ///< HHT, -1/3 <= alpha <= 0
   double dt_s = 0.0;        ///< 0: the record's dt
   int output_stride = 1;    ///< write every n-th step to history.csv
 };

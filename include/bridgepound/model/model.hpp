@@ -72,6 +72,40 @@ struct ImpactPair {
   Side side = Side::kRight;
 };
 
+/// A spring and a dashpot between two masses (or a mass and the ground, kGround): with
+/// u = x_a - x_b, the force k u + c u' pushes b forward and a back (a bearing; a column
+/// between two frames). Its dashpot's energy is damping.
+struct SpringDashpot {
+  int a = 0;
+  int b = kGround;
+  double stiffness_N_per_m = 0.0;
+  double damping_N_s_per_m = 0.0;
+};
+
+/// A tension-only cable (a hinge restrainer) from a to b with slack: with u = x_b - x_a,
+/// taut while u > slack, pulling them together with k (u - slack) + c u'; slack exerts
+/// nothing. Its dashpot's energy is damping.
+struct Cable {
+  int a = 0;
+  int b = 0;
+  double slack_m = 0.0;
+  double stiffness_N_per_m = 0.0;
+  double damping_N_s_per_m = 0.0;
+  Side side = Side::kRight;  ///< the side its events report
+};
+
+/// An elastic-perfectly-plastic spring from a mass to the ground: force k (x - x_p) while
+/// |k (x - x_p)| < F_y; F_y (with the sign of the loading) while it yields, the plastic
+/// offset x_p moving with x; it unloads elastically where the velocity turns. Yield and
+/// unloading are events; the plastic work F_y |dx_p| is Energy::plastic_J.
+struct ElastoPlasticSpring {
+  int dof = 0;
+  double stiffness_N_per_m = 0.0;
+  double yield_force_N = 0.0;
+  double initial_offset_m = 0.0;  ///< x_p at t = 0
+  Side side = Side::kRight;       ///< the side its events report
+};
+
 struct Model {
   ModelKind kind = ModelKind::kGapSpring;
   std::vector<Mass> masses;
@@ -79,6 +113,9 @@ struct Model {
   std::vector<GroundDashpot> ground_dashpots;
   std::vector<GapSpring> gaps;
   std::vector<ImpactPair> impacts;
+  std::vector<SpringDashpot> springs;
+  std::vector<Cable> cables;
+  std::vector<ElastoPlasticSpring> plastic_springs;
   int deck = 0;  ///< the deck's dof (deck energy and outputs)
   std::vector<double> initial_x_m;
   std::vector<double> initial_v_m_s;

@@ -1,0 +1,165 @@
+// Two masses that collide by Newton's law (model 2's deck and abutment; physics.md, Model
+// 2): separation d = gap - (x_a - x_b) >= 0; at d = 0 with closing speed w = x_a' - x_b' > 0
+// the relative velocity is reversed and scaled by e, momentum conserved. Rebounds that
+// would die away within kChatterTime (and e = 0) collapse plastically into persistent
+// contact: the pair moves as one body (its bit set, a constraint) while the contact force
+// presses it together, and parts where that force reaches zero.
+
+#include "../detail/engine.hpp"
+#include "../detail/switching.hpp"
+
+namespace bridgepound::integrate::detail {
+
+namespace {
+
+const model::ImpactPair& pair_of(const Engine& engine, int bit) {
+  return engine.model().impacts[static_cast<std::size_t>(engine.element(engine.switch_def(bit).element).index)];
+}
+
+/// Persistent contact from k if the pair would press together: the state with bit set,
+/// k projected onto its constraint; false (nothing changed) where it would pull apart.
+bool try_stick(Engine& engine, std::uint32_t& mask, int bit, Kinematics& k, double t) {
+  const std::uint32_t stuck = mask | (1u << bit);
+  engine.system(stuck);
+  Kinematics trial = k;
+  engine.equilibrium(stuck, trial, t);
+  // Stick unless the bodies would pull apart: a contact force of zero (to the tolerance
+  // that ends a contact) counts as pressing, so touching bodies that start to press at rest
+  // (a gap of 0 at t = 0) stick instead of colliding at zero speed again and again.
+  if (engine.contact_force(stuck, trial, t, engine.switch_def(bit).element) < -engine.force_tolerance()) return false;
+  mask = stuck;
+  // Project onto the constraint so the separation is zero to rounding.
+  const StateSystem& sys = engine.system(mask);
+  const Vec q = engine.reduce(sys, k.x), qd = engine.reduce(sys, k.v);
+  Kinematics proj;
+  engine.expand(sys, q, qd, Vec::Zero(sys.r), proj);
+  k.x = proj.x;
+  k.v = proj.v;
+  return true;
+}
+
+void impact(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t, RunResult& out) {
+  // The colliding bodies are the groups of masses that move together in this state: a
+  // deck already in persistent contact with one abutment hits the other with both masses.
+  const model::ImpactPair& p = pair_of(engine, bit);
+  const StateSystem& sys = engine.system(mask);
+  const int n = sys.n;
+  const int ga = sys.group[p.a], gb = sys.group[p.b];
+  const double ma = sys.mr(ga), mb = sys.mr(gb);
+  auto kick = [&](Kinematics& state, int group, double dv) {
+    for (int j = 0; j < n; ++j)
+      if (sys.group[j] == group) state.v(j) += dv;
+  };
+  const int deck = engine.deck();
+  const int abut = p.a == deck ? p.b : p.a;
+  Energy& energy = engine.energy();
+  Event ev;
+  ev.t_s = t;
+  ev.side = p.side;
+  ev.kind = EventKind::kImpact;
+  const double w = k.v(p.a) - k.v(p.b);  // closing speed
+  ev.closing_speed_m_s = w;
+  ev.deck_v_before_m_s = k.v(deck);
+  ev.abut_v_before_m_s = k.v(abut);
+  const double vd_before = k.v(deck);
+  if (w > 0.0) {
+    const double e = p.restitution;
+    kick(k, ga, -(1.0 + e) * mb / (ma + mb) * w);
+    kick(k, gb, (1.0 + e) * ma / (ma + mb) * w);
+    ev.dissipated_J = (1.0 - e * e) * ma * mb * w * w / (2.0 * (ma + mb));
+    ev.deck_loss_J = 0.5 * engine.mass(deck) * (vd_before * vd_before - k.v(deck) * k.v(deck));
+  }
+  ev.deck_v_after_m_s = k.v(deck);
+  ev.abut_v_after_m_s = k.v(abut);
+  energy.impact_dissipated_J += ev.dissipated_J;
+  energy.deck_impact_loss_J += ev.deck_loss_J;
+  (p.side == model::Side::kLeft ? out.impacts_left : out.impacts_right) += 1;
+  out.events.push_back(ev);
+  const int impacts = ++engine.impacts_this_step();
+
+  // Persistent contact: e = 0, or rebounds that would die away within a tiny time
+  // (chatter), become one body while the contact force is compressive.
+  const double ws = -(k.v(p.a) - k.v(p.b));  // separating speed after the impact
+  bool collapse = p.restitution == 0.0 || ws <= 0.0 || impacts > Engine::kMaxEventsPerStep / 2;
+  if (!collapse) {
+    Kinematics free = k;
+    engine.equilibrium(mask, free, t);
+    const double dd = -(free.a(p.a) - free.a(p.b));  // separation acceleration
+    if (dd < 0.0) {
+      const double t_next = 2.0 * ws / -dd;
+      const double t_chatter = t_next / (1.0 - p.restitution + 1e-300);
+      // An absolute threshold, the same at every dt: a threshold tied to dt would resolve
+      // more of each chatter at finer steps and make the impact sequence converge at first
+      // order only.
+      collapse = t_chatter < Engine::kChatterTime;
+    }
+  }
+  if (!collapse) return;
+  const Kinematics before = k;
+  std::uint32_t m2 = mask;
+  // Plastic collapse of the remaining relative velocity, then stick if pressed together.
+  const double wr = k.v(p.a) - k.v(p.b);
+  Kinematics plastic = k;
+  kick(plastic, ga, -mb / (ma + mb) * wr);
+  kick(plastic, gb, ma / (ma + mb) * wr);
+  if (!try_stick(engine, m2, bit, plastic, t)) return;
+  Event c;
+  c.t_s = t;
+  c.side = p.side;
+  c.kind = EventKind::kContactBegin;
+  c.closing_speed_m_s = wr;
+  c.deck_v_before_m_s = before.v(deck);
+  c.abut_v_before_m_s = before.v(abut);
+  c.deck_v_after_m_s = plastic.v(deck);
+  c.abut_v_after_m_s = plastic.v(abut);
+  c.dissipated_J = engine.kinetic(before.v) - engine.kinetic(plastic.v);
+  c.deck_loss_J = 0.5 * engine.mass(deck) * (before.v(deck) * before.v(deck) - plastic.v(deck) * plastic.v(deck));
+  energy.impact_dissipated_J += c.dissipated_J;
+  energy.deck_impact_loss_J += c.deck_loss_J;
+  out.events.push_back(c);
+  mask = m2;
+  k = plastic;
+}
+
+void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t, RunResult& out) {
+  if (!((mask >> bit) & 1u)) {
+    impact(engine, bit, mask, k, t, out);
+    return;
+  }
+  mask ^= 1u << bit;  // contact force reached zero: part
+  const model::ImpactPair& p = pair_of(engine, bit);
+  Event ev;
+  ev.t_s = t;
+  ev.side = p.side;
+  ev.kind = EventKind::kContactEnd;
+  const int deck = engine.deck();
+  const int abut = p.a == deck ? p.b : p.a;
+  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(deck);
+  ev.abut_v_before_m_s = ev.abut_v_after_m_s = k.v(abut);
+  out.events.push_back(ev);
+}
+
+std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
+  const int bit = engine.element(element).first_bit;
+  if (engine.switch_value(0u, bit, k, 0.0) < -Engine::kPositionTol)
+    throw InputError({"", 0, "initial", "", std::string("the initial state closes the ") +
+                                                model::side_name(engine.element(element).side) +
+                                                " gap beyond contact; expected separations >= 0"});
+  return 0u;
+}
+
+}  // namespace
+
+void lower_impact_pair(const model::ImpactPair& e, int index, Lowering& out) {
+  LoweredElement& el = out.add(2, 1, index, e.side);
+  el.constraints[1] = {Constraint{e.a, e.b, e.gap_m}};
+  el.start = start;
+  SwitchDef& d = el.own[0];
+  SwitchForm& apart = d.form[0];  // gap - (x_a - x_b) >= 0
+  apart.shape = SwitchShape::kSeparation, apart.a = e.a, apart.b = e.b, apart.has_g = true, apart.g_m = e.gap_m;
+  SwitchForm& stuck = d.form[1];  // the contact force >= 0
+  stuck.shape = SwitchShape::kContactForce, stuck.constraint = 0;
+  d.cross = cross;
+}
+
+}  // namespace bridgepound::integrate::detail
