@@ -23,7 +23,13 @@ void compare(const nlohmann::json& a, const nlohmann::json& b, const std::string
       compare(it.value(), b[it.key()], path + "." + it.key());
     }
   } else if (a.is_string() && path != ".bridge_file") {
-    EXPECT_EQ(a, b) << path;
+    // A key's provenance ("file:line") names the file as each run was given it, one by an
+    // absolute path and one by a relative one: compare the file name and line.
+    const auto base = [&](const nlohmann::json& s) {
+      const auto text = s.get<std::string>();
+      return path.ends_with(".from") ? text.substr(text.find_last_of('/') + 1) : text;
+    };
+    EXPECT_EQ(base(a), base(b)) << path;
   } else if (a.is_number_integer() || a.is_boolean()) {
     EXPECT_EQ(a, b) << path;
   }
