@@ -130,7 +130,8 @@ TEST(Extremes, AFreeAbutmentReachesItsClosedFormAmplitudeOnEachBranch) {
 TEST(Extremes, AGapsRateIsTheLargestSpeedWhileItIsEngaged) {
   // Model 3 under the record: the rate of each gap against a dense sampling of the exact
   // trajectory (the exact integrator at a tenth of the step, its history rows while the
-  // gap is closed), which can only fall short of the true maximum.
+  // gap is closed, and its closings and openings), which can only fall short of the true
+  // maximum.
   const auto g = record_10s();
   const auto m = bp::model::build_model(bridge_with_damper(), ModelKind::kEquivalentDamper);
   const auto r = run(m, g, IntegratorKind::kExact, 0.005, true);
@@ -140,6 +141,12 @@ TEST(Extremes, AGapsRateIsTheLargestSpeedWhileItIsEngaged) {
     const double x = fine.history.x_m[i], v = fine.history.v_m_s[i];
     if (x > m.gaps[0].gap_m) right = std::max(right, std::abs(v));
     if (-x > m.gaps[1].gap_m) left = std::max(left, std::abs(v));
+  }
+  // The rate at a closing or an opening, located exactly, is the engaged range's edge.
+  for (const auto& e : fine.events) {
+    if (e.kind != bp::integrate::EventKind::kClose && e.kind != bp::integrate::EventKind::kOpen) continue;
+    double& edge = e.side == bp::model::Side::kRight ? right : left;
+    edge = std::max(edge, std::abs(e.closing_speed_m_s));
   }
   ASSERT_GT(right, 0.0);
   ASSERT_GT(left, 0.0);

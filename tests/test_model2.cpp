@@ -140,7 +140,10 @@ TEST(Model2Energy, LedgerBalancesWithDissipativeImpacts) {
     EXPECT_NEAR(e.deck_loss_J - gain, e.dissipated_J, 1e-14 * scale);
     handed += gain;
   }
-  EXPECT_GT(r.energy.deck_impact_loss_J, r.energy.impact_dissipated_J);
+  // The abutments' share is not negligible here (so the sum below tests what it says); its
+  // sign is the record's: El Centro's impacts hand the abutments energy, the synthetic
+  // record's take more back.
+  EXPECT_GT(std::abs(handed), 1e-3 * r.energy.impact_dissipated_J);
   EXPECT_NEAR(r.energy.deck_impact_loss_J, r.energy.impact_dissipated_J + handed, 1e-9 * r.energy.deck_impact_loss_J);
 }
 

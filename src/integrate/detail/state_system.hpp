@@ -43,6 +43,9 @@ struct StateSystem {
 /// Displacements, velocities and accelerations of every full dof at one instant.
 struct Kinematics {
   Vec x, v, a;
+  /// x and v of end i of an element, the ground's (kGround) 0.
+  double x_at(int i) const { return i != kGround ? x(i) : 0.0; }
+  double v_at(int i) const { return i != kGround ? v(i) : 0.0; }
 };
 
 }  // namespace bridgepound::integrate::detail

@@ -19,7 +19,7 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = c.side;
   ev.kind = taking_up ? EventKind::kTaut : EventKind::kSlack;
-  ev.closing_speed_m_s = k.v(c.b) - k.v(c.a);  // the rate of stretch
+  ev.closing_speed_m_s = k.v_at(c.b) - k.v_at(c.a);  // the rate of stretch
   ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
   out.events.push_back(ev);
 }

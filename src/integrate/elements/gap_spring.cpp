@@ -21,8 +21,7 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   // A compression-only damper that goes slack while compressed drops its spring
   // energy (and takes it back when it re-engages): booked to the damper. Without
   // damping it goes slack at u = 0, where the located state's u is rounding only.
-  const auto at = [](int i, const Vec& y) { return i != kGround ? y(i) : 0.0; };
-  const double u = at(g.a, k.x) - at(g.b, k.x) - g.gap_m;
+  const double u = k.x_at(g.a) - k.x_at(g.b) - g.gap_m;
   if (g.compression_only && g.damping_N_s_per_m > 0.0 && u > 0.0) {
     const double es = 0.5 * g.stiffness_N_per_m * u * u;
     engine.energy().equivalent_damper_J += engaging ? -es : es;
@@ -32,7 +31,7 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = g.side;
   ev.kind = engaging ? EventKind::kClose : EventKind::kOpen;
-  ev.closing_speed_m_s = at(g.a, k.v) - at(g.b, k.v);
+  ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
   ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
   out.events.push_back(ev);
   if (engaging) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
