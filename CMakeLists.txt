@@ -72,6 +72,9 @@ add_library(bridgepound
   src/model/bridge_spec.cpp
   src/model/model.cpp
   src/io/bridge_file.cpp
+  src/io/bridge_schema.cpp
+  src/io/overrides.cpp
+  src/io/toml_reader.cpp
   src/io/outputs.cpp
   src/run/run.cpp
   src/run/agreement.cpp
@@ -85,6 +88,9 @@ add_library(bridgepound
   src/report/paper_beyond.cpp
   src/report/paper_inverse.cpp
   src/export/opensees.cpp
+  src/export/plan.cpp
+  src/export/python_writer.cpp
+  src/export/tcl_writer.cpp
   src/report/verify.cpp
   src/contact/contact.cpp
   src/contact/simulate_contact.cpp
@@ -115,9 +121,9 @@ set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 
 # `mpirun -np N bridgepound sweep STUDY.toml` (docs/cluster.md): the command line is linked with
-# MPI and gains app/mpi_sweep.cpp; the library is the same. AUTO: when MPI is found (Debian:
-# libopenmpi-dev openmpi-bin), ON: required, OFF: never. Started without mpirun, the MPI build
-# is one process and never initialises MPI.
+# MPI and gains app/mpi/ (coordinator, worker, transport, wire format); the library is the
+# same. AUTO: when MPI is found (Debian: libopenmpi-dev openmpi-bin), ON: required, OFF: never.
+# Started without mpirun, the MPI build is one process and never initialises MPI.
 set(BRIDGEPOUND_MPI AUTO CACHE STRING "Sweeps over MPI ranks: AUTO (when MPI is found), ON (required) or OFF")
 set_property(CACHE BRIDGEPOUND_MPI PROPERTY STRINGS AUTO ON OFF)
 set(BRIDGEPOUND_HAVE_MPI OFF)
@@ -133,7 +139,8 @@ else()
   if(MPI_CXX_FOUND)
     set(BRIDGEPOUND_HAVE_MPI ON)
     message(STATUS "bridgepound: sweeps over MPI ranks (MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
-    target_sources(bridgepound_cli PRIVATE app/mpi_sweep.cpp)
+    target_sources(bridgepound_cli PRIVATE app/mpi/coordinator.cpp app/mpi/worker.cpp app/mpi/transport.cpp
+                                           app/mpi/failure.cpp app/mpi/fault_hook.cpp)
     target_compile_definitions(bridgepound_cli PRIVATE BRIDGEPOUND_WITH_MPI=1)
     target_link_libraries(bridgepound_cli PRIVATE MPI::MPI_CXX)
   else()

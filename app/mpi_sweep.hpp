@@ -11,8 +11,9 @@
 // Every rank reports at least once a second; a rank silent for 60 s (dead under a launcher
 // that does not end the job, or hung) makes rank 0 end the job with MPI_Abort, naming it.
 //
-// Only app/mpi_sweep.cpp includes mpi.h, and only the MPI build (BRIDGEPOUND_MPI, see
-// CMakeLists.txt) compiles it; launched_by_mpi() and launched_with_others() need no MPI, so
+// Only app/mpi/ includes mpi.h (coordinator.cpp, worker.cpp, transport.cpp: the wire format
+// in protocol.hpp and the schedule in schedule.hpp need no MPI), and only the MPI build
+// (BRIDGEPOUND_MPI, see CMakeLists.txt) compiles it; launched_by_mpi() and launched_with_others() need no MPI, so
 // the plain build can refuse to run one whole sweep per rank.
 
 #include <cstddef>

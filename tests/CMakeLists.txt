@@ -6,7 +6,8 @@ list(FILTER BRIDGEPOUND_TEST_SOURCES EXCLUDE REGEX "/test_mpi_sweep\\.cpp$")
 if(BRIDGEPOUND_HAVE_MPI)
   list(APPEND BRIDGEPOUND_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_sweep.cpp)
 endif()
-add_executable(bridgepound_tests ${BRIDGEPOUND_TEST_SOURCES})
+# (The sweep's wire format is tested without MPI: its failure codec is compiled in.)
+add_executable(bridgepound_tests ${BRIDGEPOUND_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/app/mpi/failure.cpp)
 target_link_libraries(bridgepound_tests PRIVATE bridgepound bridgepound_warnings GTest::gtest_main
                       nlohmann_json::nlohmann_json fmt::fmt)
 # Real records live beside the repository (../shared); tests that need them skip, saying so,

@@ -227,4 +227,33 @@ TEST(ElastoPlasticSpring, CyclesUnderASineBalanceWithEveryIntegrator) {
   }
 }
 
+TEST(Assembly, BeyondSixtyFourStatesEachIsAssembledOnItsFirstVisit) {
+  // The right gap as seven parallel gap springs of k/7 each (7 switch bits, 128 contact
+  // states: assembled on first visit, bounds from every link at once) moves the deck as the
+  // one gap of k does, to rounding, under a record.
+  auto b = example_bridge();
+  const auto one = bp::model::build_model(b, bp::model::ModelKind::kGapSpring);
+  auto seven = one;
+  const auto right = one.gaps[0];
+  seven.gaps = {one.gaps[1]};  // the left gap
+  for (int i = 0; i < 7; ++i) {
+    auto g = right;
+    g.stiffness_N_per_m = right.stiffness_N_per_m / 7.0;
+    seven.gaps.push_back(g);
+  }
+  for (auto integrator : {IntegratorKind::kExact, IntegratorKind::kWilsonTheta}) {
+    const auto a = run(one, record_10s(), 0.005, integrator), c = run(seven, record_10s(), 0.005, integrator);
+    SCOPED_TRACE(bp::model::integrator_name(integrator));
+    EXPECT_EQ(a.closures_right * 7, c.closures_right);
+    EXPECT_EQ(a.closures_left, c.closures_left);
+    EXPECT_NEAR(a.deck_peak_abs_x_m, c.deck_peak_abs_x_m, 1e-9 * a.deck_peak_abs_x_m);
+    EXPECT_NEAR(a.energy.input_J, c.energy.input_J, 1e-8 * std::abs(a.energy.input_J));
+    ASSERT_EQ(a.history.x_m.size(), c.history.x_m.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.history.x_m.size(); ++i) worst = std::max(worst, std::abs(a.history.x_m[i] - c.history.x_m[i]));
+    EXPECT_LT(worst, 1e-9 * a.deck_peak_abs_x_m);
+    EXPECT_GT(c.kernel_steps, c.steps / 2);
+  }
+}
+
 }  // namespace

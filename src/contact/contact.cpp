@@ -63,9 +63,10 @@ bool ContactElement::can_clip() const {
 
 ContactElement make_element(ContactLaw law, const model::ImpactPair& pair, const model::Model& model,
                             double stiffness) {
-  if (law == ContactLaw::kClassical) throw std::invalid_argument("make_element: the classical law has no element");
+  if (law == ContactLaw::kClassical) throw std::logic_error("make_element: the classical law has no element");
   if (!(stiffness > 0.0) || !std::isfinite(stiffness))
-    throw std::invalid_argument("make_element: the contact stiffness must be finite and > 0");
+    throw InputError({"", 0, std::string("abutments.") + stiffness_key(law), fmt::format("{} {}", stiffness, stiffness_unit(law)),
+                      "a contact stiffness that is finite and > 0"});
   ContactElement el;
   el.law = law;
   el.a = pair.a;
@@ -143,7 +144,9 @@ double contact_potential_J(const ContactElement& el, double d) {
 }
 
 ContactModel contact_model(const model::Model& base, ContactLaw law, double stiffness) {
-  if (!base.gaps.empty()) throw std::invalid_argument("contact_model: a model with gap springs has no impact pairs");
+  if (!base.gaps.empty())
+    throw InputError({"", 0, "--model", "gap springs", "model 2 (contact laws replace its impact pairs; models 1 and 3 "
+                                                      "have gap springs)"});
   ContactModel c;
   c.model = base;
   c.law = law;
@@ -153,7 +156,7 @@ ContactModel contact_model(const model::Model& base, ContactLaw law, double stif
 
 ContactModel build_contact_model(const model::BridgeSpec& bridge, ContactLaw law) {
   if (law == ContactLaw::kClassical)
-    throw std::invalid_argument("build_contact_model: the classical law runs the model-2 engine");
+    throw std::logic_error("build_contact_model: the classical law runs the model-2 engine");
   ContactModel c;
   c.model = model::build_model(bridge, model::ModelKind::kClassicalImpact);
   c.law = law;

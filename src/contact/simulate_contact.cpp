@@ -5,6 +5,7 @@
 #include "bridgepound/contact/simulate_contact.hpp"
 
 #include <boost/math/tools/toms748_solve.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,9 @@
 #include <string>
 
 #include "bridgepound/core/error.hpp"
+#include "../integrate/detail/elements.hpp"
+#include "../integrate/detail/extremes.hpp"
+#include "../integrate/detail/history.hpp"
 
 namespace bridgepound::contact {
 namespace {
@@ -58,19 +62,35 @@ class Integrator {
       : cm_(cm), m_(cm.model), ag_(motion), motion_(motion), s_(s) {
     n_ = m_.dof();
     np_ = static_cast<int>(cm.elements.size());
-    if (n_ < 1 || n_ > model::kMaxDof) throw std::invalid_argument("simulate_contact: 1 to 8 masses");
-    if (np_ > kMaxPairs) throw std::invalid_argument("simulate_contact: at most 8 contact elements");
-    if (!m_.gaps.empty()) throw std::invalid_argument("simulate_contact: gap springs are not contact elements");
-    if (!(s.rtol > 0.0 && s.rtol < 1e-2)) throw std::invalid_argument("simulate_contact: 0 < rtol < 1e-2");
+    if (n_ < 1 || n_ > model::kMaxDof)
+      throw InputError({"", 0, "model", fmt::format("{} masses", n_), "a model of 1 to 8 masses"});
+    if (np_ > kMaxPairs)
+      throw InputError({"", 0, "contact", fmt::format("{} contact elements", np_), "at most 8 contact elements"});
+    if (!m_.gaps.empty())
+      throw InputError({"", 0, "contact", "gap springs",
+                        "model 2's impact pairs only (gap springs are models 1 and 3's, not contact elements)"});
+    if (!(s.rtol > 0.0 && s.rtol < 1e-2))
+      throw InputError({"", 0, "--rtol", fmt::format("{}", s.rtol), "a relative tolerance 0 < rtol < 1e-2"});
     N_ = 2 * n_ + 2 + np_;
     double mtot = 0.0;
     for (int i = 0; i < n_; ++i) {
       mass_[i] = m_.masses[i].mass_kg;
       mtot += mass_[i];
-      kpos_[i] = kneg_[i] = c_[i] = 0.0;
     }
-    for (const auto& g : m_.ground_springs) kpos_[g.dof] += g.stiffness_pos_N_per_m, kneg_[g.dof] += g.stiffness_neg_N_per_m;
-    for (const auto& d : m_.ground_dashpots) c_[d.dof] += d.damping_N_s_per_m;
+    // The springs and dashpots as the engine lowers them (its links; a bilinear soil spring's
+    // branch is a switch bit of soil_). Elements with crossing rules of their own (cables,
+    // yielding springs) need the engine's event handling: not contact elements.
+    if (!m_.cables.empty() || !m_.plastic_springs.empty())
+      throw InputError({"", 0, "model", "cables or elastic-plastic springs",
+                        "ground springs, dashpots, springs between masses and impact pairs only in a contact-law "
+                        "analysis"});
+    for (std::size_t i = 0; i < m_.ground_springs.size(); ++i)
+      integrate::detail::lower_ground_spring(m_.ground_springs[i], static_cast<int>(i), links_);
+    for (std::size_t i = 0; i < m_.ground_dashpots.size(); ++i)
+      integrate::detail::lower_ground_dashpot(m_.ground_dashpots[i], static_cast<int>(i), links_);
+    for (std::size_t i = 0; i < m_.springs.size(); ++i)
+      integrate::detail::lower_spring_dashpot(m_.springs[i], static_cast<int>(i), links_);
+    links_.finish();
     for (int i = 0; i < N_; ++i) {
       const double floor = i < n_ ? 1e-3 : i < 2 * n_ ? 1e-2 : 0.5 * mtot * 1e-4;
       atol_[i] = s.rtol * floor;
@@ -93,18 +113,49 @@ class Integrator {
     const auto& el = cm_.elements[p];
     return y[n_ + el.a] - y[n_ + el.b];
   }
-  double k_branch(int i) const { return neg_[i] ? kneg_[i] : kpos_[i]; }
+  /// The links of every spring and dashpot in its present branch, in element order: f(link).
+  template <class F>
+  void for_each_link(F&& f) const {
+    for (const auto& e : links_.elements)
+      for (const integrate::detail::Link& l : e.links[e.state(soil_)]) f(l);
+  }
+  /// u = x_a - x_b of a link (the ground's x is 0), from the positions (or velocities) at y.
+  static double pair_u(int a, int b, const double* y) {
+    return (a != model::kGround ? y[a] : 0.0) - (b != model::kGround ? y[b] : 0.0);
+  }
+  /// The stiffness of the springs from dof i to the ground, in their present branch.
+  double ground_stiffness(int i) const {
+    double k = 0.0;
+    for_each_link([&](const integrate::detail::Link& l) {
+      if (l.a == i && l.b == model::kGround) k += l.k_N_per_m;
+    });
+    return k;
+  }
 
   void rhs(double t, const State& y, State& dy) const {
     const double a = ag_(t);
     double pin = 0.0, pc = 0.0;
     std::array<double, model::kMaxDof> f{};
     for (int i = 0; i < n_; ++i) {
-      const double x = y[i], v = y[n_ + i];
-      f[i] = -mass_[i] * a - k_branch(i) * x - c_[i] * v;
-      pin -= a * mass_[i] * v;
-      pc += c_[i] * v * v;
+      f[i] = -mass_[i] * a;
+      pin -= a * mass_[i] * y[n_ + i];
     }
+    // Each link's force k u + c u' pushes a back and b forward (each dof's springs, then
+    // its dashpots).
+    for_each_link([&](const integrate::detail::Link& l) {
+      if (l.k_N_per_m != 0.0) {
+        const double F = l.k_N_per_m * pair_u(l.a, l.b, y.data());
+        if (l.a != model::kGround) f[l.a] -= F;
+        if (l.b != model::kGround) f[l.b] += F;
+      }
+      if (l.c_N_s_per_m != 0.0) {
+        const double ud = pair_u(l.a, l.b, y.data() + n_);
+        const double F = l.c_N_s_per_m * ud;
+        if (l.a != model::kGround) f[l.a] -= F;
+        if (l.b != model::kGround) f[l.b] += F;
+        pc += F * ud;
+      }
+    });
     for (int p = 0; p < np_; ++p) {
       dy[iE_d(p)] = 0.0;
       if (phase_[p] == Phase::kOpen) continue;
@@ -203,8 +254,7 @@ class Integrator {
       fns[k++] = {FnKind::kPairDelta, p};
       if (has_aux(p)) fns[k++] = {FnKind::kPairAux, p};
     }
-    for (int i = 0; i < n_; ++i)
-      if (kpos_[i] != kneg_[i]) fns[k++] = {FnKind::kSoil, i};
+    for (int b = 0; b < static_cast<int>(links_.switches.size()); ++b) fns[k++] = {FnKind::kSoil, b};
     return k;
   }
   double phi(const Fn& f, const State& y) const {
@@ -215,7 +265,10 @@ class Integrator {
         const Phase ph = phase_[f.index];
         return (ph == Phase::kClipped || ph == Phase::kRestitution) ? -r : r;
       }
-      case FnKind::kSoil: return neg_[f.index] ? -y[f.index] : y[f.index];
+      case FnKind::kSoil: {  // the soil spring's branch: x >= 0, or -x >= 0 on the negative one
+        const int dof = links_.switches[static_cast<std::size_t>(f.index)].form[0].a;
+        return (soil_ >> f.index) & 1u ? -y[dof] : y[dof];
+      }
     }
     return 0.0;
   }
@@ -310,7 +363,11 @@ class Integrator {
   }
   double strain(const State& y) const {
     double e = 0.0;
-    for (int i = 0; i < n_; ++i) e += 0.5 * k_branch(i) * y[i] * y[i];
+    for_each_link([&](const integrate::detail::Link& l) {
+      if (l.k_N_per_m == 0.0) return;
+      const double u = pair_u(l.a, l.b, y.data());
+      e += 0.5 * l.k_N_per_m * u * u;
+    });
     for (int p = 0; p < np_; ++p)
       if (phase_[p] != Phase::kOpen) e += contact_potential_J(cm_.elements[p], delta(p, y));
     return e;
@@ -328,12 +385,12 @@ class Integrator {
   }
   double deck_energy(const State& y) const {
     const int d = deck_;
-    return 0.5 * mass_[d] * y[n_ + d] * y[n_ + d] + 0.5 * k_branch(d) * y[d] * y[d];
+    return 0.5 * mass_[d] * y[n_ + d] * y[n_ + d] + 0.5 * ground_stiffness(d) * y[d] * y[d];
   }
   void track_peak(double t, double x) {
-    run_->deck_max_x_m = std::max(run_->deck_max_x_m, x);
-    run_->deck_min_x_m = std::min(run_->deck_min_x_m, x);
-    if (std::abs(x) > run_->deck_peak_abs_x_m) run_->deck_peak_abs_x_m = std::abs(x), run_->deck_peak_time_s = t;
+    integrate::detail::DeckExtremes e(*run_);  // (the engine's)
+    e.note(x, t);
+    e.to(*run_);
   }
   void end_episode(int p, bool complete, ContactResult& out);
 
@@ -343,8 +400,9 @@ class Integrator {
   const motion::GroundMotion& motion_;
   ContactSettings s_;
   int n_ = 0, np_ = 0, N_ = 0, deck_ = 0;
-  std::array<double, model::kMaxDof> mass_{}, kpos_{}, kneg_{}, c_{};
-  std::array<bool, model::kMaxDof> neg_{};
+  std::array<double, model::kMaxDof> mass_{};
+  integrate::detail::Lowering links_;  ///< the springs and dashpots, lowered
+  std::uint32_t soil_ = 0;             ///< their switch bits: set on a soil spring's x < 0 branch
   std::array<Phase, kMaxPairs> phase_{};
   std::array<double, kMaxPairs> v0_{};
   std::array<int, kMaxPairs> open_episode_{};
@@ -356,12 +414,7 @@ class Integrator {
 };
 
 void Integrator::record(ContactResult& out) {
-  auto& h = out.run.history;
-  h.t_s.push_back(t_);
-  for (int i = 0; i < n_; ++i) h.x_m.push_back(y_[i]);
-  for (int i = 0; i < n_; ++i) h.v_m_s.push_back(y_[n_ + i]);
-  h.deck_energy_J.push_back(deck_energy(y_));
-  h.energy.push_back(energy(y_));
+  integrate::detail::append_row(out.run.history, t_, y_.data(), y_.data() + n_, n_, deck_energy(y_), energy(y_));
 }
 
 void Integrator::book_step(double h, const State& y0, const State& y1, ContactResult& out) {
@@ -433,7 +486,7 @@ void Integrator::switch_branch(const Fn& f, ContactResult& out) {
   ++out.events;
   ++out.run.substeps;
   if (f.kind == FnKind::kSoil) {
-    neg_[f.index] = !neg_[f.index];
+    soil_ ^= 1u << f.index;
     return;
   }
   const int p = f.index;
@@ -477,11 +530,15 @@ ContactResult Integrator::run() {
   const double T = motion_.analysis_end_s();
   const double dt_rec = motion_.dt_s;
   const double dt_out = s_.output_dt_s > 0.0 ? s_.output_dt_s : dt_rec;
-  if (!(T > 0.0) || !(dt_out > 0.0)) throw std::invalid_argument("simulate_contact: empty motion or output step");
+  if (!(T > 0.0) || !(dt_out > 0.0))
+    throw InputError({"", 0, T > 0.0 ? "output_dt" : "motion.duration", fmt::format("{} s", T > 0.0 ? dt_out : T),
+                      "a motion of some duration and an output step > 0"});
   // Every step ends at the record's samples and at the output grid: both lists, merged.
   const long nout = integrate::step_count(T, dt_out);
   const long nrec = static_cast<long>(std::ceil(T / dt_rec - 1e-9));
-  if (nout > 50'000'000 || nrec > 50'000'000) throw std::invalid_argument("simulate_contact: too many steps");
+  if (nout > 50'000'000 || nrec > 50'000'000)
+    throw InputError({"", 0, nout > nrec ? "output_dt" : "motion.dt", fmt::format("{} steps", std::max(nout, nrec)),
+                      "at most 50,000,000 output steps and record samples in one contact analysis"});
   std::vector<double> breaks;
   std::vector<long> out_index;  // output step number at each break, -1 if none
   breaks.reserve(static_cast<std::size_t>(nout + nrec + 1));
@@ -509,14 +566,16 @@ ContactResult Integrator::run() {
   for (int i = 0; i < n_; ++i) {
     y_[i] = m_.initial_x_m.at(static_cast<std::size_t>(i));
     y_[n_ + i] = m_.initial_v_m_s.at(static_cast<std::size_t>(i));
-    neg_[i] = y_[i] < 0.0 || (y_[i] == 0.0 && y_[n_ + i] < 0.0);
+  }
+  soil_ = 0;
+  for (std::size_t b = 0; b < links_.switches.size(); ++b) {
+    const int i = links_.switches[b].form[0].a;
+    if (y_[i] < 0.0 || (y_[i] == 0.0 && y_[n_ + i] < 0.0)) soil_ |= 1u << b;
   }
   for (int i = 2 * n_; i < N_; ++i) y_[i] = 0.0;
   for (int p = 0; p < np_; ++p) {
     phase_[p] = Phase::kOpen;
-    if (delta(p, y_) > 0.0)
-      throw InputError({"", 0, "initial", std::to_string(-delta(p, y_)) + " m",
-                        "the initial displacements close a gap beyond contact (separation < 0); expected >= 0"});
+    if (delta(p, y_) > 0.0) model::throw_initial_overlap("", cm_.elements[p].side, -delta(p, y_));
   }
   e0_ = kinetic(y_) + strain(y_);
   r.energy.initial_J = e0_;

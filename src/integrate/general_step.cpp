@@ -99,7 +99,7 @@ double Engine::locate_switch(std::uint32_t mask, int i, const Kinematics& k, con
   double f0 = switch_value(mask, i, k, t) - offset, fh = end == h ? at_end - offset : f(end);
   double lo = 0.0, hi = 0.0;
   // The step's cubic for this function, where it is one: first guesses, no steps.
-  double g[4];
+  double g[4] = {0.0, 0.0, 0.0, 0.0};
   const bool cubic = switch_cubic(mask, i, k, trial, h, g, true);
   auto gc = [&](double s) { return g[0] - offset + s * (g[1] + s * (g[2] + s * g[3])); };
   if (!(f0 > 0.0) && fh < 0.0 && cubic) {

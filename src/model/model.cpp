@@ -110,12 +110,15 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
                      bridge.right.initial_velocity_m_s};
   for (const auto& p : m.impacts) {
     const double d = p.gap_m - (m.initial_x_m[p.a] - m.initial_x_m[p.b]);
-    if (d < 0.0)
-      throw InputError({bridge.file, 0, "initial", std::to_string(d) + " m",
-                        std::string("the initial displacements close the ") + side_name(p.side) +
-                            " gap beyond contact (separation < 0); expected separations >= 0"});
+    if (d < 0.0) throw_initial_overlap(bridge.file, p.side, d);
   }
   return m;
+}
+
+void throw_initial_overlap(const std::string& file, Side side, double separation_m) {
+  throw InputError({file, 0, "initial", std::to_string(separation_m) + " m",
+                    std::string("the initial displacements close the ") + side_name(side) +
+                        " gap beyond contact (separation < 0); expected separations >= 0"});
 }
 
 }  // namespace bridgepound::model

@@ -99,7 +99,8 @@ struct ContactElement {
 /// Builds the element of `pair` of `model` for `law` (not kClassical) with stiffness k
 /// (N/m) or k_h (N/m^1.5). Throws InputError (key "abutments.SIDE.restitution") where the
 /// law's damping formula has no value for the pair's e (hertzdamp and jankowski at e = 0),
-/// and std::invalid_argument for a stiffness <= 0 or a classical law.
+/// InputError (key abutments.impact_stiffness or hertz_stiffness) for a stiffness that is not
+/// finite and > 0, and std::logic_error for the classical law (which has no element).
 ContactElement make_element(ContactLaw law, const model::ImpactPair& pair, const model::Model& model,
                             double stiffness);
 

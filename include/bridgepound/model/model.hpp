@@ -129,6 +129,10 @@ struct Model {
 /// InputError naming the bridge file and key when something is missing.
 Model build_model(const BridgeSpec& bridge, ModelKind kind);
 
+/// The InputError (key "initial") of an initial state in which the pair on `side` overlaps,
+/// its separation < 0: what build_model, the engine and the contact-law engine all say.
+[[noreturn]] void throw_initial_overlap(const std::string& file, Side side, double separation_m);
+
 /// Model 3's damper coefficient for one side: equivalent_damping, or
 /// ratio * 2 sqrt(k_abutment m_deck).
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side);

@@ -101,6 +101,9 @@ struct SwitchDef {
 /// The state an element starts in: its bits (relative to its first), from the initial
 /// state; throws InputError where the state violates the element (a closed stuck pair).
 using StartRule = std::uint32_t (*)(const Engine& engine, int element, const Kinematics& k);
+/// The start rule of an element of one bit that acts (a gap closed, a cable taut) where
+/// the switching function of its set bit is > 0 at the start (elements/gap_spring.cpp).
+std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics& k);
 
 /// One element, lowered: its switch bits and, for each state of them, its links and
 /// stuck pairs.

@@ -25,6 +25,7 @@
 #include "bridgepound/integrate/simulate.hpp"
 #include "elements.hpp"
 #include "extremes.hpp"
+#include "history.hpp"
 #include "linear_algebra.hpp"
 #include "recurrence.hpp"
 #include "shared_start.hpp"
@@ -180,16 +181,13 @@ class Engine {
       s_.history_sink->row(t, k.x.data(), k.v.data(), deck_energy(k), energy_);
       return;
     }
-    History& h = out.history;
-    h.t_s.push_back(t);
-    for (int i = 0; i < n_; ++i) h.x_m.push_back(k.x(i)), h.v_m_s.push_back(k.v(i));
-    h.deck_energy_J.push_back(deck_energy(k));
-    h.energy.push_back(energy_);
+    append_row(out.history, t, k.x.data(), k.v.data(), n_, deck_energy(k), energy_);
   }
 
   // ---- switching functions (detail/switching.hpp) -----------------------------------------
   /// A switching function linear in the displacements on the step's cubic interpolant from
-  /// k0 to k1: g(s) = g[0] + g[1] s + g[2] s^2 + g[3] s^3; false for any other. stretch: a
+  /// k0 to k1: g(s) = g[0] + g[1] s + g[2] s^2 + g[3] s^3 (a rate's: its quadratic, the
+  /// acceleration linear on the step); false for a contact force. stretch: a
   /// compression-only damper's gap gives its stretch's cubic (the function itself is the
   /// lesser of that and the damper's force; equal to it without damping), for a first guess.
   bool switch_cubic(std::uint32_t mask, int i, const Kinematics& k0, const Kinematics& k1, double h, double g[4],
@@ -227,6 +225,8 @@ class Engine {
   /// Power of the links' dashpots into damping_J, and into equivalent_damper_J.
   double dashpot_power(std::uint32_t mask, const Vec& v) const;
   double damper_power(std::uint32_t mask, const Vec& v) const;
+  /// Sum over the links of c u'^2.
+  static double power_of(const std::vector<Link>& links, const Vec& v);
   double input_power(const Vec& v, double ag) const {
     double s = 0.0;
     for (int i = 0; i < n_; ++i) s += mass_(i) * v(i);

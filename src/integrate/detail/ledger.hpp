@@ -24,22 +24,21 @@ inline double Engine::strain(std::uint32_t mask, const Vec& x) const {
   return e;
 }
 
-inline double Engine::dashpot_power(std::uint32_t mask, const Vec& v) const {
+inline double Engine::power_of(const std::vector<Link>& links, const Vec& v) {
   double p = 0.0;
-  for (const Link& l : systems_[mask].dashpots) {
+  for (const Link& l : links) {
     const double ud = pair_u(l.a, l.b, v);
     p += l.c_N_s_per_m * ud * ud;
   }
   return p;
 }
 
+inline double Engine::dashpot_power(std::uint32_t mask, const Vec& v) const {
+  return power_of(systems_[mask].dashpots, v);
+}
+
 inline double Engine::damper_power(std::uint32_t mask, const Vec& v) const {
-  double p = 0.0;
-  for (const Link& l : systems_[mask].dampers) {
-    const double ud = pair_u(l.a, l.b, v);
-    p += l.c_N_s_per_m * ud * ud;
-  }
-  return p;
+  return power_of(systems_[mask].dampers, v);
 }
 
 inline void Engine::accumulate(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h) {

@@ -116,8 +116,13 @@ inline bool Engine::switch_cubic(std::uint32_t mask, int i, const Kinematics& k0
       if (f.b != kGround) c[f.b] += 1.0;
       break;
     case SwitchShape::kContactForce:
-    case SwitchShape::kRate:
       return false;
+    case SwitchShape::kRate: {
+      // s u' on the step: quadratic, u'(s) = u0' + u0'' s + (u1'' - u0'') s^2 / (2h).
+      const double a0 = pair_u(f.a, f.b, k0.a), a1 = pair_u(f.a, f.b, k1.a);
+      g[0] = switch_value(mask, i, k0, 0.0), g[1] = f.sign * a0, g[2] = f.sign * (a1 - a0) / (2.0 * h), g[3] = 0.0;
+      return true;
+    }
   }
   double g1 = 0.0, g2 = 0.0, g3 = 0.0;
   for (int j = 0; j < n_; ++j) {

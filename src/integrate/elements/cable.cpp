@@ -24,11 +24,6 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   out.events.push_back(ev);
 }
 
-std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
-  const int bit = engine.element(element).first_bit;
-  return engine.switch_value(1u << bit, bit, k, 0.0) > 0.0 ? 1u : 0u;
-}
-
 }  // namespace
 
 void lower_cable(const model::Cable& e, int index, Lowering& out) {
@@ -38,7 +33,7 @@ void lower_cable(const model::Cable& e, int index, Lowering& out) {
   l.has_offset = true, l.offset_m = -e.slack_m;
   l.ledger = DashpotLedger::kDamping;
   el.links[1] = {l};
-  el.start = start;
+  el.start = start_engaged;
   SwitchDef& d = el.own[0];
   for (int on = 0; on < 2; ++on) {
     SwitchForm& f = d.form[on];  // taut: u - s >= 0; slack: s - u >= 0 (as -(u - s))

@@ -37,13 +37,13 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   if (engaging) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
 }
 
-std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
+}  // namespace
+
+std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics& k) {
   // Engaged where its engagement (the switching function of the closed state) is > 0.
   const int bit = engine.element(element).first_bit;
   return engine.switch_value(1u << bit, bit, k, 0.0) > 0.0 ? 1u : 0u;
 }
-
-}  // namespace
 
 void lower_gap_spring(const model::GapSpring& e, int index, Lowering& out) {
   LoweredElement& el = out.add(0, 1, index, e.side);
@@ -53,7 +53,7 @@ void lower_gap_spring(const model::GapSpring& e, int index, Lowering& out) {
   l.ledger = DashpotLedger::kDamper;
   l.rate = index;
   el.links[1] = {l};
-  el.start = start;
+  el.start = start_engaged;
   SwitchDef& d = el.own[0];
   for (int on = 0; on < 2; ++on) {
     // Closed: its engagement u - gap (the lesser of that and the damper's force, in metres,

@@ -141,10 +141,8 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
 
 std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
   const int bit = engine.element(element).first_bit;
-  if (engine.switch_value(0u, bit, k, 0.0) < -Engine::kPositionTol)
-    throw InputError({"", 0, "initial", "", std::string("the initial state closes the ") +
-                                                model::side_name(engine.element(element).side) +
-                                                " gap beyond contact; expected separations >= 0"});
+  const double separation = engine.switch_value(0u, bit, k, 0.0);
+  if (separation < -Engine::kPositionTol) model::throw_initial_overlap("", engine.element(element).side, separation);
   return 0u;
 }
 

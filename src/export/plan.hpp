@@ -1,0 +1,95 @@
+// The OpenSees script as a plan: its nodes, materials, elements, record, initial state,
+// recorders and analysis, each with the comments that explain it, independent of the
+// language it is written in (plan.cpp builds it; tcl_writer.cpp and python_writer.cpp
+// write it).
+
+#pragma once
+
+#include <fmt/format.h>
+
+#include <string>
+#include <vector>
+
+#include "bridgepound/export/opensees.hpp"
+
+namespace bridgepound::opensees::detail {
+
+// Node tags, the same in every model: the ground and, in models 1 and 3, the abutments are
+// fixed nodes; every node sits at x = 0 (a zeroLength element joins coincident nodes).
+constexpr int kDeckNode = 1;
+constexpr int kLeftNode = 2;
+constexpr int kRightNode = 3;
+constexpr int kGroundNode = 4;
+
+/// A number as both Tcl and Python read it back to the same double: the shortest
+/// representation that round-trips, with a decimal point where it would look like an integer.
+inline std::string num(double v) {
+  if (v == 0.0) return "0.0";  // also -0
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+struct Material {
+  int tag = 0;
+  std::string type;
+  std::vector<double> args;
+  std::vector<std::string> note;  ///< comment lines before the command
+};
+
+struct Element {
+  int tag = 0;
+  int i = 0, j = 0;
+  std::vector<int> mats;
+  std::vector<std::string> note;
+};
+
+struct Node {
+  int tag = 0;
+  double mass_kg = 0.0;  ///< 0: fixed
+  std::string name;
+};
+
+struct Initial {
+  int node = 0;
+  double x = 0.0, v = 0.0, a = 0.0;
+};
+
+struct Recorder {
+  std::string file;
+  std::vector<int> nodes;
+  std::string response;  ///< disp, vel
+  std::string what;
+};
+
+/// Everything the script says, independent of the language it is written in.
+struct Plan {
+  std::vector<std::string> header;
+  std::vector<Node> nodes;
+  std::vector<Material> materials;
+  std::vector<Element> elements;
+  std::vector<std::string> element_note;
+  std::vector<double> values;  ///< the record, m/s2, unscaled
+  double record_dt = 0.0;
+  double factor = 1.0;
+  std::vector<std::string> record_note;
+  std::vector<Initial> initial;
+  std::vector<std::string> initial_note;
+  std::vector<Recorder> recorders;
+  std::string integrator;
+  std::vector<double> integrator_args;
+  std::vector<std::string> integrator_note;
+  double dt = 0.0, h = 0.0, end_s = 0.0;
+  int nsub = 1;
+  long nsteps = 0;  ///< steps of length h
+};
+
+/// The plan of the script of `kind` for `bridge` under `record` (opensees::script's).
+Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
+               const Options& options);
+
+/// The plan as a Tcl script (OpenSees), and as an OpenSeesPy one.
+std::string tcl(const Plan& p);
+std::string python(const Plan& p);
+
+}  // namespace bridgepound::opensees::detail

@@ -1,0 +1,389 @@
+// The bridge file's schema (docs/bridge-file.md): each table's keys, their units, ranges and
+// defaults, read into a BridgeSpec with where each value was written.
+
+#include "bridge_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <bitset>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "bridgepound/core/limits.hpp"
+#include "bridgepound/model/model.hpp"
+
+namespace bridgepound::io::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
+constexpr std::array<std::string_view, 10> kSideKeys = {
+    "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
+    "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness"};
+using SideKeys = std::bitset<kSideKeys.size()>;
+constexpr std::size_t side_key(std::string_view k) {
+  for (std::size_t i = 0; i < kSideKeys.size(); ++i)
+    if (kSideKeys[i] == k) return i;
+  throw std::logic_error("not a side key");
+}
+constexpr std::array<std::string_view, 2> kInitialSideKeys = {"abutment_velocity", "abutment_displacement"};
+
+motion::Format parse_format(const Reader& r, const toml::node& n) {
+  const std::string s = r.string(n, "motion.format");
+  if (s == "auto") return motion::Format::kAuto;
+  if (s == "at2") return motion::Format::kAt2;
+  if (s == "two-column") return motion::Format::kTwoColumn;
+  if (s == "single-column") return motion::Format::kSingleColumn;
+  r.fail(&n, "motion.format", "expected one of: auto, at2, two-column, single-column");
+}
+
+void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
+               model::AbutmentSpec& a, SideKeys& given) {
+  auto num = [&](const char* k, units::Dimension d, auto&& check, double most) -> std::optional<double> {
+    const toml::node* n = t.get(k);
+    if (!n) return std::nullopt;
+    const double v = r.number(*n, prefix + k, d);
+    check(n, prefix + k, v);
+    at_most(r, n, prefix + k, v, most, d);
+    given.set(side_key(k));
+    return v;
+  };
+  auto non_negative = [&](const toml::node* n, const std::string& key, double v) {
+    if (v < 0.0) r.fail(n, key, "expected a value >= 0");
+  };
+  auto positive = [&](const toml::node* n, const std::string& key, double v) {
+    if (v <= 0.0) r.fail(n, key, "expected a value > 0");
+  };
+  auto unit_interval = [&](const toml::node* n, const std::string& key, double v) {
+    if (v < 0.0 || v > 1.0) r.fail(n, key, "expected a coefficient of restitution 0 <= e <= 1");
+  };
+  using namespace limits;
+  if (auto v = num("gap", units::kLength, non_negative, kGap_m)) a.gap_m = *v;
+  if (auto v = num("stiffness", units::kStiffness, non_negative, kStiffness_N_per_m)) a.stiffness_N_per_m = *v;
+  if (auto v = num("tension_stiffness", units::kStiffness, non_negative, kStiffness_N_per_m))
+    a.tension_stiffness_N_per_m = *v;
+  if (auto v = num("mass", units::kMass, positive, kMass_kg)) a.mass_kg = *v;
+  if (auto v = num("damping", units::kDampingCoefficient, non_negative, kDamping_N_s_per_m)) a.damping_N_s_per_m = *v;
+  if (auto v = num("restitution", units::kDimensionless, unit_interval, 1.0)) a.restitution = *v;
+  if (auto v = num("equivalent_damping", units::kDampingCoefficient, non_negative, kDamping_N_s_per_m))
+    a.equivalent_damping_N_s_per_m = *v;
+  if (auto v = num("equivalent_damping_ratio", units::kDimensionless, non_negative, kDampingRatio))
+    a.equivalent_damping_ratio = *v;
+  if (auto v = num("impact_stiffness", units::kStiffness, positive, kStiffness_N_per_m)) a.impact_stiffness_N_per_m = *v;
+  if (const toml::node* n = t.get("hertz_stiffness")) {
+    const double v = hertz_stiffness(r, *n, prefix + "hertz_stiffness");
+    positive(n, prefix + "hertz_stiffness", v);
+    if (v > kHertzStiffness_N_per_m1_5)
+      r.fail(n, prefix + "hertz_stiffness", fmt::format("expected at most {:g} N/m^1.5 (a larger one is surely a "
+                                                        "typing error)", kHertzStiffness_N_per_m1_5));
+    a.hertz_stiffness_N_per_m1_5 = v;
+    given.set(side_key("hertz_stiffness"));
+  }
+  if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
+    r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
+}
+
+[[noreturn]] void missing(const Reader& r, const std::string& key, const std::string& what) {
+  throw InputError({r.file(), 0, key, "", "missing: " + what});
+}
+
+/// [deck]: its mass.
+void read_deck(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
+  const toml::table* deck = table_at(r, root, "deck", "deck");
+  if (!deck) missing(r, "deck.mass", "the deck mass (kg) in [deck]");
+  check_keys(r, *deck, "deck.", {"mass"});
+  const toml::node* dm = deck->get("mass");
+  if (!dm) missing(r, "deck.mass", "the deck mass (kg)");
+  b.deck_mass_kg = r.number(*dm, "deck.mass", units::kMass);
+  at_most(r, dm, "deck.mass", b.deck_mass_kg, limits::kMass_kg, units::kMass);
+  b.origins["deck.mass"] = r.origin(*dm);
+  if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
+}
+
+/// [pier]: its stiffness and damping (a ratio or a coefficient).
+void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
+  const toml::table* pier = table_at(r, root, "pier", "pier");
+  if (!pier) missing(r, "pier.stiffness", "the pier stiffness (N/m) in [pier]");
+  check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping"});
+  for (const auto& [k, v] : *pier) b.origins["pier." + std::string(k.str())] = r.origin(v);
+  const toml::node* ps = pier->get("stiffness");
+  if (!ps) missing(r, "pier.stiffness", "the pier stiffness (N/m)");
+  b.pier_stiffness_N_per_m = r.number(*ps, "pier.stiffness", units::kStiffness);
+  at_most(r, ps, "pier.stiffness", b.pier_stiffness_N_per_m, limits::kStiffness_N_per_m, units::kStiffness);
+  if (b.pier_stiffness_N_per_m < 0.0) r.fail(ps, "pier.stiffness", "expected a stiffness >= 0");
+  const toml::node* pz = pier->get("damping_ratio");
+  const toml::node* pc = pier->get("damping");
+  if (pz && pc) r.fail(pc, "pier.damping", "give damping or damping_ratio, not both");
+  if (pz) {
+    const double z = r.number(*pz, "pier.damping_ratio", units::kDimensionless);
+    if (z < 0.0 || z >= 1.0) r.fail(pz, "pier.damping_ratio", "expected 0 <= ratio < 1");
+    b.pier_damping_ratio = z;
+  }
+  if (pc) {
+    const double c = r.number(*pc, "pier.damping", units::kDampingCoefficient);
+    at_most(r, pc, "pier.damping", c, limits::kDamping_N_s_per_m, units::kDampingCoefficient);
+    if (c < 0.0) r.fail(pc, "pier.damping", "expected a damping coefficient >= 0");
+    b.pier_damping_N_s_per_m = c;
+  }
+}
+
+/// [abutments], [abutments.left], [abutments.right]: the common values, then each side's.
+void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
+  const toml::table* ab = table_at(r, root, "abutments", "abutments");
+  if (!ab) missing(r, "abutments.gap", "the [abutments] table (gap and stiffness)");
+  check_keys(r, *ab, "abutments.", kSideKeys, {"left", "right", "equivalent_damper", "equivalent_damping_basis"});
+  if (const toml::node* n = ab->get("equivalent_damping_basis")) {
+    b.origins["abutments.equivalent_damping_basis"] = r.origin(*n);
+    const std::string v = r.string(*n, "abutments.equivalent_damping_basis");
+    if (v == "deck-on-abutment") b.damping_basis = model::DampingBasis::kDeckOnAbutment;
+    else if (v == "deck-on-pier") b.damping_basis = model::DampingBasis::kDeckOnPier;
+    else if (v == "deck-on-pier-and-abutment") b.damping_basis = model::DampingBasis::kDeckOnPierAndAbutment;
+    else
+      r.fail(n, "abutments.equivalent_damping_basis",
+             "expected \"deck-on-abutment\" (2 sqrt(k m_d), k the abutment's), \"deck-on-pier\" (k_p: the "
+             "source study's) or \"deck-on-pier-and-abutment\"");
+  }
+  SideKeys common;
+  model::AbutmentSpec both;
+  read_side(r, *ab, "abutments.", both, common);
+  if (const toml::node* n = ab->get("equivalent_damper")) {
+    b.origins["abutments.equivalent_damper"] = r.origin(*n);
+    const std::string v = r.string(*n, "abutments.equivalent_damper");
+    if (v == "plain") b.damper = model::DamperVariant::kPlain;
+    else if (v == "compression-only") b.damper = model::DamperVariant::kCompressionOnly;
+    else r.fail(n, "abutments.equivalent_damper", "expected \"plain\" or \"compression-only\"");
+  }
+  for (const char* side : {"left", "right"}) {
+    model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
+    a = both;
+    SideKeys given = common;
+    const std::string prefix = std::string("abutments.") + side + ".";
+    const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+    if (st) {
+      check_keys(r, *st, prefix, kSideKeys);
+      SideKeys own;
+      read_side(r, *st, prefix, a, own);
+      // A side's damping given one way replaces the common value given the other way.
+      if (own[side_key("equivalent_damping")]) a.equivalent_damping_ratio.reset();
+      if (own[side_key("equivalent_damping_ratio")]) a.equivalent_damping_N_s_per_m.reset();
+      given |= own;
+    }
+    // Where each of the side's values was written, for errors found when a model is built.
+    for (const std::string_view k : kSideKeys) {
+      const toml::node* n = st ? st->get(k) : nullptr;
+      if (!n) n = ab->get(k);
+      if (n) b.origins[prefix + std::string(k)] = r.origin(*n);
+    }
+    if (!given[side_key("gap")]) missing(r, prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
+    if (!given[side_key("stiffness")])
+      missing(r, prefix + "stiffness", "the abutment stiffness (N/m): give abutments.stiffness or " + prefix + "stiffness");
+    if (!given[side_key("tension_stiffness")]) a.tension_stiffness_N_per_m = a.stiffness_N_per_m;
+  }
+}
+
+/// Damping derived from a ratio, 2 zeta sqrt(k m), must be finite too: k m overflows past
+/// 1.8e308 although k and m are finite.
+void check_derived_damping(const Reader& r, const toml::table& root, const model::BridgeSpec& b) {
+  const toml::node* pz = root.get("pier")->as_table()->get("damping_ratio");
+  const toml::table* ab = root.get("abutments")->as_table();
+  if (pz && !std::isfinite(b.pier_damping()))
+    r.fail(pz, "pier.damping_ratio",
+           "a damping ratio for which 2 zeta sqrt(pier.stiffness x deck.mass) is finite "
+           "(the stiffness and mass are too large)");
+  for (const char* side : {"left", "right"}) {
+    const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
+    if (!a.equivalent_damping_ratio) continue;
+    const double c = model::equivalent_damping(b, a);
+    if (std::isfinite(c)) continue;
+    const toml::table* st = table_at(r, *ab, side, "abutments." + std::string(side));
+    const bool own = st && st->get("equivalent_damping_ratio");
+    r.fail(own ? st->get("equivalent_damping_ratio") : ab->get("equivalent_damping_ratio"),
+           own ? "abutments." + std::string(side) + ".equivalent_damping_ratio" : "abutments.equivalent_damping_ratio",
+           "a damping ratio for which 2 zeta sqrt(k x deck.mass) is finite (k on its basis, "
+           "abutments.equivalent_damping_basis) "
+           "(the stiffness and mass are too large)");
+  }
+}
+
+/// [motion]: the record and what is done to it; a relative source is the bridge file's
+/// folder's (an override's: the working folder's).
+void read_motion(const Reader& r, const toml::table& root, const std::string& base_dir, model::BridgeSpec& b) {
+  std::string source_dir = base_dir;
+  if (const toml::table* mo = table_at(r, root, "motion", "motion")) {
+    check_keys(r, *mo, "motion.", {"source", "format", "units", "dt", "scale", "duration", "pad"});
+    for (const auto& [k, v] : *mo) b.origins["motion." + std::string(k.str())] = r.origin(v);
+    if (const toml::node* n = mo->get("source")) {
+      b.motion.source = r.string(*n, "motion.source");
+      if (b.motion.source.empty()) r.fail(n, "motion.source", "expected a file path or builtin:NAME");
+      if (r.from_override(*n)) source_dir = ".";
+    }
+    if (const toml::node* n = mo->get("format")) b.motion.format = parse_format(r, *n);
+    if (const toml::node* n = mo->get("units")) {
+      const auto u = motion::parse_accel_units(r.string(*n, "motion.units"));
+      if (!u) r.fail(n, "motion.units", "expected \"g\", \"m/s2\", \"cm/s2\" (or \"gal\"), \"in/s2\" or \"ft/s2\"");
+      b.motion.units = *u;
+    }
+    if (const toml::node* n = mo->get("dt")) {
+      b.motion.dt_s = r.number(*n, "motion.dt", units::kTime);
+      if (b.motion.dt_s > 0.0 && !(b.motion.dt_s >= limits::kRecordDtMin_s && b.motion.dt_s <= limits::kRecordDtMax_s))
+        r.fail(n, "motion.dt", fmt::format("expected a record's sample interval of {:g} to {:g} s", limits::kRecordDtMin_s,
+                                           limits::kRecordDtMax_s));
+      if (b.motion.dt_s <= 0.0) r.fail(n, "motion.dt", "expected a time step > 0");
+    }
+    if (const toml::node* n = mo->get("scale")) {
+      b.motion_scale = r.number(*n, "motion.scale", units::kDimensionless);
+      at_most(r, n, "motion.scale", b.motion_scale, limits::kScale, units::kDimensionless);
+    }
+    if (const toml::node* n = mo->get("pad")) {
+      b.motion_pad_s = r.number(*n, "motion.pad", units::kTime);
+      if (!(b.motion_pad_s >= 0.0 && b.motion_pad_s <= motion::kMaxPad_s))
+        r.fail(n, "motion.pad", fmt::format("expected seconds of zero ground acceleration after the record, 0 to {:g}",
+                                            motion::kMaxPad_s));
+    }
+    if (const toml::node* n = mo->get("duration")) {
+      b.motion_duration_s = r.number(*n, "motion.duration", units::kTime);
+      at_most(r, n, "motion.duration", b.motion_duration_s, limits::kDuration_s, units::kTime);
+      if (b.motion_duration_s <= 0.0) r.fail(n, "motion.duration", "expected a duration > 0");
+    }
+  }
+  if (b.motion.source.empty()) b.motion.source = "builtin:synthetic";
+  if (b.motion.source.rfind("builtin:", 0) != 0 && fs::path(b.motion.source).is_relative())
+    b.motion.source = (fs::path(source_dir) / b.motion.source).lexically_normal().string();
+}
+
+/// [initial]: the deck's and the abutments' initial state.
+void read_initial(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
+  if (const toml::table* in = table_at(r, root, "initial", "initial")) {
+    check_keys(r, *in, "initial.", {"deck_displacement", "deck_velocity", "abutment_velocity",
+                                    "abutment_displacement", "left", "right"});
+    for (const char* k : {"deck_displacement", "deck_velocity"})
+      if (const toml::node* n = in->get(k)) b.origins["initial." + std::string(k)] = r.origin(*n);
+    for (const char* side : {"left", "right"})
+      for (const std::string_view k : kInitialSideKeys) {
+        const toml::table* st = in->get(side) ? in->get(side)->as_table() : nullptr;
+        const toml::node* n = st && st->get(k) ? st->get(k) : in->get(k);
+        if (n) b.origins["initial." + std::string(side) + "." + std::string(k)] = r.origin(*n);
+      }
+    if (const toml::node* n = in->get("deck_displacement")) {
+      b.initial_deck_displacement_m = r.number(*n, "initial.deck_displacement", units::kLength);
+      at_most(r, n, "initial.deck_displacement", b.initial_deck_displacement_m, limits::kInitialDisplacement_m, units::kLength);
+    }
+    if (const toml::node* n = in->get("deck_velocity")) {
+      b.initial_deck_velocity_m_s = r.number(*n, "initial.deck_velocity", units::kVelocity);
+      at_most(r, n, "initial.deck_velocity", b.initial_deck_velocity_m_s, limits::kInitialVelocity_m_s, units::kVelocity);
+    }
+    auto side_initial = [&](const toml::table& t, const std::string& prefix, model::AbutmentSpec& a) {
+      if (const toml::node* n = t.get("abutment_velocity")) {
+        a.initial_velocity_m_s = r.number(*n, prefix + "abutment_velocity", units::kVelocity);
+        at_most(r, n, prefix + "abutment_velocity", a.initial_velocity_m_s, limits::kInitialVelocity_m_s, units::kVelocity);
+      }
+      if (const toml::node* n = t.get("abutment_displacement")) {
+        a.initial_displacement_m = r.number(*n, prefix + "abutment_displacement", units::kLength);
+        at_most(r, n, prefix + "abutment_displacement", a.initial_displacement_m, limits::kInitialDisplacement_m,
+                units::kLength);
+      }
+    };
+    side_initial(*in, "initial.", b.left);
+    side_initial(*in, "initial.", b.right);
+    for (const char* side : {"left", "right"}) {
+      const std::string prefix = std::string("initial.") + side + ".";
+      if (const toml::table* st = table_at(r, *in, side, "initial." + std::string(side))) {
+        check_keys(r, *st, prefix, kInitialSideKeys);
+        side_initial(*st, prefix, std::string(side) == "left" ? b.left : b.right);
+      }
+    }
+  }
+}
+
+/// [analysis]: the integrator and its parameters (one for another integrator: a warning).
+void read_analysis(const Reader& r, const toml::table& root, const SourceTexts& texts, model::BridgeSpec& b) {
+  if (const toml::table* an = table_at(r, root, "analysis", "analysis")) {
+    check_keys(r, *an, "analysis.", {"integrator", "theta", "gamma", "beta", "alpha", "dt", "output_stride"});
+    for (const auto& [k, v] : *an) b.origins["analysis." + std::string(k.str())] = r.origin(v);
+    if (const toml::node* n = an->get("integrator")) {
+      const std::string s = r.string(*n, "analysis.integrator");
+      if (s == "wilson-theta") b.analysis.integrator = model::IntegratorKind::kWilsonTheta;
+      else if (s == "newmark") b.analysis.integrator = model::IntegratorKind::kNewmark;
+      else if (s == "hht") b.analysis.integrator = model::IntegratorKind::kHht;
+      else if (s == "exact") b.analysis.integrator = model::IntegratorKind::kExact;
+      else r.fail(n, "analysis.integrator", "expected \"wilson-theta\", \"newmark\", \"hht\" or \"exact\"");
+    }
+    if (const toml::node* n = an->get("theta")) {
+      b.analysis.theta = r.number(*n, "analysis.theta", units::kDimensionless);
+      if (b.analysis.theta < 1.37 && b.analysis.integrator == model::IntegratorKind::kWilsonTheta)
+        r.fail(n, "analysis.theta", "expected theta >= 1.37 (Wilson's method is unconditionally stable only there)");
+      if (!std::isfinite(b.analysis.theta) || b.analysis.theta > 10.0)
+        r.fail(n, "analysis.theta", "expected 1.37 <= theta <= 10 (a larger theta only adds numerical damping)");
+    }
+    if (const toml::node* n = an->get("gamma")) {
+      b.analysis.gamma = r.number(*n, "analysis.gamma", units::kDimensionless);
+      if (!(b.analysis.gamma >= 0.5 && b.analysis.gamma <= 1.0))
+        r.fail(n, "analysis.gamma", "expected 0.5 <= gamma <= 1 (Newmark; 0.5 is second order)");
+    }
+    if (const toml::node* n = an->get("beta")) {
+      b.analysis.beta = r.number(*n, "analysis.beta", units::kDimensionless);
+      if (!(b.analysis.beta > 0.0 && b.analysis.beta <= 0.5))
+        r.fail(n, "analysis.beta", "expected 0 < beta <= 0.5 (1/4 average, 1/6 linear acceleration)");
+    }
+    if (const toml::node* n = an->get("alpha")) {
+      b.analysis.alpha = r.number(*n, "analysis.alpha", units::kDimensionless);
+      if (!(b.analysis.alpha >= -1.0 / 3.0 && b.analysis.alpha <= 0.0))
+        r.fail(n, "analysis.alpha", "expected -1/3 <= alpha <= 0 (HHT)");
+    }
+    if (const toml::node* n = an->get("dt")) {
+      b.analysis.dt_s = r.number(*n, "analysis.dt", units::kTime);
+      if (b.analysis.dt_s <= 0.0) r.fail(n, "analysis.dt", "expected a time step > 0");
+    }
+    // A parameter of another integrator than the one that runs has no effect: said, not
+    // silently dropped (a study may vary the integrator with [set] theta for its Wilson cases).
+    const model::IntegratorKind used = b.analysis.integrator;
+    const std::string used_text = std::string("\"") + model::integrator_name(used) + "\"" +
+                                  (an->get("integrator") ? "" : " (the default)");
+    auto unused = [&](const char* key, bool applies, const char* whose) {
+      const toml::node* n = an->get(key);
+      if (!n || applies) return;
+      const model::Origin o = r.origin(*n);
+      b.warnings.push_back(fmt::format("{}{}: analysis.{} = {} has no effect: it is {} and this analysis's "
+                                       "integrator is {}",
+                                       o.file, o.line > 0 ? fmt::format(":{}", o.line) : std::string(), key,
+                                       node_text(*n, texts), whose, used_text));
+    };
+    unused("theta", used == model::IntegratorKind::kWilsonTheta, "Wilson's theta");
+    unused("gamma", used == model::IntegratorKind::kNewmark, "Newmark's gamma");
+    unused("beta", used == model::IntegratorKind::kNewmark, "Newmark's beta");
+    unused("alpha", used == model::IntegratorKind::kHht, "HHT's alpha");
+    if (const toml::node* n = an->get("output_stride")) {
+      const long s = r.integer(*n, "analysis.output_stride");
+      if (s < 1 || s > std::numeric_limits<int>::max())
+        r.fail(n, "analysis.output_stride",
+               "expected a whole number >= 1 and <= " + std::to_string(std::numeric_limits<int>::max()));
+      b.analysis.output_stride = static_cast<int>(s);
+    }
+  }
+}
+
+}  // namespace
+
+model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts, const std::string& name,
+                              const std::string& base_dir) {
+  const Reader r(name, texts);
+  model::BridgeSpec b;
+  b.file = name;
+  check_keys(r, root, "", {"title", "deck", "pier", "abutments", "motion", "initial", "analysis"});
+  if (const toml::node* n = root.get("title")) b.title = r.string(*n, "title");
+  read_deck(r, root, b);
+  read_pier(r, root, b);
+  read_abutments(r, root, b);
+  check_derived_damping(r, root, b);
+  read_motion(r, root, base_dir, b);
+  read_initial(r, root, b);
+  read_analysis(r, root, texts, b);
+  return b;
+}
+
+}  // namespace bridgepound::io::detail
