@@ -10,6 +10,8 @@
 namespace bridgepound::integrate::detail {
 
 void lower_elements(const model::Model& m, Lowering& out) {
+  out.elements.reserve(out.elements.size() + m.ground_springs.size() + m.ground_dashpots.size() + m.gaps.size() +
+                       m.impacts.size() + m.springs.size() + m.cables.size() + m.plastic_springs.size());
   for (std::size_t i = 0; i < m.ground_springs.size(); ++i) lower_ground_spring(m.ground_springs[i], static_cast<int>(i), out);
   for (std::size_t i = 0; i < m.ground_dashpots.size(); ++i) lower_ground_dashpot(m.ground_dashpots[i], static_cast<int>(i), out);
   for (std::size_t i = 0; i < m.gaps.size(); ++i) lower_gap_spring(m.gaps[i], static_cast<int>(i), out);
