@@ -19,6 +19,11 @@ target_compile_definitions(bridgepound_tests PRIVATE
 add_dependencies(bridgepound_tests bridgepound_cli)
 if(BRIDGEPOUND_HAVE_MPI)
   target_compile_definitions(bridgepound_tests PRIVATE BRIDGEPOUND_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  # The sweep on a real single-node Slurm cluster the test starts itself (docs/cluster.md);
+  # alone, as it kills and times jobs; skipped (77), saying why, where it cannot run.
+  add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/cluster.sh
+           $<TARGET_FILE:bridgepound_cli> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(slurm_cluster PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 include(GoogleTest)
 gtest_discover_tests(bridgepound_tests DISCOVERY_TIMEOUT 60)

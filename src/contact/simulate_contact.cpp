@@ -356,6 +356,12 @@ class Integrator {
   void book_step(double h, const State& y0, const State& y1, ContactResult& out);
   void switch_branch(const Fn& f, ContactResult& out);
   void record(ContactResult& out);
+  /// The initial state (and its history row), checked.
+  void start(ContactResult& out, long nout);
+  /// Steps to tb, each switch located and taken; h is carried from break to break.
+  void advance_to(double tb, double T, double& h, long& same_time_events, ContactResult& out);
+  /// The open episodes booked, the events in time order, the summary figures.
+  void finish(ContactResult& out, double T);
   double kinetic(const State& y) const {
     double e = 0.0;
     for (int i = 0; i < n_; ++i) e += 0.5 * mass_[i] * y[n_ + i] * y[n_ + i];
@@ -523,46 +529,48 @@ void Integrator::switch_branch(const Fn& f, ContactResult& out) {
   else ++out.run.impacts_right;
 }
 
-ContactResult Integrator::run() {
-  ContactResult out;
-  run_ = &out.run;
-  auto& r = out.run;
-  const double T = motion_.analysis_end_s();
-  const double dt_rec = motion_.dt_s;
-  const double dt_out = s_.output_dt_s > 0.0 ? s_.output_dt_s : dt_rec;
+/// The times every step ends at: the record's samples and the output grid, merged (and T),
+/// with the output step number at each (-1 where none).
+struct Breaks {
+  std::vector<double> t;
+  std::vector<long> out_index;
+  long nout = 0;
+};
+
+Breaks step_breaks(double T, double dt_out, double dt_rec) {
   if (!(T > 0.0) || !(dt_out > 0.0))
     throw InputError({"", 0, T > 0.0 ? "output_dt" : "motion.duration", fmt::format("{} s", T > 0.0 ? dt_out : T),
                       "a motion of some duration and an output step > 0"});
-  // Every step ends at the record's samples and at the output grid: both lists, merged.
-  const long nout = integrate::step_count(T, dt_out);
+  Breaks b;
+  b.nout = integrate::step_count(T, dt_out);
+  const long nout = b.nout;
   const long nrec = static_cast<long>(std::ceil(T / dt_rec - 1e-9));
   if (nout > 50'000'000 || nrec > 50'000'000)
     throw InputError({"", 0, nout > nrec ? "output_dt" : "motion.dt", fmt::format("{} steps", std::max(nout, nrec)),
                       "at most 50,000,000 output steps and record samples in one contact analysis"});
-  std::vector<double> breaks;
-  std::vector<long> out_index;  // output step number at each break, -1 if none
-  breaks.reserve(static_cast<std::size_t>(nout + nrec + 1));
-  out_index.reserve(breaks.capacity());
-  {
-    long io = 1, ir = 1;
-    const double eps = 1e-9 * std::min(dt_out, dt_rec);
-    while (true) {
-      const double to = io < nout ? static_cast<double>(io) * dt_out : T;
-      const double tr = ir < nrec ? static_cast<double>(ir) * dt_rec : T;
-      if (to >= T - eps && tr >= T - eps) break;
-      if (std::abs(to - tr) <= eps) {
-        breaks.push_back(to), out_index.push_back(io), ++io, ++ir;
-      } else if (to < tr) {
-        breaks.push_back(to), out_index.push_back(io), ++io;
-      } else {
-        breaks.push_back(tr), out_index.push_back(-1), ++ir;
-      }
+  b.t.reserve(static_cast<std::size_t>(nout + nrec + 1));
+  b.out_index.reserve(b.t.capacity());
+  long io = 1, ir = 1;
+  const double eps = 1e-9 * std::min(dt_out, dt_rec);
+  while (true) {
+    const double to = io < nout ? static_cast<double>(io) * dt_out : T;
+    const double tr = ir < nrec ? static_cast<double>(ir) * dt_rec : T;
+    if (to >= T - eps && tr >= T - eps) break;
+    if (std::abs(to - tr) <= eps) {
+      b.t.push_back(to), b.out_index.push_back(io), ++io, ++ir;
+    } else if (to < tr) {
+      b.t.push_back(to), b.out_index.push_back(io), ++io;
+    } else {
+      b.t.push_back(tr), b.out_index.push_back(-1), ++ir;
     }
-    breaks.push_back(T);
-    out_index.push_back(nout);
   }
+  b.t.push_back(T);
+  b.out_index.push_back(nout);
+  return b;
+}
 
-  // Initial state.
+void Integrator::start(ContactResult& out, long nout) {
+  auto& r = out.run;
   for (int i = 0; i < n_; ++i) {
     y_[i] = m_.initial_x_m.at(static_cast<std::size_t>(i));
     y_[n_ + i] = m_.initial_v_m_s.at(static_cast<std::size_t>(i));
@@ -579,8 +587,7 @@ ContactResult Integrator::run() {
   }
   e0_ = kinetic(y_) + strain(y_);
   r.energy.initial_J = e0_;
-  const bool history = s_.record_history;
-  if (history) {
+  if (s_.record_history) {
     const std::size_t rows = static_cast<std::size_t>(nout / s_.output_stride + 2);
     r.history.dof = n_;
     r.history.t_s.reserve(rows);
@@ -592,78 +599,94 @@ ContactResult Integrator::run() {
   }
   r.history.dof = n_;
   track_peak(0.0, y_[deck_]);
+}
 
-  rhs(t_, y_, k_[0]);
-  double h = std::min(1e-3, breaks.front());
+void Integrator::advance_to(double tb, double T, double& h, long& same_time_events, ContactResult& out) {
   const double h_min = 1e-14 * std::max(1.0, T);
-  long same_time_events = 0;
   State y1;
-  for (std::size_t ib = 0; ib < breaks.size(); ++ib) {
-    const double tb = breaks[ib];
-    while (t_ < tb) {
-      if (out.accepted_steps + out.rejected_steps > s_.max_steps)
-        throw NumericalError("more than " + std::to_string(s_.max_steps) + " Runge-Kutta steps", t_);
-      bool to_break = false;
-      if (t_ + h * (1.0 + 1e-9) >= tb) h = tb - t_, to_break = true;
-      const double err = step(t_, h, y_, y1);
-      if (!(err <= 1.0)) {
-        ++out.rejected_steps;
-        const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.2;
-        h *= std::min(fac, 0.9);
-        if (h < h_min) throw NumericalError("the step size fell below " + std::to_string(h_min) + " s", t_);
-        continue;
-      }
-      const double h_next = h * std::min(5.0, std::max(0.2, 0.9 * std::pow(std::max(err, 1e-10), -0.2)));
-      prepare_dense(h, y_, y1);
-      double theta = 1.0;
-      Fn which{FnKind::kPairDelta, 0};
-      const State y0 = y_;
-      if (locate(y0, theta, which)) {
-        ++out.accepted_steps;
-        if (theta < 1.0 - 1e-14) {
-          const double he = theta * h;
-          if (he > 0.0) {
-            step(t_, he, y0, y1);  // retaken to exactly the switch
-            prepare_dense(he, y0, y1);
-            book_step(he, y0, y1, out);
-            same_time_events = 0;
-          } else if (++same_time_events > 1000) {
-            throw NumericalError("more than 1000 contact switches at one instant", t_);
-          }
-        } else {
-          book_step(h, y0, y1, out);
-          if (to_break) t_ = tb;
-          same_time_events = 0;
-        }
-        switch_branch(which, out);
-        rhs(t_, y_, k_[0]);  // the branch changed: no FSAL
-        const Energy e = energy(y_);
-        max_residual_ = std::max(max_residual_, std::abs(e.residual_J()));
-        h = std::max(h_next * 0.5, 1e-9 * std::max(1.0, T));
-        h = std::min(h, h_next);
-        continue;
-      }
-      ++out.accepted_steps;
-      book_step(h, y0, y1, out);
-      if (to_break) t_ = tb;
-      k_[0] = k_[6];
-      h = h_next;
+  while (t_ < tb) {
+    if (out.accepted_steps + out.rejected_steps > s_.max_steps)
+      throw NumericalError("more than " + std::to_string(s_.max_steps) + " Runge-Kutta steps", t_);
+    bool to_break = false;
+    if (t_ + h * (1.0 + 1e-9) >= tb) h = tb - t_, to_break = true;
+    const double err = step(t_, h, y_, y1);
+    if (!(err <= 1.0)) {
+      ++out.rejected_steps;
+      const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.2;
+      h *= std::min(fac, 0.9);
+      if (h < h_min) throw NumericalError("the step size fell below " + std::to_string(h_min) + " s", t_);
+      continue;
     }
-    const long io = out_index[ib];
-    if (history && io > 0 && (io % s_.output_stride == 0 || io == nout)) record(out);
+    const double h_next = h * std::min(5.0, std::max(0.2, 0.9 * std::pow(std::max(err, 1e-10), -0.2)));
+    prepare_dense(h, y_, y1);
+    double theta = 1.0;
+    Fn which{FnKind::kPairDelta, 0};
+    const State y0 = y_;
+    if (locate(y0, theta, which)) {
+      ++out.accepted_steps;
+      if (theta < 1.0 - 1e-14) {
+        const double he = theta * h;
+        if (he > 0.0) {
+          step(t_, he, y0, y1);  // retaken to exactly the switch
+          prepare_dense(he, y0, y1);
+          book_step(he, y0, y1, out);
+          same_time_events = 0;
+        } else if (++same_time_events > 1000) {
+          throw NumericalError("more than 1000 contact switches at one instant", t_);
+        }
+      } else {
+        book_step(h, y0, y1, out);
+        if (to_break) t_ = tb;
+        same_time_events = 0;
+      }
+      switch_branch(which, out);
+      rhs(t_, y_, k_[0]);  // the branch changed: no FSAL
+      const Energy e = energy(y_);
+      max_residual_ = std::max(max_residual_, std::abs(e.residual_J()));
+      h = std::max(h_next * 0.5, 1e-9 * std::max(1.0, T));
+      h = std::min(h, h_next);
+      continue;
+    }
+    ++out.accepted_steps;
+    book_step(h, y0, y1, out);
+    if (to_break) t_ = tb;
+    k_[0] = k_[6];
+    h = h_next;
   }
+}
+
+void Integrator::finish(ContactResult& out, double T) {
+  auto& r = out.run;
   // Episodes still open at the end: booked with the final velocities, marked incomplete.
   for (int p = 0; p < np_; ++p)
     if (phase_[p] != Phase::kOpen) end_episode(p, false, out);
   std::stable_sort(r.events.begin(), r.events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
   r.energy = energy(y_);
-  if (history && !r.history.energy.empty()) r.history.energy.back().deck_impact_loss_J = deck_loss_;
+  if (s_.record_history && !r.history.energy.empty()) r.history.energy.back().deck_impact_loss_J = deck_loss_;
   r.duration_s = T;
   r.steps = out.accepted_steps;
   r.final_deck_energy_J = deck_energy(y_);
   const double scale = std::max(r.max_abs_input_J, e0_);
   r.balance_error_rel = scale > 0.0 ? max_residual_ / scale : 0.0;
   r.substeps_per_step = 1;
+}
+
+ContactResult Integrator::run() {
+  ContactResult out;
+  run_ = &out.run;
+  const double T = motion_.analysis_end_s();
+  const double dt_out = s_.output_dt_s > 0.0 ? s_.output_dt_s : motion_.dt_s;
+  const Breaks breaks = step_breaks(T, dt_out, motion_.dt_s);
+  start(out, breaks.nout);
+  rhs(t_, y_, k_[0]);
+  double h = std::min(1e-3, breaks.t.front());
+  long same_time_events = 0;
+  for (std::size_t ib = 0; ib < breaks.t.size(); ++ib) {
+    advance_to(breaks.t[ib], T, h, same_time_events, out);
+    const long io = breaks.out_index[ib];
+    if (s_.record_history && io > 0 && (io % s_.output_stride == 0 || io == breaks.nout)) record(out);
+  }
+  finish(out, T);
   return out;
 }
 

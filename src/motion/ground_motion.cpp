@@ -22,6 +22,7 @@
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/units/units.hpp"
+#include "readers.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -121,13 +122,6 @@ void Excitation::sample(double h, long first, long stride, long count, double* o
       out[j] = (*this)(static_cast<double>(first + j * stride) * h);
   }
 }
-
-// Defined in readers.cpp.
-namespace detail {
-GroundMotion parse_at2_with_default_units(const std::string& text, const std::string& name,
-                                          AccelUnits default_units);
-Format detect_format(const std::string& text);
-}  // namespace detail
 
 namespace {
 

@@ -16,15 +16,9 @@
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/units/units.hpp"
+#include "readers.hpp"
 
 namespace bridgepound::motion {
-
-// Shared with ground_motion.cpp (which redeclares them); not part of the public interface.
-namespace detail {
-GroundMotion parse_at2_with_default_units(const std::string& text, const std::string& name,
-                                          AccelUnits default_units);
-Format detect_format(const std::string& text);
-}  // namespace detail
 
 namespace {
 
