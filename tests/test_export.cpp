@@ -1041,3 +1041,30 @@ TEST_F(ExportLanguages, ATitleThatTriesToRunCodeStaysAComment) {
     std::printf("[ SKIPPED  ] python3 not found: the Python script was not run\n");
   }
 }
+
+namespace {
+
+TEST(FuzzRegression, AMassFarTooLightForItsSpringIsAnInputErrorInTheExportAndTheRun) {
+  // fuzz_export's finding E1: an abutment of 2e-5 kg on 1.5e8 N/m, and on the export's
+  // contact spring, needs more than a million sub-steps of dt: refused, naming
+  // analysis.dt, not a NumericalError.
+  auto b = bptest::example_bridge();
+  b.left.mass_kg = 2e-5;
+  b.analysis.integrator = bp::model::IntegratorKind::kWilsonTheta;  // (the exact one does not sub-step)
+  const auto record = bp::motion::builtin_motion("quiet?duration=0.1&dt=0.01");
+  auto expect_refused = [](auto&& call, const char* what) {
+    try {
+      call();
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const bp::InputError& e) {
+      EXPECT_EQ(e.info().key, "analysis.dt") << what;
+      EXPECT_NE(std::string(e.what()).find("a million sub-steps"), std::string::npos) << e.what();
+    }
+  };
+  expect_refused([&] { os::script(b, ModelKind::kClassicalImpact, record, os::Options{}); }, "export");
+  // The run has no contact spring (1000 x the soil's in the export): the same at 1e-9 kg.
+  b.left.mass_kg = 1e-9;
+  expect_refused([&] { bp::run::analyze(b, ModelKind::kClassicalImpact, record, false); }, "run");
+}
+
+}  // namespace

@@ -459,7 +459,11 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
                                                       : plan_gap_models(c);
   p.dt = s.dt_s;
   p.end_s = mo.analysis_end_s();
-  p.nsub = integrate::substeps_needed(ops, s.dt_s);
+  try {
+    p.nsub = integrate::substeps_needed(ops, s.dt_s);
+  } catch (const InputError& e) {
+    throw run::with_origin(b, e);
+  }
   p.h = s.dt_s / p.nsub;
   p.nsteps = integrate::step_count(p.end_s, p.h);
   p.values = mo.accel_m_s2;

@@ -51,7 +51,14 @@ int substeps_for(const std::pair<double, double>& scales, double dt_s) {
   const double h_max = std::min(kMaxStepOverPeriod * period, kMaxStepOverDampingTime * damping_time);
   if (!(dt_s > h_max)) return 1;
   const double n = std::ceil(dt_s / h_max * (1.0 - 1e-12));
-  if (n > 1e6) throw NumericalError("the step would need more than a million sub-steps", 0.0);
+  // An input the engine cannot take, not a failure along the way: a mass far too light for
+  // its springs (an abutment of grams on the soil's stiffness) or a dashpot far too strong.
+  if (n > 1e6)
+    throw InputError({"", 0, "analysis.dt", fmt::format("{:g} s", dt_s),
+                      fmt::format("a step that the model's shortest period ({:.3g} s) and damping time ({:.3g} s) "
+                                  "divide into at most a million sub-steps: a mass far too light for its springs "
+                                  "or a dashpot far too strong for its mass",
+                                  period, damping_time)});
   return static_cast<int>(n);
 }
 

@@ -211,15 +211,18 @@ void check_run(const motion::GroundMotion& motion, const SolverSettings& setting
 
 /// Runs the analysis from t = 0 to the end of `motion` (already scaled and truncated).
 /// Throws NumericalError (with the time) for a non-finite state or an event that cannot
-/// be located, InputError for what check_run refuses and for an initial state that violates
-/// a contact constraint, core::Interrupted where a stop is requested (core/interrupt.hpp).
+/// be located, InputError for what check_run refuses, for an initial state that violates
+/// a contact constraint and (as substeps_needed) for a step that would need more than a
+/// million sub-steps, core::Interrupted where a stop is requested (core/interrupt.hpp).
 RunResult simulate(const model::Model& model, const motion::GroundMotion& motion,
                    const SolverSettings& settings);
 
 /// Shortest natural period over every contact state of the model, s.
 double shortest_period(const model::Model& model);
 
-/// How many equal sub-steps a step of dt_s needs (1 if none).
+/// How many equal sub-steps a step of dt_s needs (1 if none); InputError (key analysis.dt)
+/// where it would be more than a million: the model's masses are far too light for its
+/// springs, or its dashpots far too strong.
 int substeps_needed(const model::Model& model, double dt_s);
 
 }  // namespace bridgepound::integrate
