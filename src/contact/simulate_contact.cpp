@@ -91,6 +91,13 @@ class Integrator {
     for (std::size_t i = 0; i < m_.springs.size(); ++i)
       integrate::detail::lower_spring_dashpot(m_.springs[i], static_cast<int>(i), links_);
     links_.finish();
+    std::size_t most = 0;  // the links of every element in its largest branch: no allocation per switch
+    for (const auto& e : links_.elements) {
+      std::size_t in_state = 0;
+      for (const auto& state : e.links) in_state = std::max(in_state, state.size());
+      most += in_state;
+    }
+    active_.reserve(most);
     for (int i = 0; i < N_; ++i) {
       const double floor = i < n_ ? 1e-3 : i < 2 * n_ ? 1e-2 : 0.5 * mtot * 1e-4;
       atol_[i] = s.rtol * floor;
@@ -116,8 +123,16 @@ class Integrator {
   /// The links of every spring and dashpot in its present branch, in element order: f(link).
   template <class F>
   void for_each_link(F&& f) const {
+    for (const integrate::detail::Link& l : active_) f(l);
+  }
+  /// The soil springs' branches (switch bits): the present links gathered from the lowering
+  /// and the deck's ground stiffness, once per switch rather than at every evaluation.
+  void set_soil(std::uint32_t soil) {
+    soil_ = soil;
+    active_.clear();
     for (const auto& e : links_.elements)
-      for (const integrate::detail::Link& l : e.links[e.state(soil_)]) f(l);
+      for (const integrate::detail::Link& l : e.links[e.state(soil_)]) active_.push_back(l);
+    deck_k_ = ground_stiffness(deck_);
   }
   /// u = x_a - x_b of a link (the ground's x is 0), from the positions (or velocities) at y.
   static double pair_u(int a, int b, const double* y) {
@@ -391,7 +406,7 @@ class Integrator {
   }
   double deck_energy(const State& y) const {
     const int d = deck_;
-    return 0.5 * mass_[d] * y[n_ + d] * y[n_ + d] + 0.5 * ground_stiffness(d) * y[d] * y[d];
+    return 0.5 * mass_[d] * y[n_ + d] * y[n_ + d] + 0.5 * deck_k_ * y[d] * y[d];
   }
   void track_peak(double t, double x) {
     integrate::detail::DeckExtremes e(*run_);  // (the engine's)
@@ -409,6 +424,8 @@ class Integrator {
   std::array<double, model::kMaxDof> mass_{};
   integrate::detail::Lowering links_;  ///< the springs and dashpots, lowered
   std::uint32_t soil_ = 0;             ///< their switch bits: set on a soil spring's x < 0 branch
+  std::vector<integrate::detail::Link> active_;  ///< the links of the present branches (set_soil)
+  double deck_k_ = 0.0;                          ///< the deck's ground stiffness in them
   std::array<Phase, kMaxPairs> phase_{};
   std::array<double, kMaxPairs> v0_{};
   std::array<int, kMaxPairs> open_episode_{};
@@ -492,7 +509,7 @@ void Integrator::switch_branch(const Fn& f, ContactResult& out) {
   ++out.events;
   ++out.run.substeps;
   if (f.kind == FnKind::kSoil) {
-    soil_ ^= 1u << f.index;
+    set_soil(soil_ ^ (1u << f.index));
     return;
   }
   const int p = f.index;
@@ -575,11 +592,12 @@ void Integrator::start(ContactResult& out, long nout) {
     y_[i] = m_.initial_x_m.at(static_cast<std::size_t>(i));
     y_[n_ + i] = m_.initial_v_m_s.at(static_cast<std::size_t>(i));
   }
-  soil_ = 0;
+  std::uint32_t soil = 0;
   for (std::size_t b = 0; b < links_.switches.size(); ++b) {
     const int i = links_.switches[b].form[0].a;
-    if (y_[i] < 0.0 || (y_[i] == 0.0 && y_[n_ + i] < 0.0)) soil_ |= 1u << b;
+    if (y_[i] < 0.0 || (y_[i] == 0.0 && y_[n_ + i] < 0.0)) soil |= 1u << b;
   }
+  set_soil(soil);
   for (int i = 2 * n_; i < N_; ++i) y_[i] = 0.0;
   for (int p = 0; p < np_; ++p) {
     phase_[p] = Phase::kOpen;
