@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <algorithm>
 #include <optional>
@@ -505,125 +507,142 @@ int cmd_motion(const std::string& source, const std::string& format, const std::
   return 0;
 }
 
-}  // namespace
+/// A subcommand of the command line and what runs it when it is the one given.
+struct Subcommand {
+  Subcommand(const CLI::App* app, std::function<int()> run_it)
+      : given([app] { return static_cast<bool>(*app); }), run(std::move(run_it)) {}
+  Subcommand(std::function<bool()> given_if, std::function<int()> run_it)
+      : given(std::move(given_if)), run(std::move(run_it)) {}
+  std::function<bool()> given;
+  std::function<int()> run;
+};
 
-int main(int argc, char** argv) {
-  const bridgepound::cli::SignalWatch signals;  // before any thread
-  CLI::App app{"bridgepound: deck-abutment pounding of seat-type bridges by the classical impact "
-               "formulation, and the equivalent viscous damper that stands in for it."};
-  app.set_version_flag("--version", kVersion);
-  app.require_subcommand(1);
-
-  CommonOptions run_opt;
-  std::string run_bridge, run_model, run_contact;
+Subcommand add_run(CLI::App& app) {
+  struct Args {
+    CommonOptions opt;
+    std::string bridge, model, contact;
+  };
+  auto a = std::make_shared<Args>();
   auto* run = app.add_subcommand("run", "One analysis of a bridge file with model 1, 2 or 3");
-  run->add_option("BRIDGE", run_bridge, "Bridge file (TOML)")->required();
-  run->add_option("--model,-m", run_model, "1|gap-spring, 2|classical-impact, 3|equivalent-damper")->required();
-  run->add_option("--contact", run_contact,
+  run->add_option("BRIDGE", a->bridge, "Bridge file (TOML)")->required();
+  run->add_option("--model,-m", a->model, "1|gap-spring, 2|classical-impact, 3|equivalent-damper")->required();
+  run->add_option("--contact", a->contact,
                   "Model 2's contact law: classical (Newton's law, the default), linear, kelvin-voigt, hertz, "
                   "hertzdamp, hertzdamp-md2006 or jankowski (stiffness from abutments.impact_stiffness or "
                   "abutments.hertz_stiffness)");
-  run_opt.add_to(run);
+  a->opt.add_to(run);
+  return {run, [a] { return cmd_run(a->bridge, a->model, a->contact, a->opt); }};
+}
 
-  CommonOptions cal_opt;
-  std::string cal_bridge;
-  std::vector<std::string> cal_e;
-  bp::calibrate::Settings cal_settings;
+Subcommand add_calibrate(CLI::App& app) {
+  struct Args {
+    CommonOptions opt;
+    std::string bridge;
+    std::vector<std::string> e;
+    bp::calibrate::Settings settings;
+  };
+  auto a = std::make_shared<Args>();
   auto* cal = app.add_subcommand("calibrate", "Model 3's equivalent damper from model 2: c_eq with L3 = L2");
-  cal->add_option("BRIDGE", cal_bridge, "Bridge file (TOML)")->required();
-  cal->add_option("--restitution", cal_e, "Calibrate for each of these e (comma-separated), e.g. 0.4,0.6,0.8")
+  cal->add_option("BRIDGE", a->bridge, "Bridge file (TOML)")->required();
+  cal->add_option("--restitution", a->e, "Calibrate for each of these e (comma-separated), e.g. 0.4,0.6,0.8")
       ->delimiter(',');
-  cal->add_option("--zeta-min", cal_settings.zeta_min, "Lower end of the scanned range, as a deck-on-abutment damping ratio")
+  cal->add_option("--zeta-min", a->settings.zeta_min, "Lower end of the scanned range, as a deck-on-abutment damping ratio")
       ->capture_default_str();
-  cal->add_option("--zeta-max", cal_settings.zeta_max, "Upper end of the scanned range, likewise")->capture_default_str();
-  cal->add_option("--scan-points", cal_settings.scan_points, "Log-spaced points of the bracketing scan")
+  cal->add_option("--zeta-max", a->settings.zeta_max, "Upper end of the scanned range, likewise")->capture_default_str();
+  cal->add_option("--scan-points", a->settings.scan_points, "Log-spaced points of the bracketing scan")
       ->capture_default_str();
-  cal_settings.jobs = 0;
-  cal->add_option("--jobs", cal_settings.jobs, "Threads for the model-2 run and the scan (0: every core); the result does not depend on it")
+  a->settings.jobs = 0;
+  cal->add_option("--jobs", a->settings.jobs, "Threads for the model-2 run and the scan (0: every core); the result does not depend on it")
       ->capture_default_str();
-  cal_opt.add_to(cal);
+  a->opt.add_to(cal);
+  return {cal, [a, cal] {
+            reject_unused(*cal, {"--no-history"}, "the calibration writes both runs' histories (model2/, model3/), which "
+                                                  "its agreement measures compare");
+            return cmd_calibrate(a->bridge, a->e, a->settings, a->opt);
+          }};
+}
 
-  std::string sweep_file, sweep_out;
-  int sweep_jobs = 0;
-  bool sweep_force = false, sweep_resume = false;
+Subcommand add_sweep(CLI::App& app) {
+  struct Args {
+    std::string file, out;
+    int jobs = 0;
+    bool force = false, resume = false;
+  };
+  auto a = std::make_shared<Args>();
   auto* sweep = app.add_subcommand("sweep", "Many analyses: the cartesian product of a study file's models, motions "
                                             "and varied bridge keys, in parallel; one results.csv. In the MPI build, "
                                             "`mpirun -np N bridgepound sweep STUDY.toml` shares the cases over N ranks "
                                             "and writes the same results.csv (docs/cluster.md)");
-  sweep->add_option("STUDY", sweep_file, "Study file (TOML)")->required();
-  sweep->add_option("--jobs,-j", sweep_jobs,
+  sweep->add_option("STUDY", a->file, "Study file (TOML)")->required();
+  sweep->add_option("--jobs,-j", a->jobs,
                     "Parallel jobs (default: every core; under mpirun: per rank, default the cores the rank is bound to)");
-  sweep->add_option("--out", sweep_out, "Results folder (default: a new folder named after the study)");
-  sweep->add_flag("--force", sweep_force, "Replace an existing results folder given with --out");
-  sweep->add_flag("--resume", sweep_resume,
+  sweep->add_option("--out", a->out, "Results folder (default: a new folder named after the study)");
+  sweep->add_flag("--force", a->force, "Replace an existing results folder given with --out");
+  sweep->add_flag("--resume", a->resume,
                   "Continue a sweep that was interrupted (crash, kill): run only the cases its journal lacks");
+  return {sweep, [a] { return cmd_sweep(a->file, a->jobs, a->out, a->force, a->resume); }};
+}
 
-  std::string paper_out, paper_motions;
-  bool paper_force = false;
+Subcommand add_paper(CLI::App& app) {
+  struct Args {
+    std::string out, motions;
+    bool force = false;
+  };
+  auto a = std::make_shared<Args>();
   auto* paper = app.add_subcommand("paper", "The source study end to end with the example bridge: figures 4 to 11, "
                                             "further studies, and report.md");
-  paper->add_option("--out", paper_out, "Results folder (default: a new folder paper-report[-N])");
-  paper->add_option("--motions", paper_motions,
+  paper->add_option("--out", a->out, "Results folder (default: a new folder paper-report[-N])");
+  paper->add_option("--motions", a->motions,
                     "Folder with the El Centro 1940 and Whittier 1987 AT2 records (default: "
                     "../shared/data/ground-motions if present, else builtin:synthetic)");
-  paper->add_flag("--force", paper_force, "Replace an existing results folder given with --out");
+  paper->add_flag("--force", a->force, "Replace an existing results folder given with --out");
+  return {paper, [a] { return cmd_paper(a->out, a->motions, a->force); }};
+}
 
-  CommonOptions verify_opt;
-  std::string verify_bridge;
-  int verify_levels = 7;
+Subcommand add_verify(CLI::App& app) {
+  struct Args {
+    CommonOptions opt;
+    std::string bridge;
+    int levels = 7;
+  };
+  auto a = std::make_shared<Args>();
   auto* verify = app.add_subcommand("verify", "Every integrator against the exact one on all three models: errors "
                                               "over a series of dt, fitted orders, convergence plots");
-  verify->add_option("BRIDGE", verify_bridge, "Bridge file (default: the example bridge)");
-  verify->add_option("--levels", verify_levels, "Halvings of the record's dt")->capture_default_str();
-  verify_opt.add_to(verify);
+  verify->add_option("BRIDGE", a->bridge, "Bridge file (default: the example bridge)");
+  verify->add_option("--levels", a->levels, "Halvings of the record's dt")->capture_default_str();
+  a->opt.add_to(verify);
+  return {verify, [a, verify] {
+            reject_unused(*verify, {"--integrator", "--theta", "--gamma", "--beta", "--alpha", "--dt"},
+                          "it runs every integrator, at the record's dt halved --levels times");
+            reject_unused(*verify, {"--output-stride", "--no-history", "--units"}, "it writes verify.csv and its plots only");
+            return cmd_verify(a->bridge, a->opt, a->levels);
+          }};
+}
 
-  std::string motion_source, motion_format = "auto", motion_units = "g";
-  double motion_dt = 0.0;
+Subcommand add_motion(CLI::App& app) {
+  struct Args {
+    std::string source, format = "auto", units = "g";
+    double dt = 0.0;
+  };
+  auto a = std::make_shared<Args>();
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
                                               "without an argument, the list of built-in records");
-  motion->add_option("SOURCE", motion_source, "A record file or builtin:NAME[?key=value&...]");
-  motion->add_option("--format", motion_format, "auto | at2 | two-column | single-column");
-  motion->add_option("--units", motion_units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
-  motion->add_option("--dt", motion_dt, "Time step of a single-column file, s");
+  motion->add_option("SOURCE", a->source, "A record file or builtin:NAME[?key=value&...]");
+  motion->add_option("--format", a->format, "auto | at2 | two-column | single-column");
+  motion->add_option("--units", a->units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
+  motion->add_option("--dt", a->dt, "Time step of a single-column file, s");
+  return {motion, [a] { return cmd_motion(a->source, a->format, a->units, a->dt); }};
+}
 
-  const auto export_cmd = bridgepound::cli::add_export_command(app, kVersion);
-  const auto contacts_cmd = bridgepound::cli::add_contacts_command(app);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
-
+/// The subcommand given (after parsing), run; its errors as the exit status of physics.md.
+int dispatch(const CLI::App& app, const std::vector<Subcommand>& commands) {
   try {
     // An --out given empty would silently mean the default folder.
     for (const CLI::App* sub : app.get_subcommands())
       if (const CLI::Option* o = sub->get_option_no_throw("--out"); o && o->count() > 0 && o->as<std::string>().empty())
         throw bp::InputError({"command line", 0, "--out", "", "expected a folder name (an empty --out names none)"});
-    if (*run) return cmd_run(run_bridge, run_model, run_contact, run_opt);
-    if (contacts_cmd) return contacts_cmd();
-    if (export_cmd) return export_cmd();
-    if (*verify) {
-      reject_unused(*verify, {"--integrator", "--theta", "--gamma", "--beta", "--alpha", "--dt"},
-                    "it runs every integrator, at the record's dt halved --levels times");
-      reject_unused(*verify, {"--output-stride", "--no-history", "--units"}, "it writes verify.csv and its plots only");
-      return cmd_verify(verify_bridge, verify_opt, verify_levels);
-    }
-    if (*paper) return cmd_paper(paper_out, paper_motions, paper_force);
-    if (*sweep) return cmd_sweep(sweep_file, sweep_jobs, sweep_out, sweep_force, sweep_resume);
-    if (*cal) {
-      reject_unused(*cal, {"--no-history"}, "the calibration writes both runs' histories (model2/, model3/), which "
-                                            "its agreement measures compare");
-      return cmd_calibrate(cal_bridge, cal_e, cal_settings, cal_opt);
-    }
-    if (*motion) return cmd_motion(motion_source, motion_format, motion_units, motion_dt);
+    for (const Subcommand& c : commands)
+      if (c.given()) return c.run();
   } catch (const bp::core::Interrupted& e) {
     const std::string note = bp::cli::interruption_note();
     std::fprintf(stderr, "bridgepound: interrupted by %s: stopped, and the unfinished results removed.%s%s\n",
@@ -640,4 +659,34 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bridgepound::cli::SignalWatch signals;  // before any thread
+  CLI::App app{"bridgepound: deck-abutment pounding of seat-type bridges by the classical impact "
+               "formulation, and the equivalent viscous damper that stands in for it."};
+  app.set_version_flag("--version", kVersion);
+  app.require_subcommand(1);
+  std::vector<Subcommand> commands = {add_run(app), add_calibrate(app), add_sweep(app),
+                                      add_paper(app), add_verify(app), add_motion(app)};
+  const auto export_cmd = bridgepound::cli::add_export_command(app, kVersion);
+  const auto contacts_cmd = bridgepound::cli::add_contacts_command(app);
+  commands.emplace_back([export_cmd] { return static_cast<bool>(export_cmd); }, [export_cmd] { return export_cmd(); });
+  commands.emplace_back([contacts_cmd] { return static_cast<bool>(contacts_cmd); }, [contacts_cmd] { return contacts_cmd(); });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  return dispatch(app, commands);
 }

@@ -227,6 +227,92 @@ TEST(ElastoPlasticSpring, CyclesUnderASineBalanceWithEveryIntegrator) {
   }
 }
 
+TEST(ElastoPlasticSpring, TheKernelTakesItsStatesAsTheGeneralPathDoes) {
+  // Yielding and elastic after a moved offset, the states run in the recurrence kernels
+  // (their loads formed anew after each move, the constant force's work as a potential):
+  // the same events, history, plastic work and balance as the general path's steps.
+  const double m = 8e5, k = 4.93e7, fy = 3e5;
+  // And a frame joined to it by a bearing (a coupled state: dense A), the deck closing a
+  // gap spring to the ground.
+  auto frame = epp_oscillator(m, k, fy);
+  frame.masses.push_back({"frame", 2e5});
+  frame.ground_springs = {{1, 5e6, 5e6}};
+  frame.springs = {{0, 1, 2e6, 1e4}};
+  frame.gaps = {{0, bp::model::kGround, 0.015, 2e8, 0.0, false, bp::model::Side::kRight}};
+  frame.initial_x_m = {0.0, 0.0};
+  frame.initial_v_m_s = {0.0, 0.0};
+  for (const auto& model : {epp_oscillator(m, k, fy), frame}) {
+    for (auto integrator : {IntegratorKind::kExact, IntegratorKind::kWilsonTheta, IntegratorKind::kNewmark}) {
+      bp::integrate::SolverSettings s;
+      s.integrator = integrator;
+      s.dt_s = 0.0025;
+      const auto g = sine(3.0, 1.0, 8.0, 0.005);
+      const auto fast = bp::integrate::simulate(model, g, s);
+      s.recurrence_kernel = false;
+      const auto slow = bp::integrate::simulate(model, g, s);
+      SCOPED_TRACE(std::string(bp::model::integrator_name(integrator)) + ", " +
+                   std::to_string(model.masses.size()) + " masses");
+      EXPECT_GT(fast.kernel_steps, fast.steps / 2);
+      int yields = 0, closings = 0;
+      for (const auto& e : slow.events) yields += e.kind == EventKind::kYield, closings += e.kind == EventKind::kClose;
+      EXPECT_GT(yields, 6);
+      if (model.masses.size() > 1) {
+        EXPECT_GT(closings, 2);
+      }
+      BP_MEASURED("EPP on the kernel, %s, %zu masses: %ld of %ld steps by the kernel, %zu events (%d gap closings), plastic %.6e J",
+                  bp::model::integrator_name(integrator), model.masses.size(), fast.kernel_steps, fast.steps,
+                  fast.events.size(), closings, fast.energy.plastic_J);
+      ASSERT_EQ(fast.events.size(), slow.events.size());
+      for (std::size_t i = 0; i < fast.events.size(); ++i) {
+        EXPECT_EQ(fast.events[i].kind, slow.events[i].kind);
+        EXPECT_NEAR(fast.events[i].t_s, slow.events[i].t_s, 1e-9);
+      }
+      EXPECT_NEAR(fast.energy.plastic_J, slow.energy.plastic_J, 1e-9 * slow.energy.plastic_J);
+      EXPECT_NEAR(fast.balance_error_rel, slow.balance_error_rel, 1e-9);
+      EXPECT_NEAR(fast.deck_peak_abs_x_m, slow.deck_peak_abs_x_m, 1e-11);
+      ASSERT_EQ(fast.history.x_m.size(), slow.history.x_m.size());
+      for (std::size_t i = 0; i < fast.history.x_m.size(); ++i)
+        ASSERT_NEAR(fast.history.x_m[i], slow.history.x_m[i], 1e-11) << "row " << i;
+    }
+  }
+}
+
+TEST(ElastoPlasticSpring, AnUnloadingInsideOneStepThatBothEndsMissIsFound) {
+  // Yielding from the start (at its yield force, v0 = V > 0) under a_g = -F_y/m - s (t - t_c):
+  // the net acceleration is s (t - t_c), so v = V + s ((t - t_c)^2 - t_c^2) / 2 dips to
+  // -delta at t_c and turns back, below zero only for |t - t_c| < sqrt(2 delta / s), inside
+  // one step whose ends both see v > 0. The spring unloads where v first reaches 0,
+  // t_u = t_c - sqrt(2 delta / s): found by the kernel's bound on the rate's quadratic as
+  // by the general path's dip search (no stiffness while yielding: every integrator exact).
+  const double m = 1e5, k = 1e7, fy = 1e5, slope = 10.0, tc = 0.505, delta = 1e-5, dt = 0.01;
+  const double V = 0.5 * slope * tc * tc - delta, tu = tc - std::sqrt(2.0 * delta / slope);
+  auto model = epp_oscillator(m, k, fy);
+  model.initial_x_m = {fy / k};
+  model.initial_v_m_s = {V};
+  bp::motion::GroundMotion g;
+  g.source = "ramp";
+  g.dt_s = dt;
+  for (int i = 0; i <= 100; ++i) g.accel_m_s2.push_back(-fy / m - slope * (i * dt - tc));
+  for (auto integrator : {IntegratorKind::kExact, IntegratorKind::kWilsonTheta, IntegratorKind::kNewmark}) {
+    for (const bool kernel : {true, false}) {
+      bp::integrate::SolverSettings s;
+      s.integrator = integrator;
+      s.dt_s = dt;
+      s.recurrence_kernel = kernel;
+      const auto r = bp::integrate::simulate(model, g, s);
+      SCOPED_TRACE(std::string(bp::model::integrator_name(integrator)) + (kernel ? ", kernel" : ", general path"));
+      ASSERT_GE(r.events.size(), 2u);
+      EXPECT_EQ(r.events[0].kind, EventKind::kYield);
+      EXPECT_NEAR(r.events[0].t_s, 0.0, 1e-12);
+      EXPECT_EQ(r.events[1].kind, EventKind::kUnload);
+      EXPECT_NEAR(r.events[1].t_s, tu, 1e-9);
+      if (kernel) {
+        EXPECT_GT(r.kernel_steps, 40);
+      }
+    }
+  }
+}
+
 TEST(Assembly, BeyondSixtyFourStatesEachIsAssembledOnItsFirstVisit) {
   // The right gap as seven parallel gap springs of k/7 each (7 switch bits, 128 contact
   // states: assembled on first visit, bounds from every link at once) moves the deck as the

@@ -93,7 +93,9 @@ std::vector<double> find_roots(const std::function<double(double)>& f, std::vect
   return roots;
 }
 
-Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
+namespace {
+
+void check_settings(const Settings& s) {
   // (The command line and the Python module check these first, naming their own options.)
   if (!(s.zeta_min >= 1e-12 && s.zeta_max > s.zeta_min && s.zeta_max <= 1e6))
     throw InputError({"calibrate", 0, "zeta_min/zeta_max", fmt::format("{} .. {}", s.zeta_min, s.zeta_max),
@@ -103,6 +105,50 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
                       fmt::format("expected 3 to {} points", limits::kScanPoints)});
   if (s.jobs < 0 || s.jobs > limits::kJobs)
     throw InputError({"calibrate", 0, "jobs", std::to_string(s.jobs), fmt::format("expected 0 to {}", limits::kJobs)});
+}
+
+/// The slope dL3/dc at the root, whether L3 is smooth there, and what a 1 % larger target
+/// would ask of c_eq (NaN where unreached).
+template <class Loss>
+void certainty(Result& r, double target, Loss&& loss) {
+  if (r.reached && r.c_eq_N_s_per_m > 0.0) {
+    constexpr double kStep = 1e-3;
+    const double c = r.c_eq_N_s_per_m, up = c * std::exp(kStep), down = c * std::exp(-kStep);
+    // (L3(c_eq) is the target to within the acceptance, 1e-9 of it: no run needed there.)
+    const double l_up = loss(up), l_down = loss(down), l_mid = target;
+    const double right = (l_up - l_mid) / (up - c), left = (l_mid - l_down) / (c - down);
+    r.certainty.slope_J_per_N_s_m = (l_up - l_down) / (up - down);
+    r.certainty.smooth = std::abs(right - left) <= 0.5 * std::max(std::abs(right), std::abs(left));
+    r.certainty.c_change_per_percent_target = 0.01 * target / (c * r.certainty.slope_J_per_N_s_m);
+  } else if (!r.reached) {
+    r.certainty.slope_J_per_N_s_m = r.certainty.c_change_per_percent_target = std::nan("");
+  }
+}
+
+/// Not exact: the same calibration at half the step says whether c_eq has converged (into
+/// r.step_check); returns its model-3 runs.
+int check_half_step(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s,
+                    double dt_s, Result& r) {
+  model::BridgeSpec fine = bridge;
+  fine.analysis.dt_s = dt_s / 2.0;
+  Settings once = s;
+  once.step_check = false;
+  const Result f = calibrate(fine, record, once);
+  auto& k = r.step_check;
+  k.done = true;
+  k.dt_s = fine.analysis.dt_s;
+  k.c_eq_N_s_per_m = f.c_eq_N_s_per_m;
+  k.reached = f.reached;
+  k.change_rel = r.c_eq_N_s_per_m > 0.0 ? std::abs(f.c_eq_N_s_per_m - r.c_eq_N_s_per_m) / r.c_eq_N_s_per_m
+                                       : (f.c_eq_N_s_per_m > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+  k.converged = k.change_rel <= kStepCheckTolerance && f.reached == r.reached;
+  return f.model3_runs;
+}
+
+}  // namespace
+
+Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
+  check_settings(s);
   Result r;
   auto run_model2 = [&] { r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true); };
   if (!(bridge.right.stiffness_N_per_m > 0.0)) {
@@ -209,37 +255,10 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
       r.c_eq_N_s_per_m = std::abs(m.second) < std::abs(fv[best]) ? std::exp(m.first) : std::exp(sv[best]);
     }
   }
-  if (r.reached && r.c_eq_N_s_per_m > 0.0) {
-    // The slope at the root, and what a 1 % larger target would ask of c_eq.
-    constexpr double kStep = 1e-3;
-    const double c = r.c_eq_N_s_per_m, up = c * std::exp(kStep), down = c * std::exp(-kStep);
-    // (L3(c_eq) is the target to within the acceptance, 1e-9 of it: no run needed there.)
-    const double l_up = loss(up), l_down = loss(down), l_mid = target;
-    const double right = (l_up - l_mid) / (up - c), left = (l_mid - l_down) / (c - down);
-    r.certainty.slope_J_per_N_s_m = (l_up - l_down) / (up - down);
-    r.certainty.smooth = std::abs(right - left) <= 0.5 * std::max(std::abs(right), std::abs(left));
-    r.certainty.c_change_per_percent_target = 0.01 * target / (c * r.certainty.slope_J_per_N_s_m);
-  } else if (!r.reached) {
-    r.certainty.slope_J_per_N_s_m = r.certainty.c_change_per_percent_target = std::nan("");
-  }
-  int check_runs = 0;
-  if (s.step_check && bridge.analysis.integrator != model::IntegratorKind::kExact) {
-    // Not exact: the same calibration at half the step says whether c_eq has converged.
-    model::BridgeSpec fine = bridge;
-    fine.analysis.dt_s = settings.dt_s / 2.0;
-    Settings once = s;
-    once.step_check = false;
-    const Result f = calibrate(fine, record, once);
-    check_runs = f.model3_runs;
-    auto& k = r.step_check;
-    k.done = true;
-    k.dt_s = fine.analysis.dt_s;
-    k.c_eq_N_s_per_m = f.c_eq_N_s_per_m;
-    k.reached = f.reached;
-    k.change_rel = r.c_eq_N_s_per_m > 0.0 ? std::abs(f.c_eq_N_s_per_m - r.c_eq_N_s_per_m) / r.c_eq_N_s_per_m
-                                         : (f.c_eq_N_s_per_m > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
-    k.converged = k.change_rel <= kStepCheckTolerance && f.reached == r.reached;
-  }
+  certainty(r, target, loss);
+  const int check_runs = s.step_check && bridge.analysis.integrator != model::IntegratorKind::kExact
+                             ? check_half_step(bridge, record, s, settings.dt_s, r)
+                             : 0;
   r.model3 = run::analyze(with_damper(bridge, r.c_eq_N_s_per_m), model::ModelKind::kEquivalentDamper, record, true);
   r.model3_runs = runs + 1 + check_runs;
   r.achieved_deck_loss_J = r.model3.result.energy.equivalent_damper_J;

@@ -330,8 +330,11 @@ std::string deck_loss_caption(const CompareResult& r) {
 
 }  // namespace
 
-std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs) {
-  // Tables.
+namespace {
+
+/// comparison.csv, restitution.csv, stiffness_sweep.csv and their Markdown tables (returned:
+/// the comparison's and the restitution's).
+std::pair<std::string, std::string> write_compare_tables(const CompareResult& r, const fs::path& dir) {
   std::string csv = "law,stiffness,stiffness_unit,peak_abs_deck_m,peak_time_s,impacts_left,impacts_right,deck_loss_J,"
                     "dissipated_J,effective_restitution,balance_error_rel,steps,wall_time_s\n";
   for (const auto& row : r.laws)
@@ -367,15 +370,64 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
     fmt::format_to(std::back_inserter(scsv), "classical (e = {}),,,,{},,,\n", l.e, l.peak_abs_deck_m);
   if (!r.sweep.empty()) io::write_text(dir / "stiffness_sweep.csv", scsv);
 
-  // Each law's run.
-  fs::create_directory(dir / "runs");
-  for (const auto& a : r.runs) {
-    const fs::path sub = dir / "runs" / contact_law_name(a.law);
-    fs::create_directory(sub);
-    write_contact_run_outputs(a, sub);
-  }
+  return {cmp_md, rest_md};
+}
 
-  // Figures.
+/// The stiffness sweep's two figures: peak deck displacement against impact stiffness.
+void compare_sweep_figures(const CompareResult& r, const fs::path& dir, bool pngs,
+                           std::vector<std::pair<std::string, std::string>>& figs) {
+  double xmin = std::numeric_limits<double>::infinity(), xmax = 0.0;
+  for (const auto& p : r.sweep) xmin = std::min(xmin, p.impact_stiffness_N_per_m), xmax = std::max(xmax, p.impact_stiffness_N_per_m);
+  auto sweep_fig = [&](const std::string& name, const std::string& title, bool diss) {
+    report::Figure f;
+    f.name = name;
+    f.title = title;
+    f.xlabel = "impact stiffness k (N/m); the Hertz laws' k_h scaled by the same factor";
+    f.ylabel = "peak deck displacement (m)";
+    f.logx = true;
+    f.key = "top right";
+    for (ContactLaw law : kAllContactLaws) {
+      if (law == ContactLaw::kClassical || dissipative(law) != diss) continue;
+      report::Series s;
+      s.title = contact_law_name(law);
+      s.color = law_color(law);
+      s.style = "linespoints";
+      for (const auto& p : r.sweep)
+        if (p.law == law) s.x.push_back(p.impact_stiffness_N_per_m), s.y.push_back(p.peak_abs_deck_m);
+      f.series.push_back(std::move(s));
+    }
+    for (std::size_t i = 0; i < r.limits.size(); ++i) {
+      const auto& l = r.limits[i];
+      const bool elastic_limit = l.e == 1.0 && i + 1 == r.limits.size();
+      if (diss == elastic_limit) continue;
+      report::Series s;
+      s.title = l.label;
+      s.x = {xmin, xmax};
+      s.y = {l.peak_abs_deck_m, l.peak_abs_deck_m};
+      s.color = "#000000";
+      if (i > 0 && diss) {
+        // The law whose own e this is: the same colour, dashed.
+        for (ContactLaw law : kAllContactLaws)
+          if (l.label.find(std::string("(") + contact_law_name(law) + "'s") != std::string::npos) s.color = law_color(law);
+        s.dash = "2";
+      }
+      f.series.push_back(std::move(s));
+    }
+    figure(f, dir, pngs);
+  };
+  sweep_fig("stiffness_convergence", "Peak deck displacement against impact stiffness: dissipative laws", true);
+  figs.push_back({"stiffness_convergence",
+                  "Peak deck displacement against the impact stiffness for the dissipative laws; horizontal lines: "
+                  "the classical law (at a tenth of the run's dt) with the e given (solid) and with each law's own "
+                  "single-collision e (dashed)."});
+  sweep_fig("stiffness_convergence_elastic", "Peak deck displacement against impact stiffness: elastic laws", false);
+  figs.push_back({"stiffness_convergence_elastic",
+                  "The same for the elastic laws, whose limit is the classical law with e = 1."});
+}
+
+/// The figures of the laws' histories and restitution (and with a sweep its two), with
+/// their captions.
+std::vector<std::pair<std::string, std::string>> compare_figures(const CompareResult& r, const fs::path& dir, bool pngs) {
   std::vector<std::pair<std::string, std::string>> figs;
   // One curve per law of a quantity along its history, value(history, row).
   auto history_figure = [&](const char* name, const char* title, const char* ylabel, const auto& value) {
@@ -445,57 +497,13 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
     figs.push_back({f.name, "Effective restitution of a single deck-abutment collision (no other force) against "
                             "the e each law was given; the classical law lies on the diagonal."});
   }
-  if (!r.sweep.empty()) {
-    double xmin = std::numeric_limits<double>::infinity(), xmax = 0.0;
-    for (const auto& p : r.sweep) xmin = std::min(xmin, p.impact_stiffness_N_per_m), xmax = std::max(xmax, p.impact_stiffness_N_per_m);
-    auto sweep_fig = [&](const std::string& name, const std::string& title, bool diss) {
-      report::Figure f;
-      f.name = name;
-      f.title = title;
-      f.xlabel = "impact stiffness k (N/m); the Hertz laws' k_h scaled by the same factor";
-      f.ylabel = "peak deck displacement (m)";
-      f.logx = true;
-      f.key = "top right";
-      for (ContactLaw law : kAllContactLaws) {
-        if (law == ContactLaw::kClassical || dissipative(law) != diss) continue;
-        report::Series s;
-        s.title = contact_law_name(law);
-        s.color = law_color(law);
-        s.style = "linespoints";
-        for (const auto& p : r.sweep)
-          if (p.law == law) s.x.push_back(p.impact_stiffness_N_per_m), s.y.push_back(p.peak_abs_deck_m);
-        f.series.push_back(std::move(s));
-      }
-      for (std::size_t i = 0; i < r.limits.size(); ++i) {
-        const auto& l = r.limits[i];
-        const bool elastic_limit = l.e == 1.0 && i + 1 == r.limits.size();
-        if (diss == elastic_limit) continue;
-        report::Series s;
-        s.title = l.label;
-        s.x = {xmin, xmax};
-        s.y = {l.peak_abs_deck_m, l.peak_abs_deck_m};
-        s.color = "#000000";
-        if (i > 0 && diss) {
-          // The law whose own e this is: the same colour, dashed.
-          for (ContactLaw law : kAllContactLaws)
-            if (l.label.find(std::string("(") + contact_law_name(law) + "'s") != std::string::npos) s.color = law_color(law);
-          s.dash = "2";
-        }
-        f.series.push_back(std::move(s));
-      }
-      figure(f, dir, pngs);
-    };
-    sweep_fig("stiffness_convergence", "Peak deck displacement against impact stiffness: dissipative laws", true);
-    figs.push_back({"stiffness_convergence",
-                    "Peak deck displacement against the impact stiffness for the dissipative laws; horizontal lines: "
-                    "the classical law (at a tenth of the run's dt) with the e given (solid) and with each law's own "
-                    "single-collision e (dashed)."});
-    sweep_fig("stiffness_convergence_elastic", "Peak deck displacement against impact stiffness: elastic laws", false);
-    figs.push_back({"stiffness_convergence_elastic",
-                    "The same for the elastic laws, whose limit is the classical law with e = 1."});
-  }
+  if (!r.sweep.empty()) compare_sweep_figures(r, dir, pngs, figs);
+  return figs;
+}
 
-  // The report.
+/// report.md: the tables and figures with what they say.
+void write_compare_report(const CompareResult& r, const fs::path& dir, bool pngs, const std::string& cmp_md,
+                          const std::string& rest_md, const std::vector<std::pair<std::string, std::string>>& figs) {
   std::string md = fmt::format("# Contact laws side by side\n\nBridge: {}. Record: {}, {} s.\n\n",
                                core::one_line(r.bridge), core::one_line(r.record), r.duration_s);
   md += "## On the record\n\n" + cmp_md +
@@ -527,6 +535,22 @@ std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs
     md += pngs ? fmt::format("![{0}]({0}.png)\n\n{1}\n\n", name, caption)
                : fmt::format("`{0}.gp` (gnuplot was not found: run `gnuplot {0}.gp`): {1}\n\n", name, caption);
   io::write_text(dir / "report.md", md);
+}
+
+}  // namespace
+
+std::string write_compare(const CompareResult& r, const fs::path& dir, bool pngs) {
+  const auto [cmp_md, rest_md] = write_compare_tables(r, dir);
+  // Each law's run.
+  fs::create_directory(dir / "runs");
+  for (const auto& a : r.runs) {
+    const fs::path sub = dir / "runs" / contact_law_name(a.law);
+    fs::create_directory(sub);
+    write_contact_run_outputs(a, sub);
+  }
+
+  const auto figs = compare_figures(r, dir, pngs);
+  write_compare_report(r, dir, pngs, cmp_md, rest_md, figs);
   return "contact laws on the record:\n" + cmp_md + "\none collision of the deck and abutment masses:\n" + rest_md;
 }
 

@@ -17,19 +17,46 @@ void Engine::build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool 
   if (exact && !nominal) return;  // the exact integrator is never sub-stepped
   if (r > kFastMaxR || static_cast<int>(low_.switches.size()) > kFastMaxSwitches) return;
   if (exact && 3 * stepper_.exact_panels(h) > kFastMaxNodes) return;
-  // A state with a moving offset, a constant force or a rate's switching function (a
-  // yielding spring's) takes the general path.
-  bool general_only = false;
-  for_each_link(mask, [&](const Link& l) { general_only |= l.offset_slot >= 0 || l.force_N != 0.0 || l.stored_J != 0.0; });
-  for (int i = 0; i < static_cast<int>(low_.switches.size()); ++i)
-    general_only |= form(mask, i).shape == SwitchShape::kRate;
-  if (general_only) return;
+  // Where an offset moves (a plastic offset), the loads are refreshed at the kernel's
+  // entry after each move (refresh_recurrence_loads).
+  bool moves = false;
+  for_each_link(mask, [&](const Link& l) { moves |= l.offset_slot >= 0; });
+  for (int i = 0; i < static_cast<int>(low_.switches.size()); ++i) moves |= form(mask, i).g_slot >= 0;
+  f.loads_move = moves;
+  f.offsets_version = offsets_version_;
+  f.h = h, f.nominal = nominal;
   f.r = r;
   recurrence_steps(sys, f, h, nominal);
   recurrence_energy(mask, sys, f);
   recurrence_switches(mask, sys, f);
   f.status = Recurrence::Status::kReady;
   build_lanes(f);
+}
+
+void Engine::refresh_recurrence_loads(std::uint32_t mask, Recurrence& f) {
+  // The step is linear in the loads: the constant column c is the step of the zero state
+  // under the system's fr, the nodes' constants the same; the energy's and the switching
+  // functions' forms are formed again from the links as they are now.
+  StateSystem& sys = system(mask);
+  const int r = sys.r, N = 3 * r;
+  const Vec zero = Vec::Zero(r);
+  Vec q1, qd1, qdd1;
+  stepper_.reduced_step(sys, sys.fr, zero, zero, zero, 0.0, 0.0, f.h, f.nominal, q1, qd1, qdd1);
+  for (int i = 0; i < r; ++i) f.c[i] = q1(i), f.c[r + i] = qd1(i), f.c[2 * r + i] = qdd1(i);
+  if (s_.integrator == model::IntegratorKind::kExact) {
+    for (int nd = 0; nd < f.nodes; ++nd) {
+      Stepper::exact_apply(sys, sys.exact_nodes[nd], sys.fr, zero, zero, 0.0, 0.0, f.h, f.node_frac[nd] * f.h, q1,
+                           qd1, qdd1);
+      for (int i = 0; i < r; ++i) f.node_v[nd][N + 2][i] = qd1(i);
+    }
+  }
+  f.ngap = 0, f.e0 = 0.0, f.has_forces = false, f.has_dampers = false, f.has_coupled_dashpots = false;
+  std::memset(f.Q, 0, sizeof f.Q), std::memset(f.l, 0, sizeof f.l), std::memset(f.pf, 0, sizeof f.pf);
+  std::memset(f.dash, 0, sizeof f.dash), std::memset(f.Dd, 0, sizeof f.Dd), std::memset(f.D, 0, sizeof f.D);
+  recurrence_energy(mask, sys, f);
+  recurrence_switches(mask, sys, f);
+  build_lanes(f);
+  f.offsets_version = offsets_version_;
 }
 
 void Engine::recurrence_steps(StateSystem& sys, Recurrence& f, double h, bool nominal) {
@@ -119,6 +146,11 @@ void Engine::recurrence_energy(std::uint32_t mask, const StateSystem& sys, Recur
       ++f.ngap;
     }
     if (l.k_N_per_m != 0.0) add_strain(l.k_N_per_m, l.a, l.b, l.has_offset ? link_offset(l) : 0.0);
+    if (l.force_N != 0.0 || l.stored_J != 0.0) {  // a constant force: its work as a potential
+      for (int i = 0; i < r; ++i) f.pf[i] += l.force_N * w[i], f.l[i] += l.force_N * w[i];
+      f.e0 += l.stored_J;
+      f.has_forces = true;
+    }
     if (l.c_N_s_per_m == 0.0) return;
     if (l.ledger == DashpotLedger::kDamping && (l.a == kGround || l.b == kGround)) {
       f.dash[sys.group[l.a != kGround ? l.a : l.b]] += l.c_N_s_per_m;  // to the ground: diagonal
@@ -163,9 +195,11 @@ void Engine::recurrence_switches(std::uint32_t mask, const StateSystem& sys, Rec
     }
   };
   f.nsw = static_cast<int>(low_.switches.size());
+  f.has_rates = false;
   for (int i = 0; i < f.nsw; ++i) {
     const SwitchForm& sf = low_.switches[i].form[bit(mask, i)];  // (`form` is the lambda above)
     FastSwitch& fs = f.sw[i];
+    fs = FastSwitch{};  // (formed anew where the loads move)
     fs.clear = kPositionTol;
     double sign = 1.0;
     auto stretch = [&](const Kinematics& k, double) {
@@ -201,7 +235,10 @@ void Engine::recurrence_switches(std::uint32_t mask, const StateSystem& sys, Rec
         break;
       }
       case SwitchShape::kRate:
-        return;  // (refused above)
+        sign = sf.sign;
+        form([&](const Kinematics& k, double) { return pair_u(sf.a, sf.b, k.v); }, fs.a);
+        fs.rate = f.has_rates = true;
+        break;
     }
     if (sign < 0.0) {  // -a, or -min(a, b) = max(-a, -b)
       for (Form* form_ : {&fs.a, &fs.b}) {
@@ -218,7 +255,7 @@ void Engine::build_lanes(Recurrence& f) {
   const int r = f.r, N = 3 * r;
   LaneForm& L = f.lanes;
   L.ready = (r == 2 || r == 3) && f.decoupled && f.strain_diagonal && !f.has_dampers && !f.has_coupled_dashpots &&
-            f.nsw == 2;
+            !f.has_forces && f.nsw == 2;
   for (int i = 0; i < f.nsw; ++i)
     L.ready = L.ready && f.sw[i].dip && f.sw[i].combine == FastSwitch::Combine::kNone;
   if (!L.ready) return;

@@ -193,10 +193,10 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-StudySpec parse_study(const std::string& text, const std::string& name, const std::string& base_dir) {
-  toml::table root = io::parse_toml(text, name);
-  StudySpec s;
-  s.file = name;
+namespace {
+
+/// The study's bridge, models, motions, duration and calibrate keys (and no unknown key).
+void read_basics(const toml::table& root, const std::string& name, const std::string& base_dir, StudySpec& s) {
   for (const auto& [k, v] : root) {
     static const char* known[] = {"bridge", "models", "motions", "duration", "calibrate", "vary", "together", "set"};
     if (std::find(std::begin(known), std::end(known), k.str()) == std::end(known))
@@ -254,6 +254,11 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
     if (s.calibrate && std::find(s.models.begin(), s.models.end(), model::ModelKind::kEquivalentDamper) == s.models.end())
       fail(name, c, "calibrate", "true", "a calibration per case gives model 3's damper: add 3 to models");
   }
+}
+
+/// [vary], [[together]] and [set]: the varied parameters by dimension, in the order they
+/// are written, and the keys set for every case.
+void read_parameters(const toml::table& root, const std::string& name, StudySpec& s) {
   // A key varied twice ("a.b" and [vary.a] b) or both set and varied: only the last override
   // would count, and results.csv would show values that were not run.
   std::map<std::string, std::string> seen;  // key -> "vary" or "set"
@@ -326,6 +331,16 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
       s.set.emplace_back(key, as_toml(*node));
     }
   }
+}
+
+}  // namespace
+
+StudySpec parse_study(const std::string& text, const std::string& name, const std::string& base_dir) {
+  toml::table root = io::parse_toml(text, name);
+  StudySpec s;
+  s.file = name;
+  read_basics(root, name, base_dir, s);
+  read_parameters(root, name, s);
   // sweep builds every case before it runs one: the product must be of a size it can hold.
   double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size()));
   for (std::size_t i = 0; i < s.vary.size(); ++i)
@@ -394,6 +409,12 @@ struct PreparedStudy::Impl {
   std::vector<std::string> warnings;
   std::uint64_t digest = 1469598103934665603ull;
   int jobs = 1;
+  /// The steps of the constructor, in order: every case's bridge (built and so checked,
+  /// in parallel), its record and motion, its step grid, its limits and the digest.
+  void build_bridges(int jobs_asked);
+  void read_motions();
+  void sample_grids();
+  void check_runs_and_digest();
 };
 
 PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::make_unique<Impl>()) {
@@ -404,6 +425,15 @@ PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::ma
   } catch (const InputError& e) {  // named by the study file's key
     throw InputError({s.file, 0, "bridge", s.bridge_file, e.info().expected});
   }
+  m.build_bridges(jobs_asked);
+  m.read_motions();
+  m.sample_grids();
+  m.check_runs_and_digest();
+}
+
+void PreparedStudy::Impl::build_bridges(int jobs_asked) {
+  Impl& m = *this;
+  const StudySpec& s = spec;
   const std::string& bridge_text = m.bridge_text;
   const fs::path bdir = fs::path(s.bridge_file).parent_path();
   const std::string base_dir = bdir.empty() ? "." : bdir.string();
@@ -450,6 +480,10 @@ PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::ma
       for (const auto& w : pc.bridge.warnings)
         if (said.insert(w).second) m.warnings.push_back(w);
   }
+}
+
+void PreparedStudy::Impl::read_motions() {
+  Impl& m = *this;
   // Each record is read once, and scaled and cut once for each (scale, duration) of it.
   auto& records = m.records;
   auto& motions = m.motions;
@@ -487,6 +521,10 @@ PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::ma
     }
     pc.motion = &mt->second;
   }
+}
+
+void PreparedStudy::Impl::sample_grids() {
+  Impl& m = *this;
   // ... and sampled once on each step grid its cases use, up to kSampledBudget values in
   // all (beyond it a case's engine samples the record itself as it goes).
   constexpr std::size_t kSampledBudget = std::size_t{8} << 20;  // 64 MB of doubles
@@ -509,6 +547,10 @@ PreparedStudy::PreparedStudy(const StudySpec& s, int jobs_asked) : impl_(std::ma
     pc.settings.sampled_dt_s = pc.settings.dt_s;
   }
 
+}
+
+void PreparedStudy::Impl::check_runs_and_digest() {
+  Impl& m = *this;
   // Each case's run is within the limits (steps, history rows) before any runs; and what
   // the records hold goes into the digest (a --resume must run on the same values).
   for (const Case& c : all) {

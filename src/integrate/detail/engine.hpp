@@ -259,13 +259,16 @@ class Engine {
   void recurrence_energy(std::uint32_t mask, const StateSystem& sys, Recurrence& f) const;
   void recurrence_switches(std::uint32_t mask, const StateSystem& sys, Recurrence& f) const;
   void build_lanes(Recurrence& f);
+  /// A recurrence's loads (c, l, e0, g0, the exact nodes' constants) formed anew after an
+  /// offset moved (Recurrence::loads_move).
+  void refresh_recurrence_loads(std::uint32_t mask, Recurrence& f);
   /// Steps n.. by the state's recurrence (its macro step where it has one); returns the
   /// first step it did not take.
   long kernel_steps(std::uint32_t mask, Kinematics& k, double& t, long n, long n_end, RunResult& out);
   /// The kernel for the recurrence's shape (dofs, switches, integrator, lanes).
   long run_kernel(const Recurrence& f, int m, std::uint32_t mask, Kinematics& k, double& t, long n, long n_end,
                   RunResult& out);
-  template <int R, int S, bool E>
+  template <int R, int S, bool E, bool Rate>
   long kernel_general(const Recurrence& f, int m, std::uint32_t mask, Kinematics& k, double& t, long n, long n_end,
                       RunResult& out);
   template <int R, bool Exact, int Deck>
@@ -361,7 +364,6 @@ class Engine {
   Lowering low_;
   std::vector<double> offsets_;  ///< the moving offsets (Lowering::initial_offsets at t = 0)
   long offsets_version_ = 0;     ///< bumped at each move (StateSystem::offsets_version)
-  /// Elements with moving offsets or constant forces: their states take the general path.
   std::vector<StateSystem> systems_;
   Stepper stepper_;
   Vec mass_;

@@ -30,6 +30,10 @@ struct FastSwitch {
   Form a, b;               ///< with the sign folded in: the value is a, min(a, b) or max(a, b)
   Combine combine = Combine::kNone;
   bool dip = false;        ///< a is a displacement (weights on q only): the step's cubic may dip
+  /// a is a velocity (weights on q' only: a yielding spring still loading), quadratic on a
+  /// step, so it stays above its chord less h |w . (q''(h) - q''(0))| / 8; only
+  /// kernel_general's Rate instances take a state with one.
+  bool rate = false;
   double clear = 0.0;      ///< the step is the kernel's only while the value stays above this
 };
 
@@ -86,6 +90,7 @@ struct Recurrence {
   double e0 = 0.0;
   int nsw = 0;
   FastSwitch sw[kFastMaxSwitches];
+  bool has_rates = false;  ///< a switch is a rate's (FastSwitch::rate)
   /// The engaged gaps (their model.gaps index) and the weights of their rate u' on q'.
   int ngap = 0;
   int gap_index[kFastMaxSwitches] = {};
@@ -95,6 +100,19 @@ struct Recurrence {
   double node_frac[kFastMaxNodes] = {}, node_weight[kFastMaxNodes] = {};
   double node_v[kFastMaxNodes][kFastMaxN + 3][kFastMaxR];  ///< [node][column][velocity], where nodes > 0
   LaneForm lanes;  ///< the same by lanes, where the lane kernel takes the state
+  /// The step it was built for, so that its loads can be formed anew.
+  double h = 0.0;
+  bool nominal = true;
+  /// The state's loads move with the run's offsets (a plastic offset): c, the stored
+  /// energy's l and e0, the switching functions' g0 and the exact nodes' constants are
+  /// formed anew (Engine::refresh_recurrence_loads) when the offsets have moved since
+  /// offsets_version; A, b0, b1 and every weight stay.
+  bool loads_move = false;
+  long offsets_version = 0;
+  /// Constant forces (a yielding spring's): their work, plastic_J, is pf . (q - q_start),
+  /// which the kernel books as a potential (pf is in l too) and writes back on leaving.
+  bool has_forces = false;
+  double pf[kFastMaxR] = {};
 };
 
 }  // namespace bridgepound::integrate::detail

@@ -7,7 +7,9 @@
 // bit's function is the velocity in the yielding direction, which unloads the spring where
 // it turns: x_p = x -+ F_y/k, so the force is continuous. Yield and unloading are events.
 //
-// The states of an element with a moving offset take the general path (no recurrence).
+// Between events its states run in the recurrence kernels like any other: the kernel's
+// loads are formed anew after the offset moves, and the constant force's work is booked
+// there as a potential (Recurrence::loads_move, has_forces; the Rate kernels).
 
 #include <fmt/format.h>
 
