@@ -82,6 +82,7 @@ add_library(bridgepound
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
   src/study/study.cpp
+  src/study/study_file.cpp
   src/study/journal.cpp
   src/report/paper.cpp
   src/report/paper_study.cpp
@@ -116,7 +117,8 @@ target_link_libraries(bridgepound
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
-add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/signals.cpp)
+add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp
+               app/signals.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 
