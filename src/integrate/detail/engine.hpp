@@ -8,8 +8,9 @@
 ///   detail/steps.hpp      the integrators' steps on one state's system
 ///   detail/switching.hpp  switching functions, their cubics, noise and tolerances (inline)
 ///   detail/ledger.hpp     the energy ledger and the extremes inside steps (inline)
-///   recurrence_build.cpp  a state's step as a recurrence, and its forms
-///   kernels.cpp           the recurrence kernels and their dispatch
+///   recurrence_build.cpp  a state's step as a recurrence, its forms, its loads refreshed
+///   kernels.cpp           the recurrence kernels' dispatch, one translation unit with
+///                         detail/kernel_general.hpp, kernel_one_dof.hpp, kernel_lanes.hpp
 ///   shared_start.cpp      a first kernel run shared among analyses
 ///   elements/*.cpp        each element type's lowering and crossing rules
 
@@ -251,7 +252,7 @@ class Engine {
     e.to(out);
   }
 
-  // ---- the recurrence kernels (recurrence_build.cpp, kernels.cpp) --------------------------
+  // ---- the recurrence kernels (recurrence_build.cpp, kernels.cpp, detail/kernel_*.hpp) -------
   void build_recurrence(std::uint32_t mask, Recurrence& f, double h, bool nominal);
   /// Its parts: the step's columns (A, b0, b1, c, and the exact ledger's node velocities),
   /// the energy forms of the links, the switching functions' forms.
