@@ -8,9 +8,11 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <memory>
 
 #include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/integrate/simulate.hpp"
+#include "bridgepound/io/outputs.hpp"
 #include "bridgepound/model/model.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
 #include "bridgepound/study/study.hpp"
@@ -142,5 +144,56 @@ void BM_Sweep(benchmark::State& state) {
   state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
 }
 BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// history.csv's writer alone: the rows of a model-2 analysis with history (10 s at dt
+/// 0.0005, 20 001 rows of 16 columns, El Centro's values), written again and again to a
+/// file in the temporary folder; reports rows/s.
+void BM_HistoryRows(benchmark::State& state) {
+  const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kClassicalImpact);
+  bp::integrate::SolverSettings s;
+  s.dt_s = 0.0005;
+  static const auto r = bp::integrate::simulate(m, record(), s);
+  const auto& h = r.history;
+  const auto file = std::filesystem::temp_directory_path() / "bridgepound-bench-history.csv";
+  long rows = 0;
+  for (auto _ : state) {
+    bp::io::HistoryCsv csv(m, file);
+    for (std::size_t i = 0; i < h.t_s.size(); ++i)
+      csv.row(h.t_s[i], &h.x_m[i * h.dof], &h.v_m_s[i * h.dof], h.deck_energy_J[i], h.energy[i]);
+    csv.close();
+    rows += static_cast<long>(h.t_s.size());
+  }
+  std::filesystem::remove(file);
+  state.counters["rows_per_s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
+  state.SetLabel(fmt::format("{} rows of {} columns", h.t_s.size(), 4 + 2 * (m.dof() - 1) + 8));
+}
+BENCHMARK(BM_HistoryRows)->Unit(benchmark::kMillisecond);
+
+/// A model-1 analysis of 100 000 steps (10 s at dt 1e-4, Wilson) with its history streamed
+/// to history.csv (range(0) = 1) or without history (0): the cost of a row whole (the
+/// engine's energies for it, the sink's call, the writer).
+void BM_RunHistory(benchmark::State& state) {
+  const auto m = bp::model::build_model(example_bridge(), bp::model::ModelKind::kGapSpring);
+  bp::integrate::SolverSettings s;
+  s.integrator = bp::model::IntegratorKind::kWilsonTheta;
+  s.dt_s = 1e-4;
+  s.record_history = state.range(0) != 0;
+  const auto file = std::filesystem::temp_directory_path() / "bridgepound-bench-run-history.csv";
+  long rows = 0;
+  for (auto _ : state) {
+    std::unique_ptr<bp::io::HistoryCsv> csv;
+    if (s.record_history) csv = std::make_unique<bp::io::HistoryCsv>(m, file);
+    s.history_sink = csv.get();
+    const auto r = bp::integrate::simulate(m, record(), s);
+    benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
+    if (csv) csv->close();
+    rows += r.steps + 1;
+  }
+  std::filesystem::remove(file);
+  if (s.record_history)
+    state.counters["rows_per_s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
+  state.SetLabel(s.record_history ? "with history.csv" : "without history");
+}
+BENCHMARK(BM_RunHistory)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,7 +1,14 @@
 // history.csv streamed to disk during the run (the `run` command) is the file written from
 // the history kept in memory, byte for byte, for every model.
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <cstring>
+#include <random>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "bridgepound/io/outputs.hpp"
 #include "support.hpp"
@@ -11,6 +18,15 @@ namespace {
 using namespace bptest;
 namespace bp = bridgepound;
 namespace fs = std::filesystem;
+
+/// history.csv's header line for model m (as HistoryCsv writes it).
+std::string slurp_header_of(const bp::model::Model& m) {
+  std::string h = "t_s,deck_x_m,deck_v_m_s,deck_energy_J";
+  for (int i = 0; i < m.dof(); ++i)
+    if (i != m.deck) h += "," + m.masses[i].name + "_x_m," + m.masses[i].name + "_v_m_s";
+  return h + ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,deck_impact_loss_J,equivalent_damper_J,"
+             "balance_residual_J\n";
+}
 
 TEST(HistoryStream, StreamedFileEqualsTheOneFromMemory) {
   const fs::path dir = fs::temp_directory_path() / "bridgepound-history-stream";
@@ -40,6 +56,51 @@ TEST(HistoryStream, StreamedFileEqualsTheOneFromMemory) {
     EXPECT_EQ(a, s) << bp::model::model_name(kind);
   }
   fs::remove_all(dir);
+}
+
+TEST(HistoryStream, EveryValueIsWrittenAsFmtWritesIt) {
+  // The writer puts each value straight into its buffer, at most 25 characters a value:
+  // the longest texts (negative, 17 digits, three-digit exponents), the non-finite ones, the
+  // signed zeros and a million random bit patterns come out as fmt's "{}" writes them.
+  bp::model::Model m;
+  for (int i = 0; i < 3; ++i) m.masses.push_back({"m" + std::to_string(i), 1.0});
+  m.deck = 1;
+  const fs::path file = fs::temp_directory_path() / "bridgepound-history-values.csv";
+  std::vector<double> values = {-1.2345678901234567e-308, -2.2250738585072014e-308, -4.9406564584124654e-324,
+                                -1.7976931348623157e308, -0.00012345678901234567, -1234567890123456.7,
+                                -0.0, 0.0, 1.0, 1e15, 1e16, 1e-4, 1e-5,
+                                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()};
+  std::mt19937_64 bits(20261223);
+  while (values.size() < 1000000) {
+    const std::uint64_t u = bits();
+    double v;
+    std::memcpy(&v, &u, sizeof v);
+    values.push_back(v);
+  }
+  std::string expected = slurp_header_of(m);
+  {
+    bp::io::HistoryCsv csv(m, file);
+    bp::integrate::Energy e;
+    std::size_t at = 0;
+    auto next = [&] { return values[at++ % values.size()]; };
+    double x[3], v[3];
+    for (std::size_t row = 0; row < values.size() / 14 + 1; ++row) {
+      const double t = next(), de = next();
+      for (int i = 0; i < 3; ++i) x[i] = next(), v[i] = next();
+      e.input_J = next(), e.kinetic_J = next(), e.strain_J = next(), e.damping_J = next();
+      e.impact_dissipated_J = next(), e.deck_impact_loss_J = next(), e.equivalent_damper_J = 0.0;
+      csv.row(t, x, v, de, e);
+      expected += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, x[1], v[1], de, x[0], v[0], x[2],
+                              v[2], e.input_J, e.kinetic_J, e.strain_J, e.damping_J, e.impact_dissipated_J,
+                              e.deck_impact_loss_J, e.equivalent_damper_J, e.residual_J());
+    }
+    csv.close();
+  }
+  const std::string written = slurp(file);
+  fs::remove(file);
+  ASSERT_EQ(written.size(), expected.size());
+  EXPECT_TRUE(written == expected);
 }
 
 }  // namespace

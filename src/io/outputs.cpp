@@ -1,5 +1,6 @@
 #include "bridgepound/io/outputs.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -77,13 +78,25 @@ HistoryCsv::~HistoryCsv() = default;
 
 void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_energy_J,
                      const integrate::Energy& e) {
+  // Each value as fmt's "{}" writes it (the shortest text that reads back to the same
+  // double), compiled and into the buffer directly: at most 24 characters and a separator.
   auto& b = impl_->w.buf();
   const int n = impl_->n, d = impl_->d;
-  fmt::format_to(std::back_inserter(b), "{},{},{},{}", t_s, x[d], v[d], deck_energy_J);
+  constexpr std::size_t kMaxValue = 25;
+  const std::size_t at = b.size();
+  b.resize(at + kMaxValue * static_cast<std::size_t>(2 * n + 10));
+  char* p = b.data() + at;
+  auto put = [&p](double value, char after) {
+    p = fmt::format_to(p, FMT_COMPILE("{}"), value);
+    *p++ = after;
+  };
+  put(t_s, ','), put(x[d], ','), put(v[d], ','), put(deck_energy_J, ',');
   for (int i = 0; i < n; ++i)
-    if (i != d) fmt::format_to(std::back_inserter(b), ",{},{}", x[i], v[i]);
-  fmt::format_to(std::back_inserter(b), ",{},{},{},{},{},{},{},{}\n", e.input_J, e.kinetic_J, e.strain_J,
-                 e.damping_J, e.impact_dissipated_J, e.deck_impact_loss_J, e.equivalent_damper_J, e.residual_J());
+    if (i != d) put(x[i], ','), put(v[i], ',');
+  put(e.input_J, ','), put(e.kinetic_J, ','), put(e.strain_J, ','), put(e.damping_J, ',');
+  put(e.impact_dissipated_J, ','), put(e.deck_impact_loss_J, ','), put(e.equivalent_damper_J, ',');
+  put(e.residual_J(), '\n');
+  b.resize(static_cast<std::size_t>(p - b.data()));
   impl_->w.flush_if_large();
 }
 
