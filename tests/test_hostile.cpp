@@ -163,7 +163,7 @@ TEST_F(Hostile, ASignalDuringARunLeavesNothingBehindAndSaysSo) {
     const fs::path err = dir_ / "err.txt";
     // A long run with history: 5e6 steps of the exact integrator, history.csv growing.
     const pid_t pid = spawn({kCli, "run", kBridge, "--model", "2", "--motion", "builtin:sine?duration=1000&dt=0.0002",
-                             "--dt", "0.0002", "--out", "long"},
+                             "--duration", "1000", "--dt", "0.0002", "--out", "long"},
                             dir_, err);
     const auto t0 = std::chrono::steady_clock::now();
     while (staging_left().empty() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))

@@ -84,7 +84,7 @@ ContactAnalysis analyze_contact(const model::BridgeSpec& bridge, ContactLaw law,
             contact_law_name(law)));
     a.contact = build_contact_model(bridge, law);
     b.model = a.contact.model;
-    b.record = record;
+    b.record = motion::RecordInfo::of(record);
     try {
       b.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
     } catch (const InputError& e) {

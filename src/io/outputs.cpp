@@ -324,8 +324,8 @@ nlohmann::json summary_json(const run::Analysis& a) {
   j["motion"] = {{"source", a.record.source},
                  {"description", a.record.description},
                  {"dt_s", a.record.dt_s},
-                 {"points", a.record.points()},
-                 {"pga_m_s2", a.record.pga_m_s2()},
+                 {"points", a.record.points},
+                 {"pga_m_s2", a.record.pga_m_s2},
                  {"scale", a.bridge.motion_scale},
                  {"applied_pga_m_s2", a.motion.pga_m_s2()},
                  {"applied_points", a.motion.points()}};

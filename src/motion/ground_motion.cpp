@@ -197,24 +197,23 @@ GroundMotion read_motion(const MotionRequest& request) {
   return m;
 }
 
-GroundMotion prepare(const GroundMotion& raw, double scale, double duration_s, double pad_s) {
+GroundMotion prepare(GroundMotion&& raw, double scale, double duration_s, double pad_s) {
+  // In place: the record's values become the motion's (no copy of them).
   if (!std::isfinite(pad_s) || pad_s < 0.0 || pad_s > kMaxPad_s) {
     throw InputError(InputErrorInfo{"", 0, "motion.pad", format_double(pad_s),
                                     "seconds of zero ground acceleration after the record, 0 to " +
                                         format_double(kMaxPad_s)});
   }
-  GroundMotion padded;
   if (pad_s > 0.0 && !raw.accel_m_s2.empty()) {
-    padded = raw;
     const double extra = std::ceil(pad_s / raw.dt_s - 1e-9);
     if (!(extra < static_cast<double>(kMaxPoints)) || static_cast<double>(raw.points()) + extra > kMaxPoints)
       throw InputError(InputErrorInfo{"", 0, "motion.pad", format_double(pad_s),
                                       fmt::format("a record of at most {:g} points with its padding (dt {} s)",
                                                   kMaxPoints, format_double(raw.dt_s))});
-    padded.accel_m_s2.resize(raw.points() + static_cast<std::size_t>(extra), 0.0);
-    padded.description += fmt::format(" + {} s of zeros (motion.pad)", format_double(pad_s));
+    raw.accel_m_s2.resize(raw.points() + static_cast<std::size_t>(extra), 0.0);
+    raw.description += fmt::format(" + {} s of zeros (motion.pad)", format_double(pad_s));
   }
-  const GroundMotion& record = pad_s > 0.0 && !raw.accel_m_s2.empty() ? padded : raw;
+  GroundMotion& record = raw;
   if (!std::isfinite(scale)) {
     throw InputError(InputErrorInfo{"", 0, "motion.scale", format_double(scale),
                                     "a finite scale factor"});
@@ -223,7 +222,7 @@ GroundMotion prepare(const GroundMotion& raw, double scale, double duration_s, d
     throw InputError(InputErrorInfo{"", 0, "motion.duration", format_double(duration_s),
                                     "a finite duration >= 0 s (0 = the whole record)"});
   }
-  GroundMotion out = record;
+  GroundMotion& out = record;
   if (duration_s > 0.0 && !record.accel_m_s2.empty()) {
     const double last_t = record.duration_s();
     if (duration_s > last_t + 1e-9) {
@@ -276,7 +275,12 @@ GroundMotion prepare(const GroundMotion& raw, double scale, double duration_s, d
               format_double(unscaled) + " m/s2" + (scaled ? " before scaling" : "")});
     }
   }
-  return out;
+  return std::move(out);
+}
+
+
+GroundMotion prepare(const GroundMotion& raw, double scale, double duration_s, double pad_s) {
+  return prepare(GroundMotion(raw), scale, duration_s, pad_s);
 }
 
 }  // namespace bridgepound::motion

@@ -16,14 +16,18 @@ integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const
   return s;
 }
 
-Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
-                 const motion::GroundMotion& record, bool record_history, integrate::HistorySink* history_sink) {
+namespace {
+
+/// The analysis of `record` (info: as read) prepared into `motion` (the caller's copy, or
+/// the record itself, moved in).
+Analysis analyze_motion(const model::BridgeSpec& bridge, model::ModelKind kind, motion::RecordInfo info,
+                        motion::GroundMotion record, bool record_history, integrate::HistorySink* history_sink) {
   Analysis a;
   a.bridge = bridge;
   a.model = model::build_model(bridge, kind);
-  a.record = record;
+  a.record = std::move(info);
   try {
-    a.motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
+    a.motion = motion::prepare(std::move(record), bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
   } catch (const InputError& e) {
     throw with_origin(bridge, e);
   }
@@ -39,6 +43,13 @@ Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
     throw with_origin(bridge, e);
   }
   return a;
+}
+
+}  // namespace
+
+Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
+                 const motion::GroundMotion& record, bool record_history, integrate::HistorySink* history_sink) {
+  return analyze_motion(bridge, kind, motion::RecordInfo::of(record), record, record_history, history_sink);
 }
 
 motion::GroundMotion read_record(const model::BridgeSpec& bridge) {
@@ -60,7 +71,9 @@ InputError with_origin(const model::BridgeSpec& bridge, const InputError& e) {
 
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history,
                  integrate::HistorySink* history_sink) {
-  return analyze(bridge, kind, read_record(bridge), record_history, history_sink);
+  motion::GroundMotion record = read_record(bridge);
+  motion::RecordInfo info = motion::RecordInfo::of(record);
+  return analyze_motion(bridge, kind, std::move(info), std::move(record), record_history, history_sink);
 }
 
 }  // namespace bridgepound::run

@@ -94,6 +94,21 @@ std::vector<BuiltinInfo> builtin_list();
 /// last sample ramps to zero over one dt, a_g being linear between samples), so duration_s
 /// may reach into them (free vibration after the record).
 GroundMotion prepare(const GroundMotion& record, double scale, double duration_s, double pad_s = 0.0);
+/// The same in place: the record's values become the motion's, with no copy of them (a
+/// run that reads its record holds it once).
+GroundMotion prepare(GroundMotion&& record, double scale, double duration_s, double pad_s = 0.0);
+
+/// What a record is, without its values (summary.json's motion, as read).
+struct RecordInfo {
+  std::string source;
+  std::string description;
+  double dt_s = 0.0;
+  std::size_t points = 0;
+  double pga_m_s2 = 0.0;
+  static RecordInfo of(const GroundMotion& g) {
+    return {g.source, g.description, g.dt_s, g.points(), g.pga_m_s2()};
+  }
+};
 
 /// The longest padding, s, and the most samples a record may have (padding included).
 inline constexpr double kMaxPad_s = 1e5;

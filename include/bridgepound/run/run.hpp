@@ -17,7 +17,7 @@ namespace bridgepound::run {
 struct Analysis {
   model::BridgeSpec bridge;
   model::Model model;
-  motion::GroundMotion record;   ///< as read
+  motion::RecordInfo record;     ///< as read (its values: in motion, scaled and cut)
   motion::GroundMotion motion;   ///< scaled and truncated: what was applied
   integrate::SolverSettings settings;
   integrate::RunResult result;
