@@ -151,13 +151,15 @@ int cmd_run(const std::string& bridge_file, const std::string& model_text, const
   std::vector<fs::path> inputs = {bridge_file};
   if (bridge.motion.source.rfind("builtin:", 0) != 0) inputs.push_back(bridge.motion.source);
   bp::io::OutputDir dir(target, opt.force, inputs);
-  // history.csv is written as the analysis makes it: a run's memory does not grow with
-  // the record's length.
+  // history.csv and events.csv are written as the analysis makes them: a run's memory does
+  // not grow with the record's length.
   std::unique_ptr<bp::io::HistoryCsv> history;
   if (!opt.no_history) history = std::make_unique<bp::io::HistoryCsv>(bp::model::build_model(bridge, kind),
                                                                         dir.staging() / "history.csv");
-  const auto a = bp::run::analyze(bridge, kind, !opt.no_history, history.get());
+  bp::io::EventsCsv events(bp::model::build_model(bridge, kind), dir.staging() / "events.csv");  // likewise
+  const auto a = bp::run::analyze(bridge, kind, !opt.no_history, history.get(), &events);
   if (history) history->close();
+  events.close();
   bp::io::write_run_outputs(a, dir.staging());
   dir.commit();
   print_run_summary(a, dir.target(), bp::cli::ConsoleUnits(opt.units));

@@ -58,6 +58,42 @@ TEST(HistoryStream, StreamedFileEqualsTheOneFromMemory) {
   fs::remove_all(dir);
 }
 
+TEST(EventStream, StreamedFileEqualsTheOneFromMemoryOverManyBlocks) {
+  // events.csv streamed in blocks of 4096 (the `run` command) is the file written from the
+  // events kept in memory, byte for byte, and the summary (persistent contacts, the largest
+  // impulse and closing speed) is the same: model 2 under a sine that keeps the deck
+  // pounding (more than 15 000 events), and models 1 and 3.
+  const fs::path dir = fs::temp_directory_path() / "bridgepound-event-stream";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "memory");
+  fs::create_directories(dir / "stream");
+  auto b = example_bridge();
+  b.analysis.dt_s = 0.005;
+  b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 2e6;
+  const auto g = sine(3.0, 1.5, 600.0, 0.005);
+  for (auto kind : {bp::model::ModelKind::kClassicalImpact, bp::model::ModelKind::kGapSpring,
+                    bp::model::ModelKind::kEquivalentDamper}) {
+    const auto kept = bp::run::analyze(b, kind, g, false);
+    ASSERT_FALSE(kept.events_streamed);
+    bp::io::write_run_outputs(kept, dir / "memory");
+    bp::io::EventsCsv csv(bp::model::build_model(b, kind), dir / "stream" / "events.csv");
+    const auto streamed = bp::run::analyze(b, kind, g, false, nullptr, &csv);
+    csv.close();
+    bp::io::write_run_outputs(streamed, dir / "stream");
+    EXPECT_TRUE(streamed.events_streamed);
+    EXPECT_TRUE(streamed.result.events.empty()) << "nothing kept in memory";
+    EXPECT_EQ(streamed.result.streamed_events.count, static_cast<long>(kept.result.events.size()));
+    if (kind == bp::model::ModelKind::kClassicalImpact) {
+      EXPECT_GT(kept.result.events.size(), 15000u);
+    }
+    const std::string a = slurp(dir / "memory" / "events.csv"), s = slurp(dir / "stream" / "events.csv");
+    EXPECT_GT(a.size(), 1000u);
+    EXPECT_TRUE(a == s) << bp::model::model_name(kind);
+    EXPECT_EQ(slurp(dir / "memory" / "summary.json"), slurp(dir / "stream" / "summary.json"));
+  }
+  fs::remove_all(dir);
+}
+
 TEST(HistoryStream, EveryValueIsWrittenAsFmtWritesIt) {
   // The writer puts each value straight into its buffer, at most 25 characters a value:
   // the longest texts (negative, 17 digits, three-digit exponents), the non-finite ones, the

@@ -237,8 +237,10 @@ RunResult Engine::run() {
     if ((n & 255) == 0) core::check_stop();
     located_step(mask, k, t, n, nsteps, out);
     if (s_.record_history && ((n + 1) % s_.output_stride == 0 || n + 1 == nsteps)) record(k, t, out);
+    if (s_.event_sink && out.events.size() >= kEventBlock) stream_events(out);
   }
   finish(mask, k, out);
+  if (s_.event_sink) stream_events(out);
   return out;
 }
 

@@ -121,6 +121,23 @@ long step_count(double duration_s, double dt_s) {
   return std::max(1L, static_cast<long>(std::ceil(duration_s / dt_s - 1e-9)));
 }
 
+void EventTally::add(const Event* events, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const Event& e = events[i];
+    ++count;
+    contact_begins += e.kind == EventKind::kContactBegin;
+    if (e.kind != EventKind::kImpact && e.kind != EventKind::kContactBegin) continue;
+    max_deck_dv_m_s = std::max(max_deck_dv_m_s, std::abs(e.deck_v_after_m_s - e.deck_v_before_m_s));
+    if (e.kind == EventKind::kImpact) max_impact_closing_m_s = std::max(max_impact_closing_m_s, e.closing_speed_m_s);
+  }
+}
+
+EventTally tally_events(const RunResult& r) {
+  EventTally t = r.streamed_events;
+  t.add(r.events.data(), r.events.size());
+  return t;
+}
+
 std::vector<double> sample_record(const motion::GroundMotion& motion, double dt_s) {
   if (!(dt_s > 0.0)) throw NumericalError("the time step must be > 0", 0.0);
   const long nsteps = step_count(motion.analysis_end_s(), dt_s);

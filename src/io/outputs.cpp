@@ -56,6 +56,20 @@ class Writer {
   fmt::memory_buffer buf_;
 };
 
+constexpr const char* kEventsHeader =
+    "t_s,side,kind,closing_speed_m_s,deck_v_before_m_s,abut_v_before_m_s,"
+    "deck_v_after_m_s,abut_v_after_m_s,dissipated_J,deck_loss_J\n";
+
+/// One line of events.csv (the abutments' velocities only where impacts move them).
+void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts) {
+  fmt::format_to(std::back_inserter(b), "{},{},{},{},{},", e.t_s, model::side_name(e.side),
+                 integrate::event_kind_name(e.kind), e.closing_speed_m_s, e.deck_v_before_m_s);
+  if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_before_m_s);
+  fmt::format_to(std::back_inserter(b), ",{},", e.deck_v_after_m_s);
+  if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_after_m_s);
+  fmt::format_to(std::back_inserter(b), ",{},{}\n", e.dissipated_J, e.deck_loss_J);
+}
+
 }  // namespace
 
 struct HistoryCsv::Impl {
@@ -102,6 +116,26 @@ void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_e
 
 void HistoryCsv::close() { impl_->w.close(); }
 
+struct EventsCsv::Impl {
+  Impl(const model::Model& m, const fs::path& file) : w(file), impacts(m.kind == model::ModelKind::kClassicalImpact) {
+    fmt::format_to(std::back_inserter(w.buf()), "{}", kEventsHeader);
+  }
+  Writer w;
+  bool impacts;
+};
+
+EventsCsv::EventsCsv(const model::Model& model, const fs::path& file) : impl_(std::make_unique<Impl>(model, file)) {}
+EventsCsv::~EventsCsv() = default;
+
+void EventsCsv::events(const integrate::Event* events, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) {
+    event_line(impl_->w.buf(), events[i], impl_->impacts);
+    impl_->w.flush_if_large();
+  }
+}
+
+void EventsCsv::close() { impl_->w.close(); }
+
 namespace {
 
 void write_history(const run::Analysis& a, const fs::path& file) {
@@ -115,17 +149,10 @@ void write_history(const run::Analysis& a, const fs::path& file) {
 void write_events(const run::Analysis& a, const fs::path& file) {
   Writer w(file);
   auto& b = w.buf();
-  fmt::format_to(std::back_inserter(b),
-                 "t_s,side,kind,closing_speed_m_s,deck_v_before_m_s,abut_v_before_m_s,"
-                 "deck_v_after_m_s,abut_v_after_m_s,dissipated_J,deck_loss_J\n");
+  fmt::format_to(std::back_inserter(b), "{}", kEventsHeader);
   const bool impacts = a.model.kind == model::ModelKind::kClassicalImpact;
   for (const auto& e : a.result.events) {
-    fmt::format_to(std::back_inserter(b), "{},{},{},{},{},", e.t_s, model::side_name(e.side),
-                   integrate::event_kind_name(e.kind), e.closing_speed_m_s, e.deck_v_before_m_s);
-    if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_before_m_s);
-    fmt::format_to(std::back_inserter(b), ",{},", e.deck_v_after_m_s);
-    if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_after_m_s);
-    fmt::format_to(std::back_inserter(b), ",{},{}\n", e.dissipated_J, e.deck_loss_J);
+    event_line(b, e, impacts);
     w.flush_if_large();
   }
   w.close();
@@ -337,9 +364,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
                {"final_energy_J", r.final_deck_energy_J}};
   if (impacts) {
     j["impacts"] = {{"count", r.impacts_left + r.impacts_right}, {"left", r.impacts_left}, {"right", r.impacts_right}};
-    int begins = 0;
-    for (const auto& ev : r.events) begins += ev.kind == integrate::EventKind::kContactBegin;
-    j["persistent_contacts"] = begins;
+    j["persistent_contacts"] = integrate::tally_events(r).contact_begins;
   } else {
     j["closures"] = {{"left", r.closures_left}, {"right", r.closures_right}};
   }
@@ -419,7 +444,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
 void write_run_outputs(const run::Analysis& a, const fs::path& dir) {
   write_text(dir / "summary.json", summary_json(a).dump(2) + "\n");
   if (a.settings.record_history && !a.history_streamed) write_history(a, dir / "history.csv");
-  write_events(a, dir / "events.csv");
+  if (!a.events_streamed) write_events(a, dir / "events.csv");
 }
 
 nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Settings& s) {

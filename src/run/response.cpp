@@ -50,14 +50,10 @@ Response response(const Analysis& a) {
     };
     soil(out.right, b.right, r.x_max_m[2], -r.x_min_m[2]);
     soil(out.left, b.left, -r.x_min_m[0], r.x_max_m[0]);
-    double impulse = 0.0, closing = 0.0;
-    for (const auto& e : r.events) {
-      if (e.kind != integrate::EventKind::kImpact && e.kind != integrate::EventKind::kContactBegin) continue;
-      impulse = std::max(impulse, m.masses[d].mass_kg * std::abs(e.deck_v_after_m_s - e.deck_v_before_m_s));
-      if (e.kind == integrate::EventKind::kImpact) closing = std::max(closing, e.closing_speed_m_s);
-    }
-    out.max_impact_impulse_N_s = impulse;
-    out.max_closing_speed_m_s = closing;
+    // (m max|dv| is max(m |dv|) to the last bit: rounding is monotone.)
+    const integrate::EventTally events = integrate::tally_events(r);
+    out.max_impact_impulse_N_s = m.masses[d].mass_kg * events.max_deck_dv_m_s;
+    out.max_closing_speed_m_s = events.max_impact_closing_m_s;
     return out;  // (the impacts keep every separation >= 0: no penetration)
   }
   // Models 1 and 3: gaps[0] is the right abutment (closed while x_d > g_R), gaps[1] the left.

@@ -21,7 +21,8 @@ namespace {
 /// The analysis of `record` (info: as read) prepared into `motion` (the caller's copy, or
 /// the record itself, moved in).
 Analysis analyze_motion(const model::BridgeSpec& bridge, model::ModelKind kind, motion::RecordInfo info,
-                        motion::GroundMotion record, bool record_history, integrate::HistorySink* history_sink) {
+                        motion::GroundMotion record, bool record_history, integrate::HistorySink* history_sink,
+                        integrate::EventSink* event_sink) {
   Analysis a;
   a.bridge = bridge;
   a.model = model::build_model(bridge, kind);
@@ -36,9 +37,12 @@ Analysis analyze_motion(const model::BridgeSpec& bridge, model::ModelKind kind, 
   a.settings.history_sink = record_history ? history_sink : nullptr;
   a.settings.track_extremes = true;  // the summary's forces and abutment displacements
   a.history_streamed = a.settings.history_sink != nullptr;
+  a.settings.event_sink = event_sink;
+  a.events_streamed = event_sink != nullptr;
   try {
     a.result = integrate::simulate(a.model, a.motion, a.settings);
     a.settings.history_sink = nullptr;  // the caller's, and done with: not kept in the result
+    a.settings.event_sink = nullptr;
   } catch (const InputError& e) {
     throw with_origin(bridge, e);
   }
@@ -48,8 +52,10 @@ Analysis analyze_motion(const model::BridgeSpec& bridge, model::ModelKind kind, 
 }  // namespace
 
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
-                 const motion::GroundMotion& record, bool record_history, integrate::HistorySink* history_sink) {
-  return analyze_motion(bridge, kind, motion::RecordInfo::of(record), record, record_history, history_sink);
+                 const motion::GroundMotion& record, bool record_history, integrate::HistorySink* history_sink,
+                 integrate::EventSink* event_sink) {
+  return analyze_motion(bridge, kind, motion::RecordInfo::of(record), record, record_history, history_sink,
+                        event_sink);
 }
 
 motion::GroundMotion read_record(const model::BridgeSpec& bridge) {
@@ -70,10 +76,10 @@ InputError with_origin(const model::BridgeSpec& bridge, const InputError& e) {
 }
 
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history,
-                 integrate::HistorySink* history_sink) {
+                 integrate::HistorySink* history_sink, integrate::EventSink* event_sink) {
   motion::GroundMotion record = read_record(bridge);
   motion::RecordInfo info = motion::RecordInfo::of(record);
-  return analyze_motion(bridge, kind, std::move(info), std::move(record), record_history, history_sink);
+  return analyze_motion(bridge, kind, std::move(info), std::move(record), record_history, history_sink, event_sink);
 }
 
 }  // namespace bridgepound::run

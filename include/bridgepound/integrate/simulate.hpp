@@ -32,6 +32,17 @@ class HistorySink {
   virtual void row(double t_s, const double* x_m, const double* v_m_s, double deck_energy_J, const Energy& energy) = 0;
 };
 
+struct Event;
+
+/// Where events go when they are not kept in RunResult::events: called with blocks of
+/// events in time order as the run makes them (and the rest at its end), so a long record's
+/// events can be written to disk as they come. A virtual call per block, never per step.
+class EventSink {
+ public:
+  virtual ~EventSink() = default;
+  virtual void events(const Event* events, std::size_t count) = 0;
+};
+
 class SharedStart;
 
 /// Instruction sets of the recurrence kernels' builds (SolverSettings::vector_isa).
@@ -51,6 +62,9 @@ struct SolverSettings {
   /// With record_history: the rows go here as they are made, and RunResult::history stays
   /// empty (memory independent of the record's length). Not owned.
   HistorySink* history_sink = nullptr;
+  /// The events go here in blocks as they are made, and RunResult::events keeps none of
+  /// them (RunResult::streamed_events counts what the summary needs). Not owned.
+  EventSink* event_sink = nullptr;
   bool locate_events = true;    ///< false: switch at step ends only (for the proof that location matters)
   /// Split each step into equal sub-steps where dt exceeds kMaxStepOverPeriod of the
   /// shortest period or kMaxStepOverDampingTime of the shortest damping time m/c over
@@ -144,9 +158,19 @@ struct History {
   std::vector<Energy> energy;
 };
 
+/// What the summaries say of a run's events, however they were kept (tally_events).
+struct EventTally {
+  long count = 0;
+  long contact_begins = 0;             ///< persistent contacts (model 2)
+  double max_deck_dv_m_s = 0.0;        ///< the largest |deck velocity change| of an impact or contact begin
+  double max_impact_closing_m_s = 0.0; ///< the largest closing speed of an impact
+  void add(const Event* events, std::size_t count);
+};
+
 struct RunResult {
   History history;
   std::vector<Event> events;
+  EventTally streamed_events;       ///< of the events sent to SolverSettings::event_sink
   Energy energy;                    ///< final values
   double max_abs_input_J = 0.0;     ///< max over t of |E_in(t)|
   double balance_error_rel = 0.0;   ///< |residual| / max|E_in| (max over t)
@@ -179,6 +203,9 @@ struct RunResult {
   /// being c times that (0 if it never engaged).
   std::vector<double> gap_rate_max_m_s;
 };
+
+/// The tally of every event of a run: those streamed and those kept.
+EventTally tally_events(const RunResult& r);
 
 /// Where analyses' first run of the recurrence kernel ended, for others that would make
 /// the same run: analyses of models that differ only in their gaps' dampers (which act only

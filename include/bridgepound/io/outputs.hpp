@@ -74,7 +74,24 @@ class HistoryCsv : public integrate::HistorySink {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Writes summary.json, history.csv (if recorded and not streamed) and events.csv into `dir`.
+/// events.csv written as the run makes its events (EventSink), the same bytes as from
+/// RunResult::events.
+class EventsCsv : public integrate::EventSink {
+ public:
+  EventsCsv(const model::Model& model, const std::filesystem::path& file);
+  ~EventsCsv() override;
+  EventsCsv(const EventsCsv&) = delete;
+  EventsCsv& operator=(const EventsCsv&) = delete;
+  void events(const integrate::Event* events, std::size_t count) override;
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Writes summary.json, history.csv (if recorded and not streamed) and events.csv (if not
+/// streamed) into `dir`.
 void write_run_outputs(const run::Analysis& a, const std::filesystem::path& dir);
 
 /// calibration.json as a JSON value (interface.md, Outputs of calibrate).

@@ -22,6 +22,7 @@ struct Analysis {
   integrate::SolverSettings settings;
   integrate::RunResult result;
   bool history_streamed = false;  ///< the history went to a HistorySink, not result.history
+  bool events_streamed = false;   ///< the events went to an EventSink, not result.events
 };
 
 /// Reads the bridge's record; an error is given the file and line (or option) where the
@@ -39,12 +40,14 @@ integrate::SolverSettings solver_settings(const model::BridgeSpec& bridge, const
 /// events only. Throws InputError / NumericalError.
 /// With a `history_sink`, the history rows go there as they are made (run: history.csv
 /// streamed to disk) and result.history stays empty.
+/// With an `event_sink`, the events go there in blocks as they are made (run: events.csv
+/// streamed) and result.events stays empty (result.streamed_events tallies them).
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind, bool record_history = true,
-                 integrate::HistorySink* history_sink = nullptr);
+                 integrate::HistorySink* history_sink = nullptr, integrate::EventSink* event_sink = nullptr);
 
 /// The same with a record already read (sweeps and calibrations read it once).
 Analysis analyze(const model::BridgeSpec& bridge, model::ModelKind kind,
                  const motion::GroundMotion& record, bool record_history = true,
-                 integrate::HistorySink* history_sink = nullptr);
+                 integrate::HistorySink* history_sink = nullptr, integrate::EventSink* event_sink = nullptr);
 
 }  // namespace bridgepound::run

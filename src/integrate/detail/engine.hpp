@@ -66,6 +66,14 @@ class Engine {
     if (sys.offsets_version != offsets_version_) refresh_loads(mask, sys);
     return sys;
   }
+  /// The events made so far to SolverSettings::event_sink, tallied, and out.events emptied
+  /// (every kEventBlock of them, and at the end of the run).
+  static constexpr std::size_t kEventBlock = 4096;
+  void stream_events(RunResult& out) {
+    out.streamed_events.add(out.events.data(), out.events.size());
+    s_.event_sink->events(out.events.data(), out.events.size());
+    out.events.clear();
+  }
   double offset(int slot) const { return offsets_[static_cast<std::size_t>(slot)]; }
   /// Moves an offset (at an event): every state's loads are formed anew on their next visit.
   void set_offset(int slot, double value) {
