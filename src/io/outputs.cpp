@@ -60,14 +60,29 @@ constexpr const char* kEventsHeader =
     "t_s,side,kind,closing_speed_m_s,deck_v_before_m_s,abut_v_before_m_s,"
     "deck_v_after_m_s,abut_v_after_m_s,dissipated_J,deck_loss_J\n";
 
-/// One line of events.csv (the abutments' velocities only where impacts move them).
+/// One line of events.csv (the abutments' velocities only where impacts move them): each
+/// value as fmt's "{}" writes it, compiled, straight into the buffer.
 void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts) {
-  fmt::format_to(std::back_inserter(b), "{},{},{},{},{},", e.t_s, model::side_name(e.side),
-                 integrate::event_kind_name(e.kind), e.closing_speed_m_s, e.deck_v_before_m_s);
-  if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_before_m_s);
-  fmt::format_to(std::back_inserter(b), ",{},", e.deck_v_after_m_s);
-  if (impacts) fmt::format_to(std::back_inserter(b), "{}", e.abut_v_after_m_s);
-  fmt::format_to(std::back_inserter(b), ",{},{}\n", e.dissipated_J, e.deck_loss_J);
+  const std::string_view side = model::side_name(e.side), kind = integrate::event_kind_name(e.kind);
+  const std::size_t at = b.size();
+  b.resize(at + 8 * 25 + side.size() + kind.size() + 4);  // (8 values of <= 24 characters, 9 separators)
+  char* p = b.data() + at;
+  auto put = [&p](double value, char after) {
+    p = fmt::format_to(p, FMT_COMPILE("{}"), value);
+    *p++ = after;
+  };
+  auto text = [&p](std::string_view t) {
+    for (char c : t) *p++ = c;
+    *p++ = ',';
+  };
+  put(e.t_s, ','), text(side), text(kind), put(e.closing_speed_m_s, ','), put(e.deck_v_before_m_s, ',');
+  if (impacts) p = fmt::format_to(p, FMT_COMPILE("{}"), e.abut_v_before_m_s);
+  *p++ = ',';
+  put(e.deck_v_after_m_s, ',');
+  if (impacts) p = fmt::format_to(p, FMT_COMPILE("{}"), e.abut_v_after_m_s);
+  *p++ = ',';
+  put(e.dissipated_J, ','), put(e.deck_loss_J, '\n');
+  b.resize(static_cast<std::size_t>(p - b.data()));
 }
 
 }  // namespace
