@@ -196,7 +196,7 @@ long Engine::kernel_general(const Recurrence& f, int m, std::uint32_t mask, Kine
   DeckExtremes ext(out);
   auto note = [&](double x, double at) { ext.note(x, at); };
   // track_extremes: each reduced dof's q and q', each engaged gap's rate, over this run.
-  const bool track = track_all_;
+  const bool every_extreme = track_all_;
   Range q_range[R], v_range[R], gap_range[kFastMaxSwitches];
   Power p0 = power(y + R, ag0);
   auto write_back = [&](bool for_record) {
@@ -247,7 +247,7 @@ long Engine::kernel_general(const Recurrence& f, int m, std::uint32_t mask, Kine
       if (y[R + f.deck] * y1[R + f.deck] < 0.0) kernel_interior_peak(mask, R, y, y1, t1 - h, h, ext, out);
     }
     note(xd, t1);
-    if (track) kernel_track_step<R>(mask, f, y, y1, t1 - h, h, q_range, v_range, gap_range);
+    if (every_extreme) kernel_track_step<R>(mask, f, y, y1, t1 - h, h, q_range, v_range, gap_range);
     const double stored = kernel::stored_energy<R>(f, y1);
     const double residual = fixed + e_in - (stored + e_dash + e_damp);
     max_in = std::max(max_in, std::abs(e_in));
@@ -264,7 +264,7 @@ long Engine::kernel_general(const Recurrence& f, int m, std::uint32_t mask, Kine
   }
   write_back(false);
   ext.to(out);
-  if (track) merge_kernel_ranges(mask, q_range, v_range, gap_range, f);
+  if (every_extreme) merge_kernel_ranges(mask, q_range, v_range, gap_range, f);
   return n;
 }
 
