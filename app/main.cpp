@@ -28,6 +28,7 @@
 #include "export_command.hpp"
 #include "console_units.hpp"
 #include "signals.hpp"
+#include "spectrum_command.hpp"
 #include "subcommand.hpp"
 #include "sweep_command.hpp"
 #include "warnings.hpp"
@@ -359,8 +360,10 @@ int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int lev
   return 0;
 }
 
-int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt) {
+int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt,
+               bool spectrum, double damping, const std::string& out, bool force) {
   if (source.empty()) {
+    if (spectrum) throw bp::InputError({"command line", 0, "--spectrum", "", "a record: motion SOURCE --spectrum"});
     fmt::print("Built-in records (use as builtin:NAME):\n");
     for (const auto& b : bp::motion::builtin_list()) fmt::print("  {:<10} {}\n", b.name, b.description);
     return 0;
@@ -377,6 +380,10 @@ int cmd_motion(const std::string& source, const std::string& format, const std::
   if (!u) throw bp::InputError({"command line", 0, "--units", units, "expected g, m/s2, cm/s2 (gal), in/s2 or ft/s2"});
   req.units = *u;
   const auto m = bp::motion::read_motion(req);
+  if (spectrum) return bp::cli::write_spectrum(m, damping, out, force);
+  if (!out.empty() || force)
+    throw bp::InputError({"command line", 0, out.empty() ? "--force" : "--out", out,
+                          "--out and --force go with --spectrum (without it nothing is written)"});
   const double g = bp::units::kStandardGravity_m_s2;
   fmt::print("source:      {}\n", m.source);
   if (!m.description.empty()) fmt::print("description: {}\n", m.description);
@@ -470,8 +477,9 @@ bp::cli::Subcommand add_verify(CLI::App& app) {
 
 bp::cli::Subcommand add_motion(CLI::App& app) {
   struct Args {
-    std::string source, format = "auto", units = "g";
-    double dt = 0.0;
+    std::string source, format = "auto", units = "g", out;
+    double dt = 0.0, damping = 0.05;
+    bool spectrum = false, force = false;
   };
   auto a = std::make_shared<Args>();
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
@@ -480,7 +488,19 @@ bp::cli::Subcommand add_motion(CLI::App& app) {
   motion->add_option("--format", a->format, "auto | at2 | two-column | single-column");
   motion->add_option("--units", a->units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
   motion->add_option("--dt", a->dt, "Time step of a single-column file, s");
-  return {motion, [a] { return cmd_motion(a->source, a->format, a->units, a->dt); }};
+  motion->add_flag("--spectrum", a->spectrum,
+                   "Its linear elastic response spectrum (Sa, Sd at 120 periods from 0.02 to 10 s, exact for a_g "
+                   "linear between samples): spectrum.csv and spectrum.png in --out");
+  auto* damping = motion->add_option("--damping", a->damping, "Damping ratio of the spectrum's oscillators")
+                      ->capture_default_str();
+  motion->add_option("--out", a->out, "With --spectrum: results folder (default: a new folder named after the record)");
+  motion->add_flag("--force", a->force, "With --spectrum: replace an existing results folder given with --out");
+  return {motion, [a, damping] {
+            if (damping->count() > 0 && !a->spectrum)
+              throw bp::InputError({"command line", 0, "--damping", std::to_string(a->damping),
+                                    "--damping goes with --spectrum"});
+            return cmd_motion(a->source, a->format, a->units, a->dt, a->spectrum, a->damping, a->out, a->force);
+          }};
 }
 
 /// The subcommand given (after parsing), run; its errors as the exit status of physics.md.

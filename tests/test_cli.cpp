@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -671,3 +672,33 @@ TEST_F(Cli, AMissingRecordNamesThePathItResolvedTo) {
   expect_rejected(run({"run", "b.toml", "--model", "1", "--motion", "records/none.at2"}), before,
                   {"no such file: " + (work_ / "records/none.at2").string()});
 }
+
+namespace {
+
+TEST_F(Cli, MotionSpectrumWritesItsTableAndFigureAndRefusesWhatItCannotUse) {
+  const std::string sine = "builtin:sine?amplitude=2&frequency=1&duration=10&dt=0.01";
+  auto r = run({"motion", sine, "--spectrum", "--damping", "0.05", "--out", "sp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("response spectrum, damping ratio 0.05"), std::string::npos) << r.out;
+  const std::string csv = bptest::slurp(work_ / "sp" / "spectrum.csv");
+  EXPECT_EQ(csv.rfind("period_s,sa_g,psa_m_s2,psv_m_s,sd_m,peak_time_s\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 121);
+  EXPECT_TRUE(fs::exists(work_ / "sp" / "spectrum.gp"));
+  // The default folder is named after the record; a second run never writes over it.
+  r = run({"motion", sine, "--spectrum"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work_ / "builtin-sine-spectrum" / "spectrum.csv"));
+  EXPECT_EQ(run({"motion", sine, "--spectrum", "--out", "sp"}).status, 2) << "an existing folder without --force";
+  for (const std::vector<std::string> bad : {std::vector<std::string>{"motion", sine, "--damping", "0.05"},
+                                              {"motion", sine, "--out", "x"},
+                                              {"motion", "--spectrum"},
+                                              {"motion", sine, "--spectrum", "--damping", "1.5", "--out", "y"}}) {
+    r = run(bad);
+    EXPECT_EQ(r.status, 2) << bad[1] << " " << (bad.size() > 2 ? bad[2] : "") << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(work_ / "x"));
+  EXPECT_FALSE(fs::exists(work_ / "y"));
+}
+
+}  // namespace
