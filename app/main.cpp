@@ -497,7 +497,7 @@ bp::cli::Subcommand add_motion(CLI::App& app) {
   motion->add_flag("--force", a->force, "With --spectrum: replace an existing results folder given with --out");
   return {motion, [a, damping] {
             if (damping->count() > 0 && !a->spectrum)
-              throw bp::InputError({"command line", 0, "--damping", std::to_string(a->damping),
+              throw bp::InputError({"command line", 0, "--damping", fmt::format("{}", a->damping),
                                     "--damping goes with --spectrum"});
             return cmd_motion(a->source, a->format, a->units, a->dt, a->spectrum, a->damping, a->out, a->force);
           }};

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "bridgepound/core/error.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/spectrum.hpp"
 #include "bridgepound/report/plot.hpp"
@@ -18,6 +19,8 @@ namespace bridgepound::cli {
 namespace fs = std::filesystem;
 
 int write_spectrum(const motion::GroundMotion& record, double zeta, const std::string& out, bool force) {
+  if (!(zeta >= 0.0 && zeta < 1.0))
+    throw InputError({"command line", 0, "--damping", fmt::format("{}", zeta), "a damping ratio in [0, 1)"});
   const auto periods = motion::default_spectrum_periods();
   const auto sp = motion::response_spectrum(record, zeta, periods);
   const double g = units::kStandardGravity_m_s2;

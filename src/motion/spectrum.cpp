@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/core/interrupt.hpp"
 
 namespace bridgepound::motion {
 
@@ -98,6 +99,7 @@ std::vector<SpectrumPoint> response_spectrum(const GroundMotion& record, double 
     pt.period_s = T;
     double u = 0.0, v = 0.0, peak = 0.0, when = 0.0;
     for (std::size_t i = 0; i + 1 < a.size(); ++i) {
+      if ((i & 0xfffff) == 0) core::check_stop();  // (a signal stops a long record's spectrum)
       const double p0 = -a[i], p1 = -a[i + 1];
       const double u1 = s.A * u + s.B * v + s.C * p0 + s.D * p1;
       const double v1 = s.Ad * u + s.Bd * v + s.Cd * p0 + s.Dd * p1;
