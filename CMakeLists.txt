@@ -70,6 +70,7 @@ add_library(bridgepound
   src/motion/readers.cpp
   src/motion/builtin.cpp
   src/motion/spectrum.cpp
+  src/fragility/fragility.cpp
   src/model/bridge_spec.cpp
   src/model/model.cpp
   src/io/bridge_file.cpp
@@ -119,7 +120,7 @@ target_link_libraries(bridgepound
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp
-               app/spectrum_command.cpp
+               app/spectrum_command.cpp app/fragility_command.cpp
                app/signals.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)

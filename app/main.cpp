@@ -27,6 +27,7 @@
 #include "contacts_command.hpp"
 #include "export_command.hpp"
 #include "console_units.hpp"
+#include "fragility_command.hpp"
 #include "signals.hpp"
 #include "spectrum_command.hpp"
 #include "subcommand.hpp"
@@ -544,6 +545,7 @@ int main(int argc, char** argv) {
   const auto contacts_cmd = bridgepound::cli::add_contacts_command(app);
   commands.emplace_back([export_cmd] { return static_cast<bool>(export_cmd); }, [export_cmd] { return export_cmd(); });
   commands.emplace_back([contacts_cmd] { return static_cast<bool>(contacts_cmd); }, [contacts_cmd] { return contacts_cmd(); });
+  commands.push_back(bp::cli::add_fragility_command(app));
 
   try {
     app.parse(argc, argv);

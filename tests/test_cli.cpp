@@ -689,7 +689,7 @@ TEST_F(Cli, MotionSpectrumWritesItsTableAndFigureAndRefusesWhatItCannotUse) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(work_ / "builtin-sine-spectrum" / "spectrum.csv"));
   EXPECT_EQ(run({"motion", sine, "--spectrum", "--out", "sp"}).status, 2) << "an existing folder without --force";
-  for (const std::vector<std::string> bad : {std::vector<std::string>{"motion", sine, "--damping", "0.05"},
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"motion", sine, "--damping", "0.05"},
                                               {"motion", sine, "--out", "x"},
                                               {"motion", "--spectrum"},
                                               {"motion", sine, "--spectrum", "--damping", "1.5", "--out", "y"}}) {
@@ -699,6 +699,33 @@ TEST_F(Cli, MotionSpectrumWritesItsTableAndFigureAndRefusesWhatItCannotUse) {
   }
   EXPECT_FALSE(fs::exists(work_ / "x"));
   EXPECT_FALSE(fs::exists(work_ / "y"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, FragilityFitsAStripesFileAndRefusesOneWithoutAFit) {
+  input("stripes.csv", "intensity,count,failures\n0.1,20,0\n0.2,20,1\n0.3,20,4\n0.4,20,9\n0.5,20,12\n0.6,20,15\n"
+                       "0.8,20,19\n1.0,20,20\n");
+  auto r = run({"fragility", "stripes.csv", "--out", "fit"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("theta = 0.427662"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "fit" / "fragility.json"));
+  EXPECT_NEAR(j["theta"].get<double>(), 0.4276618, 1e-6);
+  EXPECT_NEAR(j["beta"].get<double>(), 0.4171590, 1e-6);
+  EXPECT_EQ(j["stripes"].size(), 8u);
+  EXPECT_TRUE(fs::exists(work_ / "fit" / "fragility.csv"));
+  input("separated.csv", "0.1,10,0\n0.2,10,0\n0.5,10,10\n");
+  r = run({"fragility", "separated.csv", "--out", "sep"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("separated.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("beta -> 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(work_ / "sep"));
+  input("broken.csv", "0.1,10,0\n0.2,ten,3\n");
+  r = run({"fragility", "broken.csv"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("broken.csv:2"), std::string::npos) << r.err;
 }
 
 }  // namespace
