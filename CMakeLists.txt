@@ -65,6 +65,7 @@ add_library(bridgepound
   src/core/error.cpp
   src/core/input_file.cpp
   src/core/interrupt.cpp
+  src/core/statistics.cpp
   src/units/units.cpp
   src/motion/ground_motion.cpp
   src/motion/readers.cpp

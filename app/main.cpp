@@ -361,16 +361,18 @@ int cmd_verify(const std::string& bridge_file, const CommonOptions& opt, int lev
   return 0;
 }
 
-int cmd_motion(const std::string& source, const std::string& format, const std::string& units, double dt,
-               bool spectrum, double damping, const std::string& out, bool force) {
-  if (source.empty()) {
+int cmd_motion(const std::vector<std::string>& sources, const std::string& format, const std::string& units,
+               double dt, bool spectrum, double damping, const std::string& out, bool force) {
+  if (sources.empty()) {
     if (spectrum) throw bp::InputError({"command line", 0, "--spectrum", "", "a record: motion SOURCE --spectrum"});
     fmt::print("Built-in records (use as builtin:NAME):\n");
     for (const auto& b : bp::motion::builtin_list()) fmt::print("  {:<10} {}\n", b.name, b.description);
     return 0;
   }
+  if (!spectrum && sources.size() > 1)
+    throw bp::InputError({"command line", 0, "SOURCE", sources[1],
+                          "one record (several, or a folder of them, go with --spectrum)"});
   bp::motion::MotionRequest req;
-  req.source = source;
   req.dt_s = dt;
   if (format == "auto") req.format = bp::motion::Format::kAuto;
   else if (format == "at2") req.format = bp::motion::Format::kAt2;
@@ -380,11 +382,19 @@ int cmd_motion(const std::string& source, const std::string& format, const std::
   const auto u = bp::motion::parse_accel_units(units);
   if (!u) throw bp::InputError({"command line", 0, "--units", units, "expected g, m/s2, cm/s2 (gal), in/s2 or ft/s2"});
   req.units = *u;
-  const auto m = bp::motion::read_motion(req);
-  if (spectrum) return bp::cli::write_spectrum(m, damping, out, force);
+  if (spectrum) {
+    std::vector<bp::motion::GroundMotion> records;
+    for (const auto& source : bp::cli::expand_sources(sources)) {
+      req.source = source;
+      records.push_back(bp::motion::read_motion(req));
+    }
+    return bp::cli::write_spectrum(records, damping, out, force);
+  }
   if (!out.empty() || force)
     throw bp::InputError({"command line", 0, out.empty() ? "--force" : "--out", out,
                           "--out and --force go with --spectrum (without it nothing is written)"});
+  req.source = sources[0];
+  const auto m = bp::motion::read_motion(req);
   const double g = bp::units::kStandardGravity_m_s2;
   fmt::print("source:      {}\n", m.source);
   if (!m.description.empty()) fmt::print("description: {}\n", m.description);
@@ -478,20 +488,24 @@ bp::cli::Subcommand add_verify(CLI::App& app) {
 
 bp::cli::Subcommand add_motion(CLI::App& app) {
   struct Args {
-    std::string source, format = "auto", units = "g", out;
+    std::vector<std::string> sources;
+    std::string format = "auto", units = "g", out;
     double dt = 0.0, damping = 0.05;
     bool spectrum = false, force = false;
   };
   auto a = std::make_shared<Args>();
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
                                               "without an argument, the list of built-in records");
-  motion->add_option("SOURCE", a->source, "A record file or builtin:NAME[?key=value&...]");
+  motion->add_option("SOURCE", a->sources,
+                     "A record file or builtin:NAME[?key=value&...]; with --spectrum several, or a folder of *.at2 "
+                     "records (a suite: its median spectrum too)");
   motion->add_option("--format", a->format, "auto | at2 | two-column | single-column");
   motion->add_option("--units", a->units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
   motion->add_option("--dt", a->dt, "Time step of a single-column file, s");
   motion->add_flag("--spectrum", a->spectrum,
                    "Its linear elastic response spectrum (Sa, Sd at 120 periods from 0.02 to 10 s, exact for a_g "
-                   "linear between samples): spectrum.csv and spectrum.png in --out");
+                   "linear between samples), and for a suite the median, 16 and 84 % and log-std: spectrum.csv "
+                   "(a suite's records in spectra.csv) and spectrum.png in --out");
   auto* damping = motion->add_option("--damping", a->damping, "Damping ratio of the spectrum's oscillators")
                       ->capture_default_str();
   motion->add_option("--out", a->out, "With --spectrum: results folder (default: a new folder named after the record)");
@@ -500,7 +514,7 @@ bp::cli::Subcommand add_motion(CLI::App& app) {
             if (damping->count() > 0 && !a->spectrum)
               throw bp::InputError({"command line", 0, "--damping", fmt::format("{}", a->damping),
                                     "--damping goes with --spectrum"});
-            return cmd_motion(a->source, a->format, a->units, a->dt, a->spectrum, a->damping, a->out, a->force);
+            return cmd_motion(a->sources, a->format, a->units, a->dt, a->spectrum, a->damping, a->out, a->force);
           }};
 }
 

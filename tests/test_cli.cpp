@@ -729,3 +729,40 @@ TEST_F(Cli, FragilityFitsAStripesFileAndRefusesOneWithoutAFit) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, MotionSpectraOfASuiteGiveTheirMedian) {
+  auto r = run({"motion", "builtin:synthetic", "builtin:synthetic?seed=7", "builtin:synthetic?seed=11", "--spectrum",
+                "--out", "suite"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("3 records: response spectra"), std::string::npos) << r.out;
+  std::istringstream all(bptest::slurp(work_ / "suite" / "spectra.csv")), med(bptest::slurp(work_ / "suite" / "spectrum.csv"));
+  std::string line;
+  std::getline(all, line);
+  EXPECT_EQ(line, "record,period_s,sa_g,psa_m_s2,psv_m_s,sd_m,peak_time_s");
+  std::vector<std::vector<double>> sa(3);  // per record, per period
+  for (int rec = 0; rec < 3; ++rec)
+    for (int i = 0; i < 120 && std::getline(all, line); ++i) {
+      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+      sa[rec].push_back(std::stod(line.substr(c2 + 1, c3 - c2 - 1)));
+    }
+  std::getline(med, line);
+  EXPECT_EQ(line, "period_s,records,median_sa_g,p16_sa_g,p84_sa_g,log_std_sa");
+  for (int i = 0; i < 120; ++i) {
+    ASSERT_TRUE(std::getline(med, line));
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+    std::vector<double> three = {sa[0][i], sa[1][i], sa[2][i]};
+    std::sort(three.begin(), three.end());
+    EXPECT_EQ(v[1], 3.0);
+    EXPECT_DOUBLE_EQ(v[2], three[1]) << "period " << v[0];
+  }
+  EXPECT_EQ(run({"motion", "builtin:synthetic", "builtin:quiet"}).status, 2) << "two records without --spectrum";
+  r = run({"motion", ".", "--spectrum", "--out", "none"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("*.at2"), std::string::npos) << r.err;
+}
+
+}  // namespace
