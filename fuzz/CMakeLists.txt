@@ -12,7 +12,7 @@ set(BRIDGEPOUND_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recov
 target_compile_options(bridgepound PRIVATE -fsanitize=fuzzer-no-link ${BRIDGEPOUND_FUZZ_SANITIZERS})
 target_link_options(bridgepound INTERFACE ${BRIDGEPOUND_FUZZ_SANITIZERS})
 
-foreach(target motion bridge study journal export)
+foreach(target motion bridge study journal export stripes)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bridgepound bridgepound_warnings)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${BRIDGEPOUND_FUZZ_SANITIZERS})

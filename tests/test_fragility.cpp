@@ -84,7 +84,9 @@ TEST(Fragility, StripesWithoutAFiniteFitAreRefused) {
   const S none = {{0.1, 10, 0}, {0.5, 10, 0}}, all = {{0.1, 10, 10}, {0.5, 10, 10}};
   const S separated = {{0.1, 10, 0}, {0.2, 10, 0}, {0.5, 10, 10}}, one = {{0.3, 10, 4}};
   const S falling = {{0.1, 10, 8}, {0.3, 10, 5}, {0.5, 10, 2}}, bad = {{-1.0, 10, 2}, {0.5, 10, 5}};
-  for (const S& s : {none, all, separated, one, falling, bad})
+  // Failures only in the middle (found by fuzz_stripes, finding F1): the best curve is flat.
+  const S middle = {{5.0, 10, 0}, {0.2, 10, 0}, {1.0, 10, 2}};
+  for (const S& s : {none, all, separated, one, falling, bad, middle})
     EXPECT_THROW(fr::fit_lognormal(s, "stripes.csv"), bridgepound::InputError) << s.size() << " stripes";
 }
 

@@ -122,10 +122,18 @@ Fit fit_lognormal(const std::vector<Stripe>& s, const std::string& source) {
     if (std::abs(step * da) <= 1e-14 * (1.0 + std::abs(a)) && std::abs(step * db) <= 1e-14 * (1.0 + std::abs(b))) break;
     if (!(b < 1e8)) fail("stripes whose likelihood grows without bound as beta -> 0 (the failures separate)");
   }
+  if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(l))
+    fail("stripes whose likelihood the fit could not follow to a maximum (values beyond double range)");
   if (!(b > 0.0))
     fail("failures that grow with intensity: the fit's slope is not positive (fewer failures at higher intensity)");
   fit.beta = 1.0 / b;
   fit.theta = std::exp(-a / b);
+  // The slope tending to 0 (failures that do not grow with intensity, the best curve flat):
+  // beta beyond 100 is a curve flat over 40 decades, and theta follows it out of range.
+  if (!(fit.beta <= 100.0) || !std::isfinite(fit.theta) || !(fit.theta > 0.0))
+    fail(fmt::format("failures that grow with intensity: the best lognormal here is flat (beta {:.3g}, theta {:.3g}): "
+                     "no fragility curve",
+                     fit.beta, fit.theta));
   // cov(a, b) = I^-1; ln theta = -a / b, beta = 1 / b (delta method).
   const double det = i_aa * i_bb - i_ab * i_ab;
   const double c_aa = i_bb / det, c_ab = -i_ab / det, c_bb = i_aa / det;
