@@ -145,18 +145,18 @@ int write_spectrum(const std::vector<motion::GroundMotion>& records, double zeta
     fmt::print("{}: response spectrum, damping ratio {:g}, PGA {:.4f} g\n", first.source, zeta, first.pga_m_s2() / g);
     fmt::print("  peak Sa {:.4f} g at T = {:.3g} s\n", peak.psa_m_s2 / g, peak.period_s);
     fmt::print("      T (s)     Sa (g)     Sd (m)\n");
-    for (const double T : shown) {
-      const auto one = motion::response_spectrum(first, zeta, {T});
-      fmt::print("  {:9.3g} {:10.4f} {:10.4g}\n", T, one[0].psa_m_s2 / g, one[0].sd_m);
-    }
+    for (const auto& p : motion::response_spectrum(first, zeta, shown))
+      fmt::print("  {:9.3g} {:10.4f} {:10.4g}\n", p.period_s, p.psa_m_s2 / g, p.sd_m);
   } else {
     fmt::print("{} records: response spectra, damping ratio {:g}\n", records.size(), zeta);
     fmt::print("      T (s)  median Sa (g)    16 %     84 %   log-std\n");
-    for (const double T : shown) {
+    std::vector<std::vector<motion::SpectrumPoint>> at_shown;
+    for (const auto& r : records) at_shown.push_back(motion::response_spectrum(r, zeta, shown));
+    for (std::size_t i = 0; i < shown.size(); ++i) {
       std::vector<double> sa;
-      for (const auto& r : records) sa.push_back(motion::response_spectrum(r, zeta, {T})[0].psa_m_s2 / g);
+      for (const auto& one : at_shown) sa.push_back(one[i].psa_m_s2 / g);
       const auto s = core::spread(sa);
-      fmt::print("  {:9.3g} {:14.4f} {:8.4f} {:8.4f} {:9.3f}\n", T, s.median, s.p16, s.p84, s.log_std);
+      fmt::print("  {:9.3g} {:14.4f} {:8.4f} {:8.4f} {:9.3f}\n", shown[i], s.median, s.p16, s.p84, s.log_std);
     }
   }
   fmt::print("  {} periods from {:g} to {:g} s in {}/spectrum.csv{}\n", periods.size(), periods.front(), periods.back(),

@@ -2,6 +2,7 @@
 
 #include "bridgepound/fragility/fragility.hpp"
 
+#include <boost/math/special_functions/erf.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -77,9 +78,7 @@ Fit fit_lognormal(const std::vector<Stripe>& s, const std::string& source) {
   for (const auto& x : s) {
     const double f = std::clamp((static_cast<double>(x.failures) + 0.5) / (static_cast<double>(x.count) + 1.0), 1e-3,
                                 1.0 - 1e-3);
-    // probit by Newton on Phi(y) = f
-    double y = 0.0;
-    for (int i = 0; i < 60; ++i) y -= (cdf(y) - f) / pdf(y);
+    const double y = -std::numbers::sqrt2 * boost::math::erfc_inv(2.0 * f);  // probit(f)
     const double lx = std::log(x.intensity), wt = static_cast<double>(x.count);
     sx += wt * lx, sy += wt * y, sxx += wt * lx * lx, sxy += wt * lx * y, w += wt;
   }
@@ -108,16 +107,15 @@ Fit fit_lognormal(const std::vector<Stripe>& s, const std::string& source) {
     // taken whole (the quadratic region: comparing likelihoods there compares rounding);
     // elsewhere halved until the likelihood does not fall.
     const double gain = 0.5 * (ua * da + ub * db);
-    double step = 1.0, na = a + da, nb = b + db;
+    double step = 1.0, na = a + da, nb = b + db, nl = log_likelihood(s, na, nb);
     if (gain > 1e-12 * (1.0 + std::abs(l))) {
-      double nl = log_likelihood(s, na, nb);
       while (!(nl >= l) && step > 1e-10) {
         step *= 0.5, na = a + step * da, nb = b + step * db;
         nl = log_likelihood(s, na, nb);
       }
       if (!(nl >= l)) break;  // (no ascent left to take)
     }
-    a = na, b = nb, l = log_likelihood(s, a, b);
+    a = na, b = nb, l = nl;
     fit.iterations = it;
     if (std::abs(step * da) <= 1e-14 * (1.0 + std::abs(a)) && std::abs(step * db) <= 1e-14 * (1.0 + std::abs(b))) break;
     if (!(b < 1e8)) fail("stripes whose likelihood grows without bound as beta -> 0 (the failures separate)");

@@ -50,9 +50,6 @@ void Engine::refresh_recurrence_loads(std::uint32_t mask, Recurrence& f) {
       for (int i = 0; i < r; ++i) f.node_v[nd][N + 2][i] = qd1(i);
     }
   }
-  f.ngap = 0, f.e0 = 0.0, f.has_forces = false, f.has_dampers = false, f.has_coupled_dashpots = false;
-  std::memset(f.Q, 0, sizeof f.Q), std::memset(f.l, 0, sizeof f.l), std::memset(f.pf, 0, sizeof f.pf);
-  std::memset(f.dash, 0, sizeof f.dash), std::memset(f.Dd, 0, sizeof f.Dd), std::memset(f.D, 0, sizeof f.D);
   recurrence_energy(mask, sys, f);
   recurrence_switches(mask, sys, f);
   build_lanes(f);
@@ -121,6 +118,10 @@ void Engine::recurrence_energy(std::uint32_t mask, const StateSystem& sys, Recur
   // The deck, the masses, the stored energy's quadratic form, the dashpots' and dampers'
   // powers and the tracked rates, from the state's links.
   const int r = sys.r;
+  // (Sums from zero: a refresh forms them again on a recurrence already built.)
+  f.ngap = 0, f.e0 = 0.0, f.has_forces = false, f.has_dampers = false, f.has_coupled_dashpots = false;
+  std::memset(f.Q, 0, sizeof f.Q), std::memset(f.l, 0, sizeof f.l), std::memset(f.pf, 0, sizeof f.pf);
+  std::memset(f.dash, 0, sizeof f.dash), std::memset(f.Dd, 0, sizeof f.Dd), std::memset(f.D, 0, sizeof f.D);
   f.deck = sys.group[m_.deck];
   f.deck_off = sys.s0(m_.deck);
   for (int j = 0; j < r; ++j) f.mr[j] = sys.mr(j);

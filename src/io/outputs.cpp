@@ -60,28 +60,36 @@ constexpr const char* kEventsHeader =
     "t_s,side,kind,closing_speed_m_s,deck_v_before_m_s,abut_v_before_m_s,"
     "deck_v_after_m_s,abut_v_after_m_s,dissipated_J,deck_loss_J\n";
 
-/// One line of events.csv (the abutments' velocities only where impacts move them): each
-/// value as fmt's "{}" writes it, compiled, straight into the buffer.
+/// The longest text fmt's "{}" writes for a double (shortest round trip), and a separator.
+constexpr std::size_t kValueChars = 25;
+
+/// `value` as fmt's "{}" writes it, compiled, at p, then `after`; returns the end.
+char* put_value(char* p, double value, char after) {
+  p = fmt::format_to(p, FMT_COMPILE("{}"), value);
+  *p++ = after;
+  return p;
+}
+
+/// One line of events.csv (the abutments' velocities only where impacts move them), straight
+/// into the buffer.
 void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts) {
   const std::string_view side = model::side_name(e.side), kind = integrate::event_kind_name(e.kind);
   const std::size_t at = b.size();
-  b.resize(at + 8 * 25 + side.size() + kind.size() + 4);  // (8 values of <= 24 characters, 9 separators)
+  b.resize(at + 8 * kValueChars + side.size() + kind.size() + 4);  // (8 values, 9 separators)
   char* p = b.data() + at;
-  auto put = [&p](double value, char after) {
-    p = fmt::format_to(p, FMT_COMPILE("{}"), value);
-    *p++ = after;
-  };
   auto text = [&p](std::string_view t) {
     for (char c : t) *p++ = c;
     *p++ = ',';
   };
-  put(e.t_s, ','), text(side), text(kind), put(e.closing_speed_m_s, ','), put(e.deck_v_before_m_s, ',');
+  p = put_value(p, e.t_s, ',');
+  text(side), text(kind);
+  p = put_value(p, e.closing_speed_m_s, ','), p = put_value(p, e.deck_v_before_m_s, ',');
   if (impacts) p = fmt::format_to(p, FMT_COMPILE("{}"), e.abut_v_before_m_s);
   *p++ = ',';
-  put(e.deck_v_after_m_s, ',');
+  p = put_value(p, e.deck_v_after_m_s, ',');
   if (impacts) p = fmt::format_to(p, FMT_COMPILE("{}"), e.abut_v_after_m_s);
   *p++ = ',';
-  put(e.dissipated_J, ','), put(e.deck_loss_J, '\n');
+  p = put_value(p, e.dissipated_J, ','), p = put_value(p, e.deck_loss_J, '\n');
   b.resize(static_cast<std::size_t>(p - b.data()));
 }
 
@@ -108,17 +116,13 @@ HistoryCsv::~HistoryCsv() = default;
 void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_energy_J,
                      const integrate::Energy& e) {
   // Each value as fmt's "{}" writes it (the shortest text that reads back to the same
-  // double), compiled and into the buffer directly: at most 24 characters and a separator.
+  // double), straight into the buffer.
   auto& b = impl_->w.buf();
   const int n = impl_->n, d = impl_->d;
-  constexpr std::size_t kMaxValue = 25;
   const std::size_t at = b.size();
-  b.resize(at + kMaxValue * static_cast<std::size_t>(2 * n + 10));
+  b.resize(at + kValueChars * static_cast<std::size_t>(2 * n + 10));
   char* p = b.data() + at;
-  auto put = [&p](double value, char after) {
-    p = fmt::format_to(p, FMT_COMPILE("{}"), value);
-    *p++ = after;
-  };
+  auto put = [&p](double value, char after) { p = put_value(p, value, after); };
   put(t_s, ','), put(x[d], ','), put(v[d], ','), put(deck_energy_J, ',');
   for (int i = 0; i < n; ++i)
     if (i != d) put(x[i], ','), put(v[i], ',');
