@@ -116,6 +116,10 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp
     fmt::print("; left abutment {} ({})", u.force(p.left.spring_N), impacts ? "soil spring" : "spring");
     if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.left.damper_N));
     fmt::print("\n");
+    if (p.pier_yield)
+      fmt::print("  pier: {} (yield at {}); ductility {:.4g}, residual displacement {}, plastic work {}\n",
+                 p.pier_yield->yielded ? "yielded" : "elastic", u.length(p.pier_yield->yield_displacement_m),
+                 p.pier_yield->ductility, u.length(p.pier_yield->residual_displacement_m), u.energy(e.plastic_J));
     if (impacts) {
       fmt::print("  largest impact: closing speed {}, impulse on the deck {}\n", u.velocity(*p.max_closing_speed_m_s),
                  u.impulse(*p.max_impact_impulse_N_s));

@@ -78,6 +78,10 @@ const std::map<std::string, std::string>& keyword_keys() {
       {"pier_stiffness", "pier.stiffness"},
       {"pier_damping_ratio", "pier.damping_ratio"},
       {"pier_damping", "pier.damping"},
+      {"pier_law", "pier.law"},
+      {"pier_yield_force", "pier.yield_force"},
+      {"pier_yield_displacement", "pier.yield_displacement"},
+      {"pier_post_yield_ratio", "pier.post_yield_ratio"},
       {"gap", "abutments.gap"},
       {"abutment_stiffness", "abutments.stiffness"},
       {"abutment_tension_stiffness", "abutments.tension_stiffness"},
@@ -464,6 +468,9 @@ py::dict bridge_dict(const bp::model::BridgeSpec& b) {
   d["pier_stiffness_N_m"] = b.pier_stiffness_N_per_m;
   d["pier_damping_N_s_m"] = b.pier_damping();
   d["pier_damping_ratio"] = optional(b.pier_damping_ratio);
+  d["pier_law"] = bp::model::pier_law_name(b.pier_law);
+  d["pier_yield_force_N"] = optional(b.pier_yield_force_N);
+  d["pier_post_yield_ratio"] = b.pier_post_yield_ratio;
   d["left"] = side_dict(b.left);
   d["right"] = side_dict(b.right);
   d["equivalent_damper"] = b.damper == bp::model::DamperVariant::kPlain ? "plain" : "compression-only";
@@ -553,7 +560,8 @@ PYBIND11_MODULE(bridgepound, m) {
       "bridge", [](const py::kwargs& kwargs) { return make_bridge(kwargs); },
       "A bridge from keyword arguments, checked exactly as a bridge file is. Keywords (values are "
       "SI numbers or strings with a unit, e.g. gap=\"1 in\"): title, deck_mass, pier_stiffness, "
-      "pier_damping_ratio, pier_damping, gap, abutment_stiffness, abutment_tension_stiffness, "
+      "pier_damping_ratio, pier_damping, pier_law, pier_yield_force, pier_yield_displacement, "
+      "pier_post_yield_ratio, gap, abutment_stiffness, abutment_tension_stiffness, "
       "abutment_mass, abutment_damping, restitution, equivalent_damping, equivalent_damping_ratio, "
       "equivalent_damping_basis, equivalent_damper, motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
       "scale, duration, pad, initial_deck_displacement, initial_deck_velocity, "

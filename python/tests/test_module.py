@@ -179,6 +179,21 @@ class KeywordBridges(Base):
         # None leaves a keyword out.
         self.assertIsNone(bp.bridge(**dict(EXAMPLE_KWARGS, restitution=None)).to_dict()["left"]["restitution"])
 
+    def test_a_yielding_pier(self):
+        kw = dict(EXAMPLE_KWARGS, pier_law="bilinear", pier_yield_displacement="1 in", pier_post_yield_ratio=0.02,
+                  scale=2, duration=5)
+        b = bp.bridge(**kw)
+        d = b.to_dict()
+        self.assertEqual(d["pier_law"], "bilinear")
+        self.assertTrue(close(d["pier_yield_force_N"], 4.93e7 * 0.0254))
+        s = bp.run(b, 1, history=False)["summary"]
+        self.assertGreater(s["pier"]["ductility"], 1.0)
+        self.assertGreater(s["energy"]["plastic_J"], 0.0)
+        self.assertTrue(close(s["pier"]["plastic_work_J"], s["energy"]["plastic_J"]))
+        with self.assertRaises(bp.InputError) as cm:
+            bp.bridge(**dict(EXAMPLE_KWARGS, pier_yield_force=1e6))  # the elastic law: it could not take effect
+        self.assertIn("pier.yield_force", str(cm.exception))
+
 
 class Errors(Base):
     def write(self, name, text):

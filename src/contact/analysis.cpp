@@ -82,7 +82,11 @@ ContactAnalysis analyze_contact(const model::BridgeSpec& bridge, ContactLaw law,
             "(analysis.dt sets only its output grid)",
             it->second.file, it->second.line > 0 ? fmt::format(":{}", it->second.line) : std::string(), key,
             contact_law_name(law)));
-    a.contact = build_contact_model(bridge, law);
+    try {
+      a.contact = build_contact_model(bridge, law);
+    } catch (const InputError& e) {
+      throw run::with_origin(bridge, e);
+    }
     b.model = a.contact.model;
     b.record = motion::RecordInfo::of(record);
     try {

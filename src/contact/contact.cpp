@@ -157,6 +157,14 @@ ContactModel contact_model(const model::Model& base, ContactLaw law, double stif
 ContactModel build_contact_model(const model::BridgeSpec& bridge, ContactLaw law) {
   if (law == ContactLaw::kClassical)
     throw std::logic_error("build_contact_model: the classical law runs the model-2 engine");
+  if (bridge.pier_yield_force_N) {
+    // (the adaptive integrator has no events to locate a yield or an unloading at)
+    const char* key = bridge.origins.count("pier.yield_force") ? "pier.yield_force" : "pier.yield_displacement";
+    throw InputError({"", 0, key, fmt::format("{} N", *bridge.pier_yield_force_N),
+                      fmt::format("a linear pier with --contact {}: a yielding pier runs with the classical law "
+                                  "(models 1, 2 and 3) only",
+                                  contact_law_name(law))});
+  }
   ContactModel c;
   c.model = model::build_model(bridge, model::ModelKind::kClassicalImpact);
   c.law = law;

@@ -130,6 +130,24 @@ model::Model opensees_model(const model::Model& m, const model::BridgeSpec& b, d
   return o;
 }
 
+/// The pier's material: Elastic, or yielding ElasticPP (E, epsyP = u_y) or Steel01 (F_y, E0,
+/// b; no isotropic hardening), each bridgepound's law exactly (a zeroLength's strain is its
+/// deformation).
+Material pier_material(const model::BridgeSpec& b, int tag) {
+  const double kp = b.pier_stiffness_N_per_m;
+  if (!b.pier_yield_force_N) return {tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}};
+  const double fy = *b.pier_yield_force_N, hr = b.pier_post_yield_ratio;
+  if (b.pier_law == model::PierLaw::kElastoplastic)
+    return {tag, "ElasticPP", {kp, fy / kp},
+            {fmt::format("pier spring, elastic-perfectly plastic: k_p = {} N/m, F_y = {} N (ElasticPP E epsyP, "
+                         "epsyP = u_y = F_y / k_p)",
+                         num(kp), num(fy))}};
+  return {tag, "Steel01", {fy, kp, hr},
+          {fmt::format("pier spring, bilinear with kinematic hardening: F_y = {} N, k_p = {} N/m, b = {} (Steel01 "
+                       "Fy E0 b, no isotropic hardening)",
+                       num(fy), num(kp), num(hr))}};
+}
+
 struct Context {
   const model::BridgeSpec& bridge;
   const model::Model& model;
@@ -152,6 +170,12 @@ void parameters_header(const Context& c, Plan& p, double kc, double xi_l, double
   add(h, "Parameters (SI: kg, m, s, N)");
   add(h, "  deck mass                      m_d  = {} kg", num(b.deck_mass_kg));
   add(h, "  pier stiffness                 k_p  = {} N/m", num(b.pier_stiffness_N_per_m));
+  if (b.pier_yield_force_N) {
+    add(h, "  pier yield force               F_y  = {} N (u_y = {} m; {})", num(*b.pier_yield_force_N),
+        num(b.pier_yield_displacement()), model::pier_law_name(b.pier_law));
+    if (b.pier_law == model::PierLaw::kBilinear)
+      add(h, "  pier post-yield ratio          b    = {}", num(b.pier_post_yield_ratio));
+  }
   const double cp = b.pier_damping();
   if (b.pier_damping_ratio)
     add(h, "  pier damping                   c_p  = {} N s/m  (2 zeta sqrt(k_p m_d), zeta = {})", num(cp),
@@ -235,11 +259,13 @@ Plan plan_gap_models(const Context& c) {
   Plan p;
   auto& h = p.header;
   if (damper) {
-    add(h, "bridgepound model 3 (equivalent-damper) as an OpenSees model: the deck (one mass) on a linear pier");
+    add(h, "bridgepound model 3 (equivalent-damper) as an OpenSees model: the deck (one mass) on a {} pier",
+        c.bridge.pier_yield_force_N ? "yielding" : "linear");
     add(h, "spring and dashpot; at each abutment a spring behind the gap with a viscous damper in parallel,");
     add(h, "both acting only while the gap is closed (physics.md, Model 3).");
   } else {
-    add(h, "bridgepound model 1 (gap-spring) as an OpenSees model: the deck (one mass) on a linear pier spring");
+    add(h, "bridgepound model 1 (gap-spring) as an OpenSees model: the deck (one mass) on a {} pier spring",
+        c.bridge.pier_yield_force_N ? "yielding" : "linear");
     add(h, "and dashpot; at each abutment a linear spring that acts only while the gap is closed");
     add(h, "(physics.md, Model 1).");
   }
@@ -253,8 +279,7 @@ Plan plan_gap_models(const Context& c) {
   int tag = 0;
   Element pier{1, kGroundNode, kDeckNode, {}, {}};
   add(pier.note, "pier: ground (iNode {}) to deck (jNode {}); deformation = x_deck", kGroundNode, kDeckNode);
-  const double kp = m.ground_springs.at(0).stiffness_pos_N_per_m;
-  p.materials.push_back({++tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}});
+  p.materials.push_back(pier_material(c.bridge, ++tag));
   pier.mats.push_back(tag);
   if (!m.ground_dashpots.empty()) {
     const double cp = m.ground_dashpots[0].damping_N_s_per_m;
@@ -325,8 +350,7 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
   int tag = 0;
   Element pier{1, kGroundNode, kDeckNode, {}, {}};
   add(pier.note, "pier: ground (iNode {}) to deck (jNode {}); deformation = x_deck", kGroundNode, kDeckNode);
-  const double kp = b.pier_stiffness_N_per_m;
-  p.materials.push_back({++tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}});
+  p.materials.push_back(pier_material(b, ++tag));
   pier.mats.push_back(tag);
   const double cp = b.pier_damping();
   if (cp > 0.0) {

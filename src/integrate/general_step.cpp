@@ -207,6 +207,7 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
   out.energy.kinetic_J = kinetic(k.v);
   out.energy.strain_J = strain(mask, k.x);
   out.final_deck_energy_J = deck_energy(k);
+  out.final_offsets_m = offsets_;
   if (track_all_) {
     for (int i = 0; i < n_; ++i) {
       const bool deck = i == m_.deck;

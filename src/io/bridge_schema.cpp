@@ -105,11 +105,66 @@ void read_deck(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
 }
 
-/// [pier]: its stiffness and damping (a ratio or a coefficient).
+/// [pier]'s law and yield: a force or a displacement (F_y = k_p u_y), and, bilinear, the
+/// post-yield ratio. A yield value for the elastic law (or a ratio for the elastoplastic)
+/// could not take effect: an error.
+void read_pier_yield(const Reader& r, const toml::table& pier, model::BridgeSpec& b) {
+  const toml::node* law = pier.get("law");
+  const toml::node* fy = pier.get("yield_force");
+  const toml::node* uy = pier.get("yield_displacement");
+  const toml::node* hr = pier.get("post_yield_ratio");
+  if (law) {
+    const std::string v = r.string(*law, "pier.law");
+    if (v == "elastic") b.pier_law = model::PierLaw::kElastic;
+    else if (v == "elastoplastic") b.pier_law = model::PierLaw::kElastoplastic;
+    else if (v == "bilinear") b.pier_law = model::PierLaw::kBilinear;
+    else r.fail(law, "pier.law", "expected \"elastic\" (the default), \"elastoplastic\" or \"bilinear\"");
+  }
+  const bool yields = b.pier_law != model::PierLaw::kElastic;
+  const char* law_text = law ? "pier.law = \"elastic\"" : "the default pier.law, \"elastic\"";
+  for (const auto& [n, key] : {std::pair{fy, "pier.yield_force"}, std::pair{uy, "pier.yield_displacement"}})
+    if (n && !yields)
+      r.fail(n, key, fmt::format("a yielding pier: with {} it has no effect (give pier.law = \"elastoplastic\" or "
+                                 "\"bilinear\")", law_text));
+  if (fy && uy) r.fail(uy, "pier.yield_displacement", "give yield_force or yield_displacement, not both");
+  if (yields && !fy && !uy)
+    missing(r, "pier.yield_force", fmt::format("the yield force of the {} pier (N): give pier.yield_force or "
+                                               "pier.yield_displacement", model::pier_law_name(b.pier_law)));
+  if (yields && !(b.pier_stiffness_N_per_m > 0.0))
+    r.fail(law, "pier.law", "a pier with stiffness > 0 (a yielding pier of stiffness 0 has no elastic range)");
+  if (fy) {
+    const double v = r.number(*fy, "pier.yield_force", units::kForce);
+    at_most(r, fy, "pier.yield_force", v, limits::kForce_N, units::kForce);
+    if (!(v > 0.0)) r.fail(fy, "pier.yield_force", "expected a yield force > 0");
+    b.pier_yield_force_N = v;
+  }
+  if (uy) {
+    const double v = r.number(*uy, "pier.yield_displacement", units::kLength);
+    at_most(r, uy, "pier.yield_displacement", v, limits::kGap_m, units::kLength);
+    if (!(v > 0.0)) r.fail(uy, "pier.yield_displacement", "expected a yield displacement > 0");
+    b.pier_yield_force_N = b.pier_stiffness_N_per_m * v;
+  }
+  if (hr && b.pier_law != model::PierLaw::kBilinear)
+    r.fail(hr, "pier.post_yield_ratio",
+           fmt::format("pier.law = \"bilinear\": the {} pier has no post-yield stiffness",
+                       model::pier_law_name(b.pier_law)));
+  if (b.pier_law == model::PierLaw::kBilinear) {
+    if (!hr)
+      missing(r, "pier.post_yield_ratio", "the bilinear pier's post-yield stiffness as a fraction of its stiffness "
+                                          "(pier.post_yield_ratio, 0 <= b < 1; a few per cent for RC columns)");
+    const double v = r.number(*hr, "pier.post_yield_ratio", units::kDimensionless);
+    if (!(v >= 0.0 && v < 1.0))
+      r.fail(hr, "pier.post_yield_ratio", "expected 0 <= b < 1 (the post-yield stiffness as a fraction of k_p)");
+    b.pier_post_yield_ratio = v;
+  }
+}
+
+/// [pier]: its stiffness and damping (a ratio or a coefficient), and its yield.
 void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   const toml::table* pier = table_at(r, root, "pier", "pier");
   if (!pier) missing(r, "pier.stiffness", "the pier stiffness (N/m) in [pier]");
-  check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping"});
+  check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping", "law", "yield_force",
+                                  "yield_displacement", "post_yield_ratio"});
   for (const auto& [k, v] : *pier) b.origins["pier." + std::string(k.str())] = r.origin(v);
   const toml::node* ps = pier->get("stiffness");
   if (!ps) missing(r, "pier.stiffness", "the pier stiffness (N/m)");
@@ -130,6 +185,7 @@ void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
     if (c < 0.0) r.fail(pc, "pier.damping", "expected a damping coefficient >= 0");
     b.pier_damping_N_s_per_m = c;
   }
+  read_pier_yield(r, *pier, b);
 }
 
 /// [abutments], [abutments.left], [abutments.right]: the common values, then each side's.

@@ -292,6 +292,15 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
       b.pier_damping_N_s_per_m ? from("pier.damping")
       : b.pier_damping_ratio   ? "2 zeta sqrt(k_p m_d) from pier.damping_ratio"
                                : "default (no pier damping)");
+  put("pier.law", model::pier_law_name(b.pier_law), "", from("pier.law"));
+  if (b.pier_yield_force_N) {
+    put("pier.yield_force", *b.pier_yield_force_N, "N",
+        b.origins.count("pier.yield_force") ? from("pier.yield_force") : "k_p u_y from pier.yield_displacement");
+    put("pier.yield_displacement", b.pier_yield_displacement(), "m",
+        b.origins.count("pier.yield_displacement") ? from("pier.yield_displacement") : "F_y / k_p from pier.yield_force");
+    if (b.pier_law == model::PierLaw::kBilinear)
+      put("pier.post_yield_ratio", b.pier_post_yield_ratio, "", from("pier.post_yield_ratio"));
+  }
   for (const char* side : {"left", "right"}) {
     const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
     const std::string p = std::string("abutments.") + side + ".";
@@ -449,6 +458,16 @@ nlohmann::json summary_json(const run::Analysis& a) {
     json peaks = {{"pier_spring_N", p.pier_spring_N}, {"pier_damper_N", p.pier_damper_N},
                   {"left_abutment", side(p.left)}, {"right_abutment", side(p.right)},
                   {"deck_max_velocity_m_s", std::max(std::abs(r.v_max_m_s[a.model.deck]), std::abs(r.v_min_m_s[a.model.deck]))}};
+    if (p.pier_yield) {
+      const run::PierYield& y = *p.pier_yield;
+      j["pier"] = {{"yield_displacement_m", y.yield_displacement_m},
+                   {"yielded", y.yielded},
+                   {"ductility", y.ductility},
+                   {"residual_displacement_m", y.residual_displacement_m},
+                   {"plastic_work_J", e.plastic_J},
+                   {"note", "ductility = peak |x_deck| / u_y; residual = where the pier's force is 0 at the end, "
+                            "(1 - b) x_p; pier_spring_N is the backbone's force at the peak (F_y + b k_p (peak - u_y))"}};
+    }
     if (impacts) {
       peaks["max_impact_impulse_N_s"] = opt(p.max_impact_impulse_N_s);
       peaks["max_closing_speed_m_s"] = opt(p.max_closing_speed_m_s);

@@ -23,10 +23,23 @@ const char* damping_basis_name(DampingBasis basis) {
   return "?";
 }
 
+const char* pier_law_name(PierLaw law) {
+  switch (law) {
+    case PierLaw::kElastic: return "elastic";
+    case PierLaw::kElastoplastic: return "elastoplastic";
+    case PierLaw::kBilinear: return "bilinear";
+  }
+  return "?";
+}
+
 double BridgeSpec::pier_damping() const {
   if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
   if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);
   return 0.0;
+}
+
+double BridgeSpec::pier_yield_displacement() const {
+  return pier_yield_force_N && pier_stiffness_N_per_m > 0.0 ? *pier_yield_force_N / pier_stiffness_N_per_m : 0.0;
 }
 
 }  // namespace bridgepound::model

@@ -46,6 +46,20 @@ void require(const BridgeSpec& bridge, bool present, const char* side, const cha
                         " for both sides, or abutments." + side + "." + key + ")"});
 }
 
+/// The pier on dof d: a ground spring k_p; yielding, bilinear with kinematic hardening as
+/// the sum of a spring b k_p and an elastic-perfectly-plastic spring (1 - b) k_p yielding at
+/// (1 - b) F_y (both ends at u_y = F_y / k_p: the bilinear law exactly).
+void add_pier(const BridgeSpec& bridge, int d, Model& m) {
+  const double k = bridge.pier_stiffness_N_per_m;
+  if (!bridge.pier_yield_force_N) {
+    m.ground_springs.push_back({d, k, k});
+    return;
+  }
+  const double b = bridge.pier_post_yield_ratio;
+  m.ground_springs.push_back({d, b * k, b * k});
+  m.plastic_springs.push_back({d, (1.0 - b) * k, (1.0 - b) * *bridge.pier_yield_force_N, 0.0, Side::kRight});
+}
+
 }  // namespace
 
 Model build_model(const BridgeSpec& bridge, ModelKind kind) {
@@ -58,7 +72,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     // One degree of freedom: the deck on its pier, the abutments as gap springs to ground.
     m.masses = {{"deck", bridge.deck_mass_kg}};
     m.deck = 0;
-    m.ground_springs = {{0, bridge.pier_stiffness_N_per_m, bridge.pier_stiffness_N_per_m}};
+    add_pier(bridge, 0, m);
     if (c_pier > 0.0) m.ground_dashpots = {{0, c_pier}};
     const bool damper = kind == ModelKind::kEquivalentDamper;
     // Model 3 without its damper would run as model 1 without a word.
@@ -92,11 +106,9 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
               {"abut_right", *bridge.right.mass_kg}};
   m.deck = 1;
   // Soil springs: compression is x_R > 0 on the right and x_L < 0 on the left.
-  m.ground_springs = {
-      {0, bridge.left.tension_stiffness_N_per_m, bridge.left.stiffness_N_per_m},
-      {1, bridge.pier_stiffness_N_per_m, bridge.pier_stiffness_N_per_m},
-      {2, bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m},
-  };
+  m.ground_springs.push_back({0, bridge.left.tension_stiffness_N_per_m, bridge.left.stiffness_N_per_m});
+  add_pier(bridge, 1, m);
+  m.ground_springs.push_back({2, bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
   if (bridge.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({0, bridge.left.damping_N_s_per_m});
   if (c_pier > 0.0) m.ground_dashpots.push_back({1, c_pier});
   if (bridge.right.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({2, bridge.right.damping_N_s_per_m});

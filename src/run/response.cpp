@@ -39,6 +39,17 @@ Response response(const Analysis& a) {
   out.periods = periods(b, m.kind);
   const int d = m.deck;
   out.pier_spring_N = b.pier_stiffness_N_per_m * r.deck_peak_abs_x_m;
+  if (b.pier_yield_force_N) {
+    PierYield y;
+    const double fy = *b.pier_yield_force_N, hr = b.pier_post_yield_ratio;
+    y.yield_displacement_m = b.pier_yield_displacement();
+    y.ductility = r.deck_peak_abs_x_m / y.yield_displacement_m;
+    y.yielded = r.deck_peak_abs_x_m > y.yield_displacement_m;
+    // model.plastic_springs[0] is the pier's (add_pier), its offset final_offsets_m[0].
+    y.residual_displacement_m = (1.0 - hr) * r.final_offsets_m.at(0);
+    if (y.yielded) out.pier_spring_N = fy + hr * b.pier_stiffness_N_per_m * (r.deck_peak_abs_x_m - y.yield_displacement_m);
+    out.pier_yield = y;
+  }
   out.pier_damper_N = b.pier_damping() * std::max(std::abs(r.v_max_m_s[d]), std::abs(r.v_min_m_s[d]));
   if (m.kind == model::ModelKind::kClassicalImpact) {
     // dofs 0 = left abutment, 2 = right; the fill is x > 0 on the right and x < 0 on the left.

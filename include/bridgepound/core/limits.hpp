@@ -39,6 +39,7 @@ inline constexpr double kMass_kg = 1e12;
 inline constexpr double kStiffness_N_per_m = 1e16;
 inline constexpr double kDamping_N_s_per_m = 1e16;
 inline constexpr double kHertzStiffness_N_per_m1_5 = 1e20;
+inline constexpr double kForce_N = 1e16;
 inline constexpr double kGap_m = 100.0;
 inline constexpr double kDampingRatio = 1e4;
 inline constexpr double kInitialDisplacement_m = 100.0;

@@ -80,6 +80,15 @@ struct Origin {
   long line = 0;
 };
 
+/// The pier's force-deformation law (pier.law).
+enum class PierLaw {
+  kElastic,        ///< k_p x: the source study's
+  kElastoplastic,  ///< elastic-perfectly plastic: k_p x up to +-F_y
+  kBilinear,       ///< bilinear with kinematic hardening: post-yield stiffness b k_p
+};
+/// "elastic", "elastoplastic", "bilinear".
+const char* pier_law_name(PierLaw law);
+
 /// Everything a bridge file says. `file` is kept so later errors can name it.
 struct BridgeSpec {
   std::string file;
@@ -88,6 +97,11 @@ struct BridgeSpec {
   double pier_stiffness_N_per_m = 0.0;
   std::optional<double> pier_damping_N_s_per_m;
   std::optional<double> pier_damping_ratio;
+  /// A yielding pier (a column's lateral force-deformation): its law, F_y, N (set for the
+  /// yielding laws only) and, bilinear, the post-yield stiffness as a fraction b of k_p.
+  PierLaw pier_law = PierLaw::kElastic;
+  std::optional<double> pier_yield_force_N;
+  double pier_post_yield_ratio = 0.0;
   AbutmentSpec left;
   AbutmentSpec right;
   DamperVariant damper = DamperVariant::kPlain;
@@ -115,6 +129,8 @@ struct BridgeSpec {
 
   /// c_p in N s/m: given directly, or 2 zeta sqrt(k_p m_d), or 0.
   double pier_damping() const;
+  /// The pier's yield displacement F_y / k_p, m (0 for a linear pier).
+  double pier_yield_displacement() const;
 };
 
 }  // namespace bridgepound::model

@@ -36,9 +36,25 @@ struct AbutmentResponse {
   double penetration_m = 0.0;
 };
 
+/// A yielding pier's (BridgeSpec::pier_yield_force_N) deformation, m being its peak
+/// |x_d|: ductility m / u_y (u_y = F_y / k_p); the displacement at which its force is 0 at
+/// the end, (1 - b) x_p (where the deck comes to rest once it stops moving, no abutment
+/// touching); the plastic work is the run's Energy::plastic_J.
+struct PierYield {
+  double yield_displacement_m = 0.0;
+  double ductility = 0.0;
+  double residual_displacement_m = 0.0;
+  bool yielded = false;  ///< the peak passed u_y
+};
+
 struct Response {
   Periods periods;
-  double pier_spring_N = 0.0;   ///< k_p max |x_d|
+  /// The pier's force at its peak deformation m on its backbone: k_p m, or yielding
+  /// F_y + b k_p (m - u_y). Exact for a linear or elastic-perfectly-plastic pier; with
+  /// hardening the largest force the pier can have reached (kinematic hardening keeps the
+  /// force within the backbone's two lines).
+  double pier_spring_N = 0.0;
+  std::optional<PierYield> pier_yield;
   double pier_damper_N = 0.0;   ///< c_p max |x_d'|
   AbutmentResponse left, right;
   /// Model 2: the largest impulse on the deck of one impact (m_d |dv_d|, N s), and the
