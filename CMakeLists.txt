@@ -52,6 +52,7 @@ add_library(bridgepound_integrate OBJECT
   src/integrate/elements/spring_dashpot.cpp
   src/integrate/elements/cable.cpp
   src/integrate/elements/elastoplastic_spring.cpp
+  src/integrate/elements/yielding_gap.cpp
 )
 # (-fno-semantic-interposition: the engine's functions are not replaced at run time, so the
 # compiler may inline and specialise them within a file although they are not file-local.)

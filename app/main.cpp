@@ -116,6 +116,10 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp
     fmt::print("; left abutment {} ({})", u.force(p.left.spring_N), impacts ? "soil spring" : "spring");
     if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.left.damper_N));
     fmt::print("\n");
+    for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
+      if (side->backfill_set_m)
+        fmt::print("  {} backfill: {} (set {}, by which its gap has grown)\n", name,
+                   *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m));
     if (p.pier_yield)
       fmt::print("  pier: {} (yield at {}); ductility {:.4g}, residual displacement {}, plastic work {}\n",
                  p.pier_yield->yielded ? "yielded" : "elastic", u.length(p.pier_yield->yield_displacement_m),
@@ -128,8 +132,9 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp
                  u.length(*p.left.displacement_into_fill_m), u.length(*p.left.displacement_away_m));
     }
   }
-  fmt::print("  energy: input {}, damping {}, balance error {:.2e} (relative)\n", u.energy(e.input_J),
-             u.energy(e.damping_J), r.balance_error_rel);
+  fmt::print("  energy: input {}, damping {}{}, balance error {:.2e} (relative)\n", u.energy(e.input_J),
+             u.energy(e.damping_J), bp::model::yields(a.model) ? ", plastic " + u.energy(e.plastic_J) : std::string(),
+             r.balance_error_rel);
   if (r.substeps_per_step > 1)
     fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) in the contact states that need it "
                "(shortest period {:.4g} s, shortest damping time {:.3g} s)\n",

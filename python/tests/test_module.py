@@ -190,6 +190,11 @@ class KeywordBridges(Base):
         self.assertGreater(s["pier"]["ductility"], 1.0)
         self.assertGreater(s["energy"]["plastic_J"], 0.0)
         self.assertTrue(close(s["pier"]["plastic_work_J"], s["energy"]["plastic_J"]))
+        c = bp.bridge(**dict(EXAMPLE_KWARGS, abutment_stiffness=None, backfill="caltrans-sdc-2.0",
+                             backwall_width="40 ft", backwall_height="6 ft", left_skew=30, duration=5))
+        d = c.to_dict()
+        self.assertTrue(close(d["right"]["stiffness_N_m"], 2120 * 4448.2216152605 / 0.0254))
+        self.assertLess(d["left"]["stiffness_N_m"], d["right"]["stiffness_N_m"])
         with self.assertRaises(bp.InputError) as cm:
             bp.bridge(**dict(EXAMPLE_KWARGS, pier_yield_force=1e6))  # the elastic law: it could not take effect
         self.assertIn("pier.yield_force", str(cm.exception))

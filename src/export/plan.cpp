@@ -123,7 +123,9 @@ model::Model opensees_model(const model::Model& m, const model::BridgeSpec& b, d
   for (auto& g : o.gaps) g.compression_only = false;
   if (m.kind != model::ModelKind::kClassicalImpact) return o;
   o.impacts.clear();
-  o.gaps.clear();
+  o.gaps.clear();  // (but for the yielding fills', which stay as they are)
+  for (const auto& g : m.gaps)
+    if (g.capacity_N > 0.0) o.gaps.push_back(g);
   // dofs 0 = left abutment, 1 = deck, 2 = right abutment; u = x_a - x_b closes at u > g.
   o.gaps.push_back({0, 1, b.left.gap_m, kc, c_left, false, model::Side::kLeft});
   o.gaps.push_back({1, 2, b.right.gap_m, kc, c_right, false, model::Side::kRight});
@@ -307,6 +309,12 @@ Plan plan_gap_models(const Context& c) {
       mat.args = {g.stiffness_N_per_m, g.damping_N_s_per_m, -g.gap_m};
       add(mat.note, "{} abutment: K = k_{} = {} N/m, C = c_eq,{} = {} N s/m, gap = -g_{} = {} m", sname, s,
           num(g.stiffness_N_per_m), s, num(g.damping_N_s_per_m), s, num(-g.gap_m));
+    } else if (g.capacity_N > 0.0) {
+      mat.args = {g.stiffness_N_per_m, -g.capacity_N, -g.gap_m, 0.0};
+      mat.flags = {"damage"};
+      add(mat.note, "{} abutment: E = k_{} = {} N/m, Fy = -P_{} = {} N (the backfill's passive capacity), gap = -g_{} = "
+          "{} m, eta = 0, damage (the gap grows by the set and keeps it)", sname, s, num(g.stiffness_N_per_m), s,
+          num(-g.capacity_N), s, num(-g.gap_m));
     } else {
       mat.args = {g.stiffness_N_per_m, -kNeverYield_N, -g.gap_m};
       add(mat.note, "{} abutment: E = k_{} = {} N/m, Fy = {} N (never reached: elastic), gap = -g_{} = {} m", sname, s,
@@ -407,6 +415,20 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
       e.mats.push_back(tag);
     }
     p.elements.push_back(e);
+    if (a.backfill != model::BackfillLaw::kLinear) {
+      // The fill in compression: ElasticPPGap from the ground, strain x (into the fill x_R > 0,
+      // x_L < 0): Fy = +-P with gap 0, damage.
+      const double cap = *a.passive_capacity_N;
+      Material f{++tag, "ElasticPPGap", {a.stiffness_N_per_m, left ? -cap : cap, 0.0, 0.0}, {}, {"damage"}};
+      add(f.note, "{} fill in compression: E = k_{} = {} N/m, Fy = {} N (its passive capacity), gap 0, eta 0, damage (the "
+          "set is kept); the soil spring above is its tension branch only", left ? "left" : "right", left ? "L" : "R",
+          num(a.stiffness_N_per_m), num(left ? -cap : cap));
+      p.materials.push_back(f);
+      Element fe{++etag, kGroundNode, node, {tag}, {}};
+      add(fe.note, "{} fill: ground (iNode {}) to the abutment mass (jNode {}); deformation = x_{}", left ? "left" : "right",
+          kGroundNode, node, left ? "L" : "R");
+      p.elements.push_back(fe);
+    }
   }
   add(p.element_note, "ViscoelasticGap (OpenSees 3.5.0 or later): K (strain - gap) + C strainRate while strain < gap");
   add(p.element_note, "(gap < 0), else 0. It may pull briefly at the end of a contact, as its documentation warns; that");
@@ -455,6 +477,12 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   if (options.contact_stiffness_N_per_m < 0.0 || !std::isfinite(options.contact_stiffness_N_per_m))
     throw InputError({"command line", 0, "--contact-stiffness", num(options.contact_stiffness_N_per_m),
                       "expected a contact stiffness > 0 N/m"});
+  if (kind == model::ModelKind::kEquivalentDamper)
+    for (const auto* a : {&b.left, &b.right})
+      if (a->backfill != model::BackfillLaw::kLinear)
+        throw InputError({b.file, 0, "abutments.backfill", model::backfill_law_name(a->backfill),
+                          "a linear backfill to export model 3: OpenSees' ViscoelasticGap, its abutment, does not "
+                          "yield (export model 1 or 2)"});
   const model::Model m = model::build_model(b, kind);
   motion::GroundMotion mo;
   try {

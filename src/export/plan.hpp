@@ -35,6 +35,7 @@ struct Material {
   std::string type;
   std::vector<double> args;
   std::vector<std::string> note;  ///< comment lines before the command
+  std::vector<std::string> flags{};  ///< words after the numbers (ElasticPPGap's "damage")
 };
 
 struct Element {

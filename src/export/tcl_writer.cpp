@@ -36,7 +36,9 @@ std::string tcl(const Plan& p) {
   o += "\n# Materials\n";
   for (const auto& m : p.materials) {
     comment_lines(o, m.note);
-    o += fmt::format("uniaxialMaterial {} {}{}\n", m.type, m.tag, join(m.args));
+    std::string flags;
+    for (const std::string& f : m.flags) flags += " " + f;
+    o += fmt::format("uniaxialMaterial {} {}{}{}\n", m.type, m.tag, join(m.args), flags);
   }
   o += "\n# Elements (zeroLength: deformation = u(jNode) - u(iNode))\n";
   comment_lines(o, p.element_note);

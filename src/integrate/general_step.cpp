@@ -207,7 +207,13 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
   out.energy.kinetic_J = kinetic(k.v);
   out.energy.strain_J = strain(mask, k.x);
   out.final_deck_energy_J = deck_energy(k);
-  out.final_offsets_m = offsets_;
+  out.plastic_offsets_m.assign(m_.plastic_springs.size(), 0.0);
+  out.gap_sets_m.assign(m_.gaps.size(), 0.0);
+  for (const LoweredElement& el : low_.elements) {  // (the types with a moving offset)
+    if (el.slot < 0) continue;
+    const double o = offsets_[static_cast<std::size_t>(el.slot)];
+    (el.rank == 0 ? out.gap_sets_m : out.plastic_offsets_m)[static_cast<std::size_t>(el.index)] = o;
+  }
   if (track_all_) {
     for (int i = 0; i < n_; ++i) {
       const bool deck = i == m_.deck;

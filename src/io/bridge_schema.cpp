@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <bitset>
 #include <cmath>
@@ -22,9 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 /// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
-constexpr std::array<std::string_view, 10> kSideKeys = {
+constexpr std::array<std::string_view, 15> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
-    "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness"};
+    "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness",
+    "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew"};
 using SideKeys = std::bitset<kSideKeys.size()>;
 constexpr std::size_t side_key(std::string_view k) {
   for (std::size_t i = 0; i < kSideKeys.size(); ++i)
@@ -84,6 +86,25 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     a.hertz_stiffness_N_per_m1_5 = v;
     given.set(side_key("hertz_stiffness"));
   }
+  if (const toml::node* n = t.get("backfill")) {
+    const std::string v = r.string(*n, prefix + "backfill");
+    if (v == "linear") a.backfill = model::BackfillLaw::kLinear;
+    else if (v == "elastoplastic") a.backfill = model::BackfillLaw::kElastoplastic;
+    else if (v == "caltrans-sdc-2.0") a.backfill = model::BackfillLaw::kCaltransSdc20;
+    else if (v == "caltrans-sdc-1.7") a.backfill = model::BackfillLaw::kCaltransSdc17;
+    else
+      r.fail(n, prefix + "backfill",
+             "expected \"linear\" (the default), \"elastoplastic\" (passive_capacity), \"caltrans-sdc-2.0\" or "
+             "\"caltrans-sdc-1.7\" (backwall_width, backwall_height)");
+    given.set(side_key("backfill"));
+  }
+  auto skew_range = [&](const toml::node* n, const std::string& key, double v) {
+    if (!(v >= 0.0 && v <= 66.0)) r.fail(n, key, "expected a skew angle of 0 to 66 degrees (SDC 2.0's range)");
+  };
+  if (auto v = num("passive_capacity", units::kForce, positive, kForce_N)) a.passive_capacity_N = *v;
+  if (auto v = num("backwall_width", units::kLength, positive, kGap_m)) a.backwall_width_m = *v;
+  if (auto v = num("backwall_height", units::kLength, positive, kGap_m)) a.backwall_height_m = *v;
+  if (auto v = num("skew", units::kDimensionless, skew_range, 66.0)) a.skew_deg = *v;
   if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
     r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
 }
@@ -188,6 +209,68 @@ void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   read_pier_yield(r, *pier, b);
 }
 
+constexpr double kFoot_m = 0.3048, kInch_m = 0.0254, kKip_N = 4448.2216152605;
+
+/// A side's backfill: its keys checked against its law (a value the law does not read is
+/// an error), and a Caltrans law's stiffness and capacity derived from the backwall.
+void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* st, const std::string& prefix,
+                     SideKeys& given, model::AbutmentSpec& a, std::vector<std::string>& warnings) {
+  auto node = [&](std::string_view k) -> const toml::node* {
+    const toml::node* n = st ? st->get(k) : nullptr;
+    return n ? n : ab.get(k);
+  };
+  const char* law = model::backfill_law_name(a.backfill);
+  const bool caltrans = a.backfill == model::BackfillLaw::kCaltransSdc20 || a.backfill == model::BackfillLaw::kCaltransSdc17;
+  auto idle = [&](std::string_view k, const std::string& why) {  // (named as written: common or the side's)
+    if (!given[side_key(k)]) return;
+    const toml::node* n = node(k);
+    r.fail(n, (st && st->get(k) ? prefix : std::string("abutments.")) + std::string(k), why);
+  };
+  if (!caltrans) {
+    for (const char* k : {"backwall_width", "backwall_height", "skew"})
+      if (given[side_key(k)])  // (the message made only when it is needed: a sweep reads a bridge per case)
+        idle(k, fmt::format("a Caltrans backfill (\"caltrans-sdc-2.0\", \"caltrans-sdc-1.7\"): the backwall's "
+                          "dimensions have no effect on the \"{}\" one",
+                          law));
+    if (a.backfill == model::BackfillLaw::kLinear) {
+      if (given[side_key("passive_capacity")])
+        idle("passive_capacity", "backfill = \"elastoplastic\" with a passive capacity: the linear backfill (the "
+                                 "default) has none");
+    } else if (!given[side_key("passive_capacity")]) {
+      missing(r, prefix + "passive_capacity", "the elastoplastic backfill's passive capacity (N)");
+    }
+    return;
+  }
+  idle("stiffness", fmt::format("the stiffness or backfill = \"{}\" (which derives it from the backwall), not both", law));
+  idle("passive_capacity",
+       fmt::format("the passive capacity or backfill = \"{}\" (which derives it from the backwall), not both", law));
+  for (const char* k : {"backwall_width", "backwall_height"})
+    if (!given[side_key(k)])
+      missing(r, prefix + k, fmt::format("the backwall's width and height for backfill = \"{}\"", law));
+  const double w = *a.backwall_width_m / kFoot_m;
+  double h = *a.backwall_height_m / kFoot_m;
+  if (a.backfill == model::BackfillLaw::kCaltransSdc17) {
+    idle("skew", "no skew with \"caltrans-sdc-1.7\": its form has no skew factor (give the projected width), "
+                 "SDC 2.0's has");
+    a.stiffness_N_per_m = 50.0 * w * (h / 5.5) * kKip_N / kInch_m;        // K_i = 50 kip/in/ft
+    a.passive_capacity_N = w * h * 5.0 * (h / 5.5) * kKip_N;               // 5.0 ksf on A_e = w h
+  } else {
+    if (h < 2.0 || h > 10.0) {
+      const model::Origin o = r.origin(*node("backwall_height"));
+      const double used = std::clamp(h, 2.0, 10.0);
+      warnings.push_back(fmt::format("{}{}: {}backwall_height = {:g} ft is outside SDC 2.0's 2 to 10 ft: {:g} ft is "
+                                     "used",
+                                     o.file, o.line > 0 ? fmt::format(":{}", o.line) : std::string(), prefix, h, used));
+      h = used;
+    }
+    const double rsk = std::exp(-a.skew_deg.value_or(0.0) / 45.0);
+    a.stiffness_N_per_m = w * (5.5 * h + 20.0) * rsk * kKip_N / kInch_m;
+    a.passive_capacity_N = w * 5.5 * std::pow(h, 2.5) / (1.0 + 2.37 * h) * rsk * kKip_N;
+  }
+  given.set(side_key("stiffness"));
+  given.set(side_key("passive_capacity"));
+}
+
 /// [abutments], [abutments.left], [abutments.right]: the common values, then each side's.
 void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   const toml::table* ab = table_at(r, root, "abutments", "abutments");
@@ -235,6 +318,7 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
       if (!n) n = ab->get(k);
       if (n) b.origins[prefix + std::string(k)] = r.origin(*n);
     }
+    derive_backfill(r, *ab, st, prefix, given, a, b.warnings);
     if (!given[side_key("gap")]) missing(r, prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
     if (!given[side_key("stiffness")])
       missing(r, prefix + "stiffness", "the abutment stiffness (N/m): give abutments.stiffness or " + prefix + "stiffness");

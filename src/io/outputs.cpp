@@ -305,7 +305,18 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
     const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
     const std::string p = std::string("abutments.") + side + ".";
     put(p + "gap", a.gap_m, "m", from(p + "gap"));
-    put(p + "stiffness", a.stiffness_N_per_m, "N/m", from(p + "stiffness"));
+    const bool caltrans = a.backfill == model::BackfillLaw::kCaltransSdc20 || a.backfill == model::BackfillLaw::kCaltransSdc17;
+    const std::string derived = std::string("derived by ") + model::backfill_law_name(a.backfill) +
+                                " from the backwall's width, height and skew";
+    put(p + "stiffness", a.stiffness_N_per_m, "N/m", caltrans ? derived : from(p + "stiffness"));
+    put(p + "backfill", model::backfill_law_name(a.backfill), "", from(p + "backfill"));
+    if (a.backfill != model::BackfillLaw::kLinear)
+      put(p + "passive_capacity", opt(a.passive_capacity_N), "N", caltrans ? derived : from(p + "passive_capacity"));
+    if (caltrans) {
+      put(p + "backwall_width", opt(a.backwall_width_m), "m", from(p + "backwall_width"));
+      put(p + "backwall_height", opt(a.backwall_height_m), "m", from(p + "backwall_height"));
+      put(p + "skew", a.skew_deg.value_or(0.0), "degrees", from(p + "skew"));
+    }
     put(p + "tension_stiffness", a.tension_stiffness_N_per_m, "N/m",
         from(p + "tension_stiffness", "default (= stiffness)"));
     put(p + "mass", opt(a.mass_kg), "kg", from(p + "mass", "not given"));
@@ -406,7 +417,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
                  {"equivalent_damper_J", e.equivalent_damper_J},
                  {"balance_residual_J", e.residual_J()},
                  {"balance_error_rel", r.balance_error_rel}};
-  if (!a.model.plastic_springs.empty()) j["energy"]["plastic_J"] = e.plastic_J;  // (yielding springs only)
+  if (model::yields(a.model)) j["energy"]["plastic_J"] = e.plastic_J;  // (yielding elements only)
   if (a.model.kind == model::ModelKind::kEquivalentDamper) {
     j["equivalent_damper"] = {
         {"variant", a.model.damper == model::DamperVariant::kPlain ? "plain" : "compression-only"},
@@ -445,6 +456,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
     j["periods_s"] = periods;
     auto side = [&](const run::AbutmentResponse& s) {
       json o = {{"spring_N", s.spring_N}};
+      if (s.backfill_set_m) o["backfill_set_m"] = *s.backfill_set_m;
       if (impacts) {
         o["spring_tension_N"] = s.spring_tension_N;
         o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);

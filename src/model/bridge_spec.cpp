@@ -32,6 +32,16 @@ const char* pier_law_name(PierLaw law) {
   return "?";
 }
 
+const char* backfill_law_name(BackfillLaw law) {
+  switch (law) {
+    case BackfillLaw::kLinear: return "linear";
+    case BackfillLaw::kElastoplastic: return "elastoplastic";
+    case BackfillLaw::kCaltransSdc20: return "caltrans-sdc-2.0";
+    case BackfillLaw::kCaltransSdc17: return "caltrans-sdc-1.7";
+  }
+  return "?";
+}
+
 double BridgeSpec::pier_damping() const {
   if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
   if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);

@@ -25,6 +25,13 @@ ModelKind parse_model_kind(const std::string& text) {
                     "expected 1, 2, 3, gap-spring, classical-impact or equivalent-damper"});
 }
 
+bool yields(const Model& m) {
+  if (!m.plastic_springs.empty()) return true;
+  for (const auto& g : m.gaps)
+    if (g.capacity_N > 0.0) return true;
+  return false;
+}
+
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
   if (side.equivalent_damping_ratio) {
     const double kp = bridge.pier_stiffness_N_per_m, ka = side.stiffness_N_per_m;
@@ -44,6 +51,11 @@ void require(const BridgeSpec& bridge, bool present, const char* side, const cha
   throw InputError({bridge.file, 0, std::string("abutments.") + side + "." + key, "",
                     std::string("missing: ") + why + " (give abutments." + key +
                         " for both sides, or abutments." + side + "." + key + ")"});
+}
+
+/// An abutment's passive capacity, N: 0 for a linear backfill.
+double capacity(const AbutmentSpec& a) {
+  return a.backfill == BackfillLaw::kLinear ? 0.0 : a.passive_capacity_N.value_or(0.0);
 }
 
 /// The pier on dof d: a ground spring k_p; yielding, bilinear with kinematic hardening as
@@ -86,9 +98,15 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     const bool clamp = damper && bridge.damper == DamperVariant::kCompressionOnly;
     // Right: u = x_d - 0 closes at g_R; left: u = 0 - x_d closes at g_L.
     m.gaps.push_back({0, kGround, bridge.right.gap_m, bridge.right.stiffness_N_per_m,
-                      damper ? equivalent_damping(bridge, bridge.right) : 0.0, clamp, Side::kRight});
+                      damper ? equivalent_damping(bridge, bridge.right) : 0.0, clamp, Side::kRight,
+                      capacity(bridge.right)});
     m.gaps.push_back({kGround, 0, bridge.left.gap_m, bridge.left.stiffness_N_per_m,
-                      damper ? equivalent_damping(bridge, bridge.left) : 0.0, clamp, Side::kLeft});
+                      damper ? equivalent_damping(bridge, bridge.left) : 0.0, clamp, Side::kLeft,
+                      capacity(bridge.left)});
+    if (clamp && (m.gaps[0].capacity_N > 0.0 || m.gaps[1].capacity_N > 0.0))
+      throw InputError({bridge.file, 0, "abutments.equivalent_damper", "compression-only",
+                        "\"plain\" with a yielding backfill (the compression-only damper on a yielding fill is not "
+                        "built)"});
     m.initial_x_m = {bridge.initial_deck_displacement_m};
     m.initial_v_m_s = {bridge.initial_deck_velocity_m_s};
     return m;
@@ -106,9 +124,14 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
               {"abut_right", *bridge.right.mass_kg}};
   m.deck = 1;
   // Soil springs: compression is x_R > 0 on the right and x_L < 0 on the left.
-  m.ground_springs.push_back({0, bridge.left.tension_stiffness_N_per_m, bridge.left.stiffness_N_per_m});
+  // A yielding fill (its capacity > 0) is a gap of 0 behind the abutment mass with that
+  // capacity, the ground spring keeping the tension branch only.
+  const double pl = capacity(bridge.left), pr = capacity(bridge.right);
+  m.ground_springs.push_back({0, bridge.left.tension_stiffness_N_per_m, pl > 0.0 ? 0.0 : bridge.left.stiffness_N_per_m});
   add_pier(bridge, 1, m);
-  m.ground_springs.push_back({2, bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
+  m.ground_springs.push_back({2, pr > 0.0 ? 0.0 : bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
+  if (pr > 0.0) m.gaps.push_back({2, kGround, 0.0, bridge.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr});
+  if (pl > 0.0) m.gaps.push_back({kGround, 0, 0.0, bridge.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl});
   if (bridge.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({0, bridge.left.damping_N_s_per_m});
   if (c_pier > 0.0) m.ground_dashpots.push_back({1, c_pier});
   if (bridge.right.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({2, bridge.right.damping_N_s_per_m});

@@ -11,6 +11,19 @@ namespace {
 
 double period(double m, double k) { return k > 0.0 && m > 0.0 ? 2.0 * std::numbers::pi * std::sqrt(m / k) : 0.0; }
 
+/// A yielding backfill's gap (the model's gaps with a capacity: models 1 and 3's abutment
+/// gaps, model 2's fills): its set, and its peak force capped at the capacity (its set grows
+/// only while it is at the capacity, so k times the largest closure is exact until then).
+void backfill(const model::Model& m, const integrate::RunResult& r, Response& out) {
+  for (std::size_t i = 0; i < m.gaps.size(); ++i) {
+    const model::GapSpring& g = m.gaps[i];
+    if (!(g.capacity_N > 0.0)) continue;
+    AbutmentResponse& s = g.side == model::Side::kLeft ? out.left : out.right;
+    s.backfill_set_m = r.gap_sets_m.at(i);
+    s.spring_N = std::min(s.spring_N, g.capacity_N);
+  }
+}
+
 }  // namespace
 
 Periods periods(const model::BridgeSpec& b, model::ModelKind kind) {
@@ -45,8 +58,8 @@ Response response(const Analysis& a) {
     y.yield_displacement_m = b.pier_yield_displacement();
     y.ductility = r.deck_peak_abs_x_m / y.yield_displacement_m;
     y.yielded = r.deck_peak_abs_x_m > y.yield_displacement_m;
-    // model.plastic_springs[0] is the pier's (add_pier), its offset final_offsets_m[0].
-    y.residual_displacement_m = (1.0 - hr) * r.final_offsets_m.at(0);
+    // model.plastic_springs[0] is the pier's (add_pier).
+    y.residual_displacement_m = (1.0 - hr) * r.plastic_offsets_m.at(0);
     if (y.yielded) out.pier_spring_N = fy + hr * b.pier_stiffness_N_per_m * (r.deck_peak_abs_x_m - y.yield_displacement_m);
     out.pier_yield = y;
   }
@@ -61,6 +74,7 @@ Response response(const Analysis& a) {
     };
     soil(out.right, b.right, r.x_max_m[2], -r.x_min_m[2]);
     soil(out.left, b.left, -r.x_min_m[0], r.x_max_m[0]);
+    backfill(m, r, out);
     // (m max|dv| is max(m |dv|) to the last bit: rounding is monotone.)
     const integrate::EventTally events = integrate::tally_events(r);
     out.max_impact_impulse_N_s = m.masses[d].mass_kg * events.max_deck_dv_m_s;
@@ -74,6 +88,7 @@ Response response(const Analysis& a) {
   out.left.spring_N = m.gaps[1].stiffness_N_per_m * left;
   out.right.damper_N = m.gaps[0].damping_N_s_per_m * r.gap_rate_max_m_s[0];
   out.left.damper_N = m.gaps[1].damping_N_s_per_m * r.gap_rate_max_m_s[1];
+  backfill(m, r, out);
   return out;
 }
 

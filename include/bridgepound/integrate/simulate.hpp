@@ -179,9 +179,10 @@ struct RunResult {
   double deck_peak_abs_x_m = 0.0;
   double deck_peak_time_s = 0.0;
   double final_deck_energy_J = 0.0;
-  /// The moving offsets at the end: each elastic-plastic spring's x_p, in the order of
-  /// model.plastic_springs (the only type with one).
-  std::vector<double> final_offsets_m;
+  /// The moving offsets at the end: each elastic-plastic spring's x_p (model.plastic_springs'
+  /// order) and each gap's set s, the growth of its gap (model.gaps' order; 0 without a
+  /// capacity).
+  std::vector<double> plastic_offsets_m, gap_sets_m;
   int closures_left = 0;
   int closures_right = 0;
   int impacts_left = 0;

@@ -39,6 +39,16 @@ enum class DampingBasis {
 /// "deck-on-abutment", "deck-on-pier", "deck-on-pier-and-abutment".
 const char* damping_basis_name(DampingBasis basis);
 
+/// The backfill behind an abutment's gap (abutments.backfill).
+enum class BackfillLaw {
+  kLinear,         ///< a linear spring (the source study's)
+  kElastoplastic,  ///< linear up to passive_capacity, then yielding; the gap grows by the set
+  kCaltransSdc20,  ///< the same, K and P from the backwall by Caltrans SDC 2.0 (2019) §6.3.1.2
+  kCaltransSdc17,  ///< ... by the SDC 1.7 form (K_i = 50 kip/in/ft, 5.0 ksf)
+};
+/// "linear", "elastoplastic", "caltrans-sdc-2.0", "caltrans-sdc-1.7".
+const char* backfill_law_name(BackfillLaw law);
+
 /// One abutment: the gap in front of it and its backfill.
 struct AbutmentSpec {
   double gap_m = 0.0;
@@ -55,6 +65,13 @@ struct AbutmentSpec {
   std::optional<double> equivalent_damping_ratio;
   double initial_velocity_m_s = 0.0;       ///< model 2
   double initial_displacement_m = 0.0;     ///< model 2
+  /// The backfill's law and passive capacity (N; given, or from the backwall for the
+  /// Caltrans laws, which derive stiffness_N_per_m too); the backwall's width, height and
+  /// skew (degrees) as given.
+  BackfillLaw backfill = BackfillLaw::kLinear;
+  std::optional<double> passive_capacity_N;
+  std::optional<double> backwall_width_m, backwall_height_m;
+  std::optional<double> skew_deg;
 };
 
 /// The integrators' parameters unless set (AnalysisSpec's and integrate::SolverSettings').

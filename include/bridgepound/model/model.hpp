@@ -51,6 +51,11 @@ struct GroundDashpot {
 /// Spring behind a gap between ends a and b (kGround allowed): with u = x_a - x_b, the
 /// element is closed while u > gap and then pushes b forward and a back with
 /// k (u - gap) + c u'. compression_only clamps that force at >= 0.
+///
+/// With a capacity P > 0 (a backfill's passive capacity, OpenSees' ElasticPPGap with
+/// `damage`): the spring's force k (u - gap - s) never exceeds P; while it is at P the set s
+/// grows with u (the fill pushed back), and it stays: the gap is gap + s from then on.
+/// Yield, unloading (where u' turns), closing and opening are events; P |ds| is plastic_J.
 struct GapSpring {
   int a = kGround;
   int b = kGround;
@@ -59,6 +64,7 @@ struct GapSpring {
   double damping_N_s_per_m = 0.0;
   bool compression_only = false;
   Side side = Side::kRight;
+  double capacity_N = 0.0;  ///< 0: none (linear behind its gap)
 };
 
 /// Two masses that collide by Newton's law: separation d = gap - (x_a - x_b) >= 0; at
@@ -123,6 +129,10 @@ struct Model {
 
   int dof() const { return static_cast<int>(masses.size()); }
 };
+
+/// Whether the model has an element that yields (a plastic spring, a gap with a capacity):
+/// its plastic work is reported.
+bool yields(const Model& m);
 
 /// Builds one of the source study's models from a bridge. Checks what that model needs
 /// (abutment masses and restitution for model 2; the damper for model 3) and throws

@@ -34,6 +34,9 @@ struct AbutmentResponse {
   std::optional<double> displacement_into_fill_m, displacement_away_m;
   /// The gap's largest closure beyond contact (models 1, 3: deck displacement past the gap).
   double penetration_m = 0.0;
+  /// A yielding backfill (AbutmentSpec::backfill): its set at the end (by which its gap,
+  /// model 2's the abutment mass's, has grown), m. spring_N is then at most its capacity.
+  std::optional<double> backfill_set_m;
 };
 
 /// A yielding pier's (BridgeSpec::pier_yield_force_N) deformation, m being its peak

@@ -160,5 +160,6 @@ void lower_impact_pair(const model::ImpactPair& e, int index, Lowering& out);
 void lower_spring_dashpot(const model::SpringDashpot& e, int index, Lowering& out);
 void lower_cable(const model::Cable& e, int index, Lowering& out);
 void lower_elastoplastic_spring(const model::ElastoPlasticSpring& e, int index, Lowering& out);
+void lower_yielding_gap(const model::GapSpring& e, int index, Lowering& out);
 
 }  // namespace bridgepound::integrate::detail

@@ -46,6 +46,7 @@ std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics&
 }
 
 void lower_gap_spring(const model::GapSpring& e, int index, Lowering& out) {
+  if (e.capacity_N > 0.0) return lower_yielding_gap(e, index, out);  // (elements/yielding_gap.cpp)
   LoweredElement& el = out.add(0, 1, index, e.side);
   Link l;
   l.a = e.a, l.b = e.b, l.k_N_per_m = e.stiffness_N_per_m, l.c_N_s_per_m = e.damping_N_s_per_m;

@@ -1,0 +1,90 @@
+// A spring behind a gap with a capacity (a backfill that reaches its passive capacity and
+// keeps its set: OpenSees' ElasticPPGap with `damage`; model::GapSpring with capacity_N >
+// 0). With u = x_a - x_b and the set s (a moving offset of the run, 0 at the start), it
+// pushes b forward and a back with k (u - gap - s) + c u' while closed, at most P + c u':
+// while at P the fill gives way and s grows with u. Its two bits: bit 0 set while it yields
+// (the force P, its work P |du| plastic_J, the spring's P^2 / 2k stored meanwhile), bit 1
+// set while the gap is open (nothing acts). Closed and elastic, bit 0's function is the
+// margin to the capacity in metres, gap + s + P/k - u, and bit 1's the engagement
+// u - gap - s; yielding, bit 0's is u' (still pushing into the fill), where it turns the
+// spring unloads, s = u - gap - P/k; open, bit 1's is gap + s - u. Every crossing is an
+// event (yield, unload, open, close) on the gap's side; a closing is counted as one.
+
+#include <fmt/format.h>
+
+#include "../detail/engine.hpp"
+
+namespace bridgepound::integrate::detail {
+
+namespace {
+
+void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t, RunResult& out) {
+  const LoweredElement& el = engine.element(engine.switch_def(bit).element);
+  const model::GapSpring& g = engine.model().gaps[static_cast<std::size_t>(el.index)];
+  const bool was_set = (mask >> bit) & 1u;
+  Event ev;
+  ev.t_s = t;
+  ev.side = g.side;
+  ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
+  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
+  if (bit == el.first_bit) {
+    ev.kind = was_set ? EventKind::kUnload : EventKind::kYield;
+    if (was_set)  // the set where the force is P: continuous into the elastic state
+      engine.set_offset(el.slot, k.x_at(g.a) - k.x_at(g.b) - g.gap_m - g.capacity_N / g.stiffness_N_per_m);
+  } else {
+    ev.kind = was_set ? EventKind::kClose : EventKind::kOpen;
+    if (was_set) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
+  }
+  mask ^= 1u << bit;
+  engine.system(mask);
+  out.events.push_back(ev);
+}
+
+std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
+  const LoweredElement& el = engine.element(element);
+  const model::GapSpring& g = engine.model().gaps[static_cast<std::size_t>(el.index)];
+  const double closure = k.x_at(g.a) - k.x_at(g.b) - g.gap_m;
+  if (g.stiffness_N_per_m * closure > g.capacity_N * (1.0 + 1e-12))
+    throw InputError({"", 0, "initial", fmt::format("{} N", g.stiffness_N_per_m * closure),
+                      fmt::format("a backfill's initial force within its capacity, {} N", g.capacity_N)});
+  return closure > 0.0 ? 0u : 2u;  // closed and elastic, or open
+}
+
+}  // namespace
+
+void lower_yielding_gap(const model::GapSpring& e, int index, Lowering& out) {
+  if (!(e.stiffness_N_per_m > 0.0) || e.compression_only)
+    throw InputError({"", 0, "gap", "", "a gap spring with a capacity: stiffness > 0, and a plain damper"});
+  LoweredElement& el = out.add(0, 2, index, e.side);
+  el.slot = out.new_offset(0.0);
+  const double xy = e.capacity_N / e.stiffness_N_per_m;
+  Link elastic;  // k (u - gap - s) + c u'
+  elastic.a = e.a, elastic.b = e.b, elastic.k_N_per_m = e.stiffness_N_per_m, elastic.c_N_s_per_m = e.damping_N_s_per_m;
+  elastic.has_offset = true, elastic.offset_m = -e.gap_m, elastic.offset_slot = el.slot, elastic.offset_scale = -1.0;
+  elastic.ledger = DashpotLedger::kDamper;
+  elastic.rate = index;
+  Link yielding = elastic;  // P + c u'
+  yielding.k_N_per_m = 0.0, yielding.has_offset = false, yielding.offset_m = 0.0, yielding.offset_slot = -1;
+  yielding.offset_scale = 0.0;
+  yielding.force_N = e.capacity_N, yielding.stored_J = 0.5 * e.capacity_N * xy;
+  el.links[0] = {elastic};
+  el.links[1] = {yielding};
+  el.start = start;
+  SwitchDef& y = el.own[0];
+  SwitchForm& margin = y.form[0];  // gap + s + P/k - u >= 0
+  margin.shape = SwitchShape::kSeparation, margin.a = e.a, margin.b = e.b;
+  margin.has_g = true, margin.g_m = e.gap_m + xy, margin.g_slot = el.slot, margin.g_scale = 1.0;
+  SwitchForm& loading = y.form[1];  // u' >= 0
+  loading.shape = SwitchShape::kRate, loading.a = e.a, loading.b = e.b, loading.sign = 1.0;
+  y.cross = cross;
+  SwitchDef& o = el.own[1];
+  SwitchForm& engaged = o.form[0];  // u - gap - s >= 0
+  engaged.shape = SwitchShape::kStretch, engaged.sign = 1.0, engaged.a = e.a, engaged.b = e.b;
+  engaged.has_g = true, engaged.g_m = e.gap_m, engaged.g_slot = el.slot, engaged.g_scale = 1.0;
+  SwitchForm& apart = o.form[1];  // gap + s - u >= 0
+  apart = engaged;
+  apart.shape = SwitchShape::kSeparation;
+  o.cross = cross;
+}
+
+}  // namespace bridgepound::integrate::detail

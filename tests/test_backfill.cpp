@@ -1,0 +1,234 @@
+// A backfill with a passive capacity behind its gap (model::GapSpring::capacity_N,
+// elements/yielding_gap.cpp; OpenSees' ElasticPPGap with damage): against a closed form, on
+// the kernels and off, with every integrator, and its set kept as a larger gap.
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/run/response.hpp"
+#include "bridgepound/run/run.hpp"
+#include "support.hpp"
+
+namespace {
+
+using namespace bptest;
+namespace bp = bridgepound;
+using bp::integrate::EventKind;
+using bp::model::IntegratorKind;
+
+/// A deck (1 kg) on a pier k_p, moving at v0 towards a backfill (k, P) behind the gap g.
+bp::model::Model deck_into_backfill(double kp, double g, double k, double p, double v0, double c = 0.0) {
+  bp::model::Model m;
+  m.kind = bp::model::ModelKind::kGapSpring;
+  m.masses = {{"deck", 1.0}};
+  m.deck = 0;
+  m.ground_springs = {{0, kp, kp}};
+  bp::model::GapSpring gap{0, bp::model::kGround, g, k, c, false, bp::model::Side::kRight};
+  gap.capacity_N = p;
+  m.gaps = {gap};
+  m.initial_x_m = {0.0};
+  m.initial_v_m_s = {v0};
+  return m;
+}
+
+bp::integrate::RunResult run_model(const bp::model::Model& m, double duration, double dt,
+                                   IntegratorKind integrator = IntegratorKind::kExact, bool kernel = true) {
+  bp::integrate::SolverSettings s;
+  s.integrator = integrator;
+  s.dt_s = dt;
+  s.record_history = true;
+  s.track_extremes = true;
+  s.recurrence_kernel = kernel;
+  return bp::integrate::simulate(m, quiet(duration, dt), s);
+}
+
+TEST(Backfill, AFreeDeckYieldsItsFillAndLeavesAtTheClosedFormTimes) {
+  // No pier: the deck closes the gap at g / v0; the spring (w = sqrt(k/m)) reaches P after
+  // asin(P / (v0 sqrt(k m))) / w at speed v_y; at P it decelerates at P/m for m v_y / P,
+  // pushing the fill back by s = m v_y^2 / (2P); it unloads there and, a quarter period
+  // later, leaves at g + s with the speed P / sqrt(k m) the spring gives back.
+  const double g = 0.02, k = 400.0, p = 2.0, v0 = 0.5, w = std::sqrt(k);
+  const auto r = run_model(deck_into_backfill(0.0, g, k, p, v0), 2.0, 0.01);
+  const double t_c = g / v0, t_y = t_c + std::asin(p / (v0 * w)) / w, v_y = v0 * std::cos(std::asin(p / (v0 * w)));
+  const double t_u = t_y + v_y / p, s = v_y * v_y / (2.0 * p), t_o = t_u + std::numbers::pi / (2.0 * w);
+  ASSERT_EQ(r.events.size(), 4u);
+  const EventKind kinds[] = {EventKind::kClose, EventKind::kYield, EventKind::kUnload, EventKind::kOpen};
+  const double times[] = {t_c, t_y, t_u, t_o};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.events[i].kind, kinds[i]) << i;
+    EXPECT_NEAR(r.events[i].t_s, times[i], 1e-9) << i;
+  }
+  EXPECT_NEAR(r.events[3].closing_speed_m_s, -p / w, 1e-9);
+  EXPECT_NEAR(r.gap_sets_m.at(0), s, 1e-12);
+  EXPECT_NEAR(r.deck_max_x_m, g + s + p / k, 1e-12);
+  EXPECT_NEAR(r.energy.plastic_J, p * s, 1e-12);
+  EXPECT_LT(r.balance_error_rel, 1e-10);
+  EXPECT_EQ(r.closures_right, 1);
+  BP_MEASURED("backfill, free deck: yield %.12f s (closed form %.12f), unloading %.12f (%.12f), opening %.12f "
+              "(%.12f), set %.12g m (%.12g)", r.events[1].t_s, t_y, r.events[2].t_s, t_u, r.events[3].t_s, t_o,
+              r.gap_sets_m[0], s);
+}
+
+TEST(Backfill, ItsSetIsKeptAsALargerGap) {
+  // On an undamped pier the deck leaves the fill at g + s and swings back: it meets the fill
+  // again where it left it only if the gap is now g + s, and then (the pier's energy
+  // conserved) at the speed it left with. At g it would arrive faster.
+  const double g = 0.02, k = 400.0, p = 2.0, kp = 40.0;
+  const auto r = run_model(deck_into_backfill(kp, g, k, p, 0.5), 3.0, 0.01);
+  ASSERT_GE(r.events.size(), 5u);
+  ASSERT_EQ(r.events[3].kind, EventKind::kOpen);
+  ASSERT_EQ(r.events[4].kind, EventKind::kClose);
+  EXPECT_GT(r.gap_sets_m.at(0), 0.0);
+  EXPECT_NEAR(r.events[4].closing_speed_m_s, -r.events[3].closing_speed_m_s, 1e-9);
+  EXPECT_LE(r.deck_max_x_m, g + r.gap_sets_m[0] + p / k + 1e-12);
+  EXPECT_LT(r.balance_error_rel, 1e-10);
+}
+
+TEST(Backfill, TheKernelAndEveryIntegratorAgreeWithTheGeneralPath) {
+  // A deck on its pier shaken by a sine into a yielding fill (with a model-3 damper too).
+  for (double c : {0.0, 3.0}) {
+    auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0, c);
+    bp::integrate::SolverSettings s;
+    s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
+    const auto g = sine(3.0, 1.2, 8.0, 0.005);
+    s.recurrence_kernel = false;
+    const auto general = bp::integrate::simulate(m, g, s);
+    s.recurrence_kernel = true;
+    const auto kernel = bp::integrate::simulate(m, g, s);
+    ASSERT_GT(general.energy.plastic_J, 0.0);
+    ASSERT_EQ(kernel.events.size(), general.events.size());
+    for (std::size_t i = 0; i < general.events.size(); ++i) {
+      EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
+      EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
+    }
+    EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
+    EXPECT_NEAR(kernel.gap_sets_m[0], general.gap_sets_m[0], 1e-11);
+    EXPECT_NEAR(kernel.energy.plastic_J, general.energy.plastic_J, 1e-9 * general.energy.plastic_J);
+    EXPECT_LT(kernel.balance_error_rel, 1e-10);
+    EXPECT_LT(general.balance_error_rel, 1e-10);
+    for (auto integ : {IntegratorKind::kWilsonTheta, IntegratorKind::kNewmark}) {
+      s.integrator = integ, s.dt_s = 0.0005;
+      const auto r = bp::integrate::simulate(m, g, s);
+      EXPECT_NEAR(r.gap_sets_m[0], general.gap_sets_m[0], 2e-3 * general.gap_sets_m[0]) << bp::model::integrator_name(integ);
+      EXPECT_LT(r.balance_error_rel, 1e-4);
+    }
+    s.integrator = IntegratorKind::kExact;
+  }
+}
+
+TEST(Backfill, AnInitialForceBeyondTheCapacityIsRefused) {
+  auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0);
+  m.initial_x_m = {0.02};  // k (0.02 - 0.01) = 4 N > 1 N
+  EXPECT_THROW(run_model(m, 1.0, 0.01), bp::InputError);
+}
+
+}  // namespace
+
+namespace {
+
+/// The example bridge's text with its [abutments] table's stiffness line replaced.
+std::string bridge_text(const std::string& abutment_lines) {
+  return "[deck]\nmass = 8e5\n[pier]\nstiffness = 4.93e7\ndamping_ratio = 0.05\n[abutments]\ngap = 0.025\nmass = 2e5\n"
+         "restitution = 0.6\n" + abutment_lines;
+}
+
+std::string error_of(const std::string& abutment_lines) {
+  try {
+    bp::io::parse_bridge(bridge_text(abutment_lines), "b.toml");
+  } catch (const bp::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr double kKipPerIn = 4448.2216152605 / 0.0254, kKip = 4448.2216152605;
+
+TEST(Backfill, CaltransAbutmentsFromTheirBackwall) {
+  // SDC 2.0: K = w (5.5 h + 20) R_sk kip/in, P = w 5.5 h^2.5 / (1 + 2.37 h) R_sk kip, w and h
+  // in ft, R_sk = exp(-skew / 45 deg); SDC 1.7: K = 50 w (h / 5.5) kip/in, P = 5 ksf w h (h / 5.5).
+  const std::string wall = "backwall_width = \"40 ft\"\nbackwall_height = \"6 ft\"\n";
+  auto b = bp::io::parse_bridge(bridge_text("backfill = \"caltrans-sdc-2.0\"\n" + wall), "b.toml");
+  EXPECT_NEAR(b.right.stiffness_N_per_m / kKipPerIn, 2120.0, 1e-9);
+  EXPECT_NEAR(*b.left.passive_capacity_N / kKip, 40 * 5.5 * std::pow(6.0, 2.5) / (1 + 2.37 * 6), 1e-9);
+  EXPECT_EQ(b.left.tension_stiffness_N_per_m, b.left.stiffness_N_per_m);
+  b = bp::io::parse_bridge(bridge_text("backfill = \"caltrans-sdc-2.0\"\n" + wall + "[abutments.left]\nskew = 30\n"),
+                           "b.toml");
+  EXPECT_NEAR(b.left.stiffness_N_per_m / kKipPerIn, 2120.0 * std::exp(-30.0 / 45.0), 1e-9);
+  EXPECT_NEAR(b.right.stiffness_N_per_m / kKipPerIn, 2120.0, 1e-9);
+  b = bp::io::parse_bridge(bridge_text("backfill = \"caltrans-sdc-1.7\"\n" + wall), "b.toml");
+  EXPECT_NEAR(b.right.stiffness_N_per_m / kKipPerIn, 50.0 * 40 * 6 / 5.5, 1e-9);
+  EXPECT_NEAR(*b.right.passive_capacity_N / kKip, 5.0 * 40 * 6 * 6 / 5.5, 1e-9);
+  // SDC 2.0 clips h to 2..10 ft, and says so.
+  b = bp::io::parse_bridge(bridge_text("backfill = \"caltrans-sdc-2.0\"\nbackwall_width = \"40 ft\"\n"
+                                       "backwall_height = \"12 ft\"\n"),
+                           "b.toml");
+  EXPECT_NEAR(b.right.stiffness_N_per_m / kKipPerIn, 40 * (55.0 + 20.0), 1e-9);
+  ASSERT_EQ(b.warnings.size(), 2u);  // (one per side)
+  EXPECT_NE(b.warnings[0].find("b.toml:12"), std::string::npos) << b.warnings[0];
+  EXPECT_NE(b.warnings[0].find("10 ft is used"), std::string::npos) << b.warnings[0];
+}
+
+TEST(Backfill, ItsKeysAreCheckedAgainstItsLaw) {
+  auto has = [](const std::string& lines, const std::string& what) {
+    const std::string m = error_of(lines);
+    EXPECT_NE(m.find(what), std::string::npos) << lines << " gave: " << m;
+  };
+  has("stiffness = 1.5e8\npassive_capacity = 1e6\n", "b.toml:11: key 'abutments.passive_capacity'");
+  has("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\n", "missing: the elastoplastic backfill's passive capacity");
+  has("stiffness = 1.5e8\nbackfill = \"plastic\"\n", "abutments.backfill");
+  has("stiffness = 1.5e8\nbackfill = \"caltrans-sdc-2.0\"\nbackwall_width = 12\nbackwall_height = 2\n",
+      "b.toml:10: key 'abutments.stiffness'");
+  has("backfill = \"caltrans-sdc-2.0\"\nbackwall_width = 12\nbackwall_height = 2\n[abutments.left]\nstiffness = 1e8\n",
+      "key 'abutments.left.stiffness'");
+  has("backfill = \"caltrans-sdc-2.0\"\nbackwall_width = 12\n", "missing: the backwall's width and height");
+  has("backfill = \"caltrans-sdc-1.7\"\nbackwall_width = 12\nbackwall_height = 2\nskew = 20\n", "abutments.skew");
+  has("backfill = \"caltrans-sdc-2.0\"\nbackwall_width = 12\nbackwall_height = 2\nskew = 70\n", "0 to 66 degrees");
+  has("stiffness = 1.5e8\nbackwall_width = 12\n", "abutments.backwall_width");
+  EXPECT_EQ(error_of("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = \"1200 kip\"\n"), "");
+}
+
+TEST(Backfill, ModelTwosFillWithACapacityNeverReachedIsTheLinearFill) {
+  auto b = example_bridge();
+  const auto g = synthetic_10s();
+  const auto linear = bp::run::analyze(b, bp::model::ModelKind::kClassicalImpact, g, false);
+  b.left.backfill = b.right.backfill = bp::model::BackfillLaw::kElastoplastic;
+  b.left.passive_capacity_N = b.right.passive_capacity_N = 1e12;
+  const auto strong = bp::run::analyze(b, bp::model::ModelKind::kClassicalImpact, g, false);
+  ASSERT_EQ(strong.model.gaps.size(), 2u);
+  EXPECT_EQ(strong.result.impacts_left + strong.result.impacts_right,
+            linear.result.impacts_left + linear.result.impacts_right);
+  EXPECT_NEAR(strong.result.deck_peak_abs_x_m, linear.result.deck_peak_abs_x_m, 1e-12);
+  EXPECT_NEAR(strong.result.energy.deck_impact_loss_J, linear.result.energy.deck_impact_loss_J,
+              1e-9 * linear.result.energy.deck_impact_loss_J);
+  EXPECT_EQ(strong.result.energy.plastic_J, 0.0);
+  // ... and one that is reached yields, keeps its set and balances.
+  b.left.passive_capacity_N = b.right.passive_capacity_N = 2e6;
+  const auto weak = bp::run::analyze(b, bp::model::ModelKind::kClassicalImpact, g, false);
+  const auto p = bp::run::response(weak);
+  EXPECT_GT(weak.result.energy.plastic_J, 0.0);
+  EXPECT_LT(weak.result.balance_error_rel, 1e-9);  // (1.4e-10; the linear fill's on this record: 2.0e-10)
+  EXPECT_LT(weak.result.balance_error_rel, 2.0 * linear.result.balance_error_rel);
+  ASSERT_TRUE(p.right.backfill_set_m.has_value());
+  EXPECT_GT(*p.right.backfill_set_m + *p.left.backfill_set_m, 0.0);
+  EXPECT_LE(p.right.spring_N, 2e6);
+}
+
+TEST(Backfill, ModelsOneAndThreeYieldTheirFillAndBalance) {
+  auto b = example_bridge();
+  b.left.backfill = b.right.backfill = bp::model::BackfillLaw::kElastoplastic;
+  b.left.passive_capacity_N = b.right.passive_capacity_N = 1.5e6;
+  b.left.equivalent_damping_N_s_per_m = b.right.equivalent_damping_N_s_per_m = 2e6;
+  for (auto kind : {bp::model::ModelKind::kGapSpring, bp::model::ModelKind::kEquivalentDamper}) {
+    const auto a = bp::run::analyze(b, kind, synthetic_10s(), false);
+    EXPECT_GT(a.result.energy.plastic_J, 0.0) << bp::model::model_name(kind);
+    EXPECT_LT(a.result.balance_error_rel, 1e-10) << bp::model::model_name(kind);
+    EXPECT_GT(a.result.kernel_steps, a.result.steps / 2);
+  }
+  b.damper = bp::model::DamperVariant::kCompressionOnly;
+  EXPECT_THROW(bp::model::build_model(b, bp::model::ModelKind::kEquivalentDamper), bp::InputError);
+}
+
+}  // namespace
