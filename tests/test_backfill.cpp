@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "bridgepound/contact/analysis.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/response.hpp"
@@ -214,6 +215,19 @@ TEST(Backfill, ModelTwosFillWithACapacityNeverReachedIsTheLinearFill) {
   ASSERT_TRUE(p.right.backfill_set_m.has_value());
   EXPECT_GT(*p.right.backfill_set_m + *p.left.backfill_set_m, 0.0);
   EXPECT_LE(p.right.spring_N, 2e6);
+}
+
+TEST(Backfill, TheContactLawsRefuseAYieldingFill) {
+  auto b = bp::io::parse_bridge(bridge_text("stiffness = 1.5e8\nimpact_stiffness = 2.5e9\n[abutments.right]\n"
+                                            "backfill = \"elastoplastic\"\npassive_capacity = 2e6\n"),
+                                "b.toml");
+  try {
+    bp::contact::analyze_contact(b, bp::contact::ContactLaw::kKelvinVoigt, synthetic_10s(), false, {});
+    FAIL() << "a yielding fill ran with a contact law";
+  } catch (const bp::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("b.toml:13: key 'abutments.right.backfill'"), std::string::npos) << m;
+  }
 }
 
 TEST(Backfill, ModelsOneAndThreeYieldTheirFillAndBalance) {

@@ -165,6 +165,13 @@ ContactModel build_contact_model(const model::BridgeSpec& bridge, ContactLaw law
                                   "(models 1, 2 and 3) only",
                                   contact_law_name(law))});
   }
+  for (const auto* a : {&bridge.left, &bridge.right})
+    if (a->backfill != model::BackfillLaw::kLinear)
+      throw InputError({"", 0, a == &bridge.left ? "abutments.left.backfill" : "abutments.right.backfill",
+                        model::backfill_law_name(a->backfill),
+                        fmt::format("a linear backfill with --contact {}: a yielding fill runs with the classical "
+                                    "law (models 1, 2 and 3) only",
+                                    contact_law_name(law))});
   ContactModel c;
   c.model = model::build_model(bridge, model::ModelKind::kClassicalImpact);
   c.law = law;

@@ -80,8 +80,8 @@ class Integrator {
     // The springs and dashpots as the engine lowers them (its links; a bilinear soil spring's
     // branch is a switch bit of soil_). Elements with crossing rules of their own (cables,
     // yielding springs) need the engine's event handling: not contact elements.
-    if (!m_.cables.empty() || !m_.plastic_springs.empty())
-      throw InputError({"", 0, "model", "cables or elastic-plastic springs",
+    if (!m_.cables.empty() || !m_.plastic_springs.empty() || !m_.gaps.empty())
+      throw InputError({"", 0, "model", "cables, gaps or elastic-plastic springs",
                         "ground springs, dashpots, springs between masses and impact pairs only in a contact-law "
                         "analysis"});
     for (std::size_t i = 0; i < m_.ground_springs.size(); ++i)
