@@ -118,12 +118,14 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp
     fmt::print("\n");
     for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
       if (side->backfill_set_m)
-        fmt::print("  {} backfill: {} (set {}, by which its gap has grown)\n", name,
-                   *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m));
+        fmt::print("  {} backfill: {} (set {}, by which its gap has grown; plastic work {})\n", name,
+                   *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m),
+                   u.energy(*side->backfill_plastic_work_J));
     if (p.pier_yield)
       fmt::print("  pier: {} (yield at {}); ductility {:.4g}, residual displacement {}, plastic work {}\n",
                  p.pier_yield->yielded ? "yielded" : "elastic", u.length(p.pier_yield->yield_displacement_m),
-                 p.pier_yield->ductility, u.length(p.pier_yield->residual_displacement_m), u.energy(e.plastic_J));
+                 p.pier_yield->ductility, u.length(p.pier_yield->residual_displacement_m),
+                 u.energy(p.pier_yield->plastic_work_J));
     if (impacts) {
       fmt::print("  largest impact: closing speed {}, impulse on the deck {}\n", u.velocity(*p.max_closing_speed_m_s),
                  u.impulse(*p.max_impact_impulse_N_s));

@@ -109,6 +109,15 @@ inline bp::motion::GroundMotion builtin(const char* name,
   return bp::motion::builtin_motion(s.str());
 }
 
+/// A record of constant ground acceleration (a step force -m a on each mass).
+inline bp::motion::GroundMotion constant_record(double a_m_s2, double duration, double dt) {
+  bp::motion::GroundMotion g;
+  g.source = "constant";
+  g.dt_s = dt;
+  g.accel_m_s2.assign(static_cast<std::size_t>(std::llround(duration / dt)) + 1, a_m_s2);
+  return g;
+}
+
 inline bp::motion::GroundMotion quiet(double duration, double dt) {
   return builtin("quiet", {{"duration", duration}, {"dt", dt}});
 }

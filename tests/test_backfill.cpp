@@ -246,3 +246,30 @@ TEST(Backfill, ModelsOneAndThreeYieldTheirFillAndBalance) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Backfill, TheYieldingExampleBalancesAndSplitsItsPlasticWork) {
+  // examples/yielding-overcrossing.toml: a bilinear bent and SDC 2.0 fills. Each model's
+  // plastic work is the pier's and the fills' (P s each); the pier's is 0 where it stays
+  // elastic, to rounding.
+  const auto b = bp::io::load_bridge_file(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/yielding-overcrossing.toml");
+  for (auto kind : {bp::model::ModelKind::kGapSpring, bp::model::ModelKind::kClassicalImpact}) {
+    const auto a = bp::run::analyze(b, kind, false);
+    const auto p = bp::run::response(a);
+    ASSERT_TRUE(p.pier_yield && p.left.backfill_plastic_work_J && p.right.backfill_plastic_work_J);
+    const double total = a.result.energy.plastic_J;
+    EXPECT_GT(total, 0.0);
+    EXPECT_NEAR(p.pier_yield->plastic_work_J + *p.left.backfill_plastic_work_J + *p.right.backfill_plastic_work_J, total,
+                1e-12 * total);
+    if (!p.pier_yield->yielded) {
+      EXPECT_NEAR(p.pier_yield->plastic_work_J, 0.0, 1e-9 * total);
+    }
+    EXPECT_LT(a.result.balance_error_rel, 1e-10) << bp::model::model_name(kind);
+    BP_MEASURED("yielding example, %s: pier ductility %.4f, plastic work pier %.4g J, fills %.4g + %.4g J; balance %.2e",
+                bp::model::model_name(kind), p.pier_yield->ductility, p.pier_yield->plastic_work_J,
+                *p.left.backfill_plastic_work_J, *p.right.backfill_plastic_work_J, a.result.balance_error_rel);
+  }
+}
+
+}  // namespace

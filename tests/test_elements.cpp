@@ -15,14 +15,6 @@ namespace bp = bridgepound;
 using bp::integrate::EventKind;
 using bp::model::IntegratorKind;
 
-bp::motion::GroundMotion constant_record(double a_m_s2, double duration, double dt) {
-  bp::motion::GroundMotion g;
-  g.source = "constant";
-  g.dt_s = dt;
-  g.accel_m_s2.assign(static_cast<std::size_t>(std::llround(duration / dt)) + 1, a_m_s2);
-  return g;
-}
-
 bp::integrate::RunResult run(const bp::model::Model& m, const bp::motion::GroundMotion& g, double dt,
                              IntegratorKind integrator = IntegratorKind::kExact, bool history = true) {
   bp::integrate::SolverSettings s;

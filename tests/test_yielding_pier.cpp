@@ -37,14 +37,6 @@ bp::model::BridgeSpec sdof(double k, double zeta) {
   return b;
 }
 
-bp::motion::GroundMotion constant_record(double a_m_s2, double duration, double dt) {
-  bp::motion::GroundMotion g;
-  g.source = "constant";
-  g.dt_s = dt;
-  g.accel_m_s2.assign(static_cast<std::size_t>(std::llround(duration / dt)) + 1, a_m_s2);
-  return g;
-}
-
 TEST(YieldingPier, BilinearUnderAStepForceMatchesItsClosedForm) {
   // m = 1, k = 100 (w = 10), F_y = 1 (u_y = 0.01), b = 0.1, F0 = 1.5 from t = 0. Elastic:
   // x = F0/k (1 - cos w t) to u_y; yielding: m x'' + b k x + (1 - b) F_y = F0, about

@@ -142,11 +142,11 @@ void read_pier_yield(const Reader& r, const toml::table& pier, model::BridgeSpec
     else r.fail(law, "pier.law", "expected \"elastic\" (the default), \"elastoplastic\" or \"bilinear\"");
   }
   const bool yields = b.pier_law != model::PierLaw::kElastic;
-  const char* law_text = law ? "pier.law = \"elastic\"" : "the default pier.law, \"elastic\"";
+  const char* law_text = law ? "pier.law = \"elastic\"" : "pier.law = \"elastic\" (the default)";
   for (const auto& [n, key] : {std::pair{fy, "pier.yield_force"}, std::pair{uy, "pier.yield_displacement"}})
     if (n && !yields)
-      r.fail(n, key, fmt::format("a yielding pier: with {} it has no effect (give pier.law = \"elastoplastic\" or "
-                                 "\"bilinear\")", law_text));
+      r.fail(n, key, fmt::format("pier.law = \"elastoplastic\" or \"bilinear\": a yield value has no effect on a pier "
+                                 "with {}", law_text));
   if (fy && uy) r.fail(uy, "pier.yield_displacement", "give yield_force or yield_displacement, not both");
   if (yields && !fy && !uy)
     missing(r, "pier.yield_force", fmt::format("the yield force of the {} pier (N): give pier.yield_force or "

@@ -457,6 +457,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
     auto side = [&](const run::AbutmentResponse& s) {
       json o = {{"spring_N", s.spring_N}};
       if (s.backfill_set_m) o["backfill_set_m"] = *s.backfill_set_m;
+      if (s.backfill_plastic_work_J) o["backfill_plastic_work_J"] = *s.backfill_plastic_work_J;
       if (impacts) {
         o["spring_tension_N"] = s.spring_tension_N;
         o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);
@@ -476,7 +477,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
                    {"yielded", y.yielded},
                    {"ductility", y.ductility},
                    {"residual_displacement_m", y.residual_displacement_m},
-                   {"plastic_work_J", e.plastic_J},
+                   {"plastic_work_J", y.plastic_work_J},
                    {"note", "ductility = peak |x_deck| / u_y; residual = where the pier's force is 0 at the end, "
                             "(1 - b) x_p; pier_spring_N is the backbone's force at the peak (F_y + b k_p (peak - u_y))"}};
     }

@@ -20,6 +20,7 @@ void backfill(const model::Model& m, const integrate::RunResult& r, Response& ou
     if (!(g.capacity_N > 0.0)) continue;
     AbutmentResponse& s = g.side == model::Side::kLeft ? out.left : out.right;
     s.backfill_set_m = r.gap_sets_m.at(i);
+    s.backfill_plastic_work_J = g.capacity_N * r.gap_sets_m[i];
     s.spring_N = std::min(s.spring_N, g.capacity_N);
   }
 }
@@ -60,6 +61,9 @@ Response response(const Analysis& a) {
     y.yielded = r.deck_peak_abs_x_m > y.yield_displacement_m;
     // model.plastic_springs[0] is the pier's (add_pier).
     y.residual_displacement_m = (1.0 - hr) * r.plastic_offsets_m.at(0);
+    double fills = 0.0;
+    for (std::size_t i = 0; i < m.gaps.size(); ++i) fills += m.gaps[i].capacity_N * r.gap_sets_m.at(i);
+    y.plastic_work_J = r.energy.plastic_J - fills;
     if (y.yielded) out.pier_spring_N = fy + hr * b.pier_stiffness_N_per_m * (r.deck_peak_abs_x_m - y.yield_displacement_m);
     out.pier_yield = y;
   }

@@ -37,6 +37,7 @@ struct AbutmentResponse {
   /// A yielding backfill (AbutmentSpec::backfill): its set at the end (by which its gap,
   /// model 2's the abutment mass's, has grown), m. spring_N is then at most its capacity.
   std::optional<double> backfill_set_m;
+  std::optional<double> backfill_plastic_work_J;  ///< P s
 };
 
 /// A yielding pier's (BridgeSpec::pier_yield_force_N) deformation, m being its peak
@@ -48,6 +49,9 @@ struct PierYield {
   double ductility = 0.0;
   double residual_displacement_m = 0.0;
   bool yielded = false;  ///< the peak passed u_y
+  /// Its plastic work, J: the run's plastic_J less the yielding fills' (P s each, exact:
+  /// a fill's set grows only at P and never shrinks).
+  double plastic_work_J = 0.0;
 };
 
 struct Response {
