@@ -121,6 +121,11 @@ void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp
         fmt::print("  {} backfill: {} (set {}, by which its gap has grown; plastic work {})\n", name,
                    *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m),
                    u.energy(*side->backfill_plastic_work_J));
+    for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
+      if (side->seat)
+        fmt::print("  {} seat: {} ({}), the deck {} away from it: margin {}{}\n", name, u.length(side->seat->width_m),
+                   side->seat->minimum ? "the AASHTO minimum" : "given", u.length(side->seat->displacement_m),
+                   u.length(side->seat->margin_m), side->seat->unseated ? " - UNSEATED" : "");
     if (p.pier_yield)
       fmt::print("  pier: {} (yield at {}); ductility {:.4g}, residual displacement {}, plastic work {}\n",
                  p.pier_yield->yielded ? "yielded" : "elastic", u.length(p.pier_yield->yield_displacement_m),

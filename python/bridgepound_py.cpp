@@ -97,6 +97,9 @@ const std::map<std::string, std::string>& keyword_keys() {
       {"backwall_width", "abutments.backwall_width"},
       {"backwall_height", "abutments.backwall_height"},
       {"skew", "abutments.skew"},
+      {"seat_width", "abutments.seat_width"},
+      {"deck_length", "deck.length"},
+      {"pier_height", "pier.height"},
       {"motion", "motion.source"},
       {"motion_format", "motion.format"},
       {"motion_units", "motion.units"},
@@ -135,6 +138,7 @@ const std::map<std::string, std::string>& side_keyword_keys() {
       {"backwall_width", "backwall_width"},
       {"backwall_height", "backwall_height"},
       {"skew", "skew"},
+      {"seat_width", "seat_width"},
       {"initial_abutment_displacement", "initial.abutment_displacement"},
       {"initial_abutment_velocity", "initial.abutment_velocity"},
   };
@@ -573,8 +577,8 @@ PYBIND11_MODULE(bridgepound, m) {
       "pier_damping_ratio, pier_damping, pier_law, pier_yield_force, pier_yield_displacement, "
       "pier_post_yield_ratio, gap, abutment_stiffness, abutment_tension_stiffness, "
       "abutment_mass, abutment_damping, restitution, equivalent_damping, equivalent_damping_ratio, "
-      "equivalent_damping_basis, equivalent_damper, backfill, passive_capacity, backwall_width, backwall_height, skew, "
-      "motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
+      "equivalent_damping_basis, equivalent_damper, backfill, passive_capacity, backwall_width, backwall_height, "
+      "skew, seat_width, deck_length, pier_height, motion (file or builtin:NAME), motion_format, motion_units, motion_dt, "
       "scale, duration, pad, initial_deck_displacement, initial_deck_velocity, "
       "initial_abutment_displacement, initial_abutment_velocity, integrator, theta, gamma, beta, "
       "alpha, dt, output_stride; left_NAME / right_NAME for one side of an abutment keyword "

@@ -23,10 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 /// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
-constexpr std::array<std::string_view, 15> kSideKeys = {
+constexpr std::array<std::string_view, 16> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
     "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness",
-    "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew"};
+    "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew", "seat_width"};
 using SideKeys = std::bitset<kSideKeys.size()>;
 constexpr std::size_t side_key(std::string_view k) {
   for (std::size_t i = 0; i < kSideKeys.size(); ++i)
@@ -105,6 +105,19 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
   if (auto v = num("backwall_width", units::kLength, positive, kGap_m)) a.backwall_width_m = *v;
   if (auto v = num("backwall_height", units::kLength, positive, kGap_m)) a.backwall_height_m = *v;
   if (auto v = num("skew", units::kDimensionless, skew_range, 66.0)) a.skew_deg = *v;
+  if (const toml::node* n = t.get("seat_width")) {
+    if (n->is_string() && r.string(*n, prefix + "seat_width") == "aashto-minimum") {
+      a.seat_width_minimum = true;
+      a.seat_width_m.reset();
+    } else {
+      const double v = r.number(*n, prefix + "seat_width", units::kLength);
+      positive(n, prefix + "seat_width", v);
+      at_most(r, n, prefix + "seat_width", v, kGap_m, units::kLength);
+      a.seat_width_m = v;
+      a.seat_width_minimum = false;
+    }
+    given.set(side_key("seat_width"));
+  }
   if (const toml::node* n = t.get("equivalent_damping"); n && t.get("equivalent_damping_ratio"))
     r.fail(n, prefix + "equivalent_damping", "give equivalent_damping or equivalent_damping_ratio, not both");
 }
@@ -117,7 +130,13 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
 void read_deck(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   const toml::table* deck = table_at(r, root, "deck", "deck");
   if (!deck) missing(r, "deck.mass", "the deck mass (kg) in [deck]");
-  check_keys(r, *deck, "deck.", {"mass"});
+  check_keys(r, *deck, "deck.", {"mass", "length"});
+  if (const toml::node* n = deck->get("length")) {
+    b.origins["deck.length"] = r.origin(*n);
+    b.deck_length_m = r.number(*n, "deck.length", units::kLength);
+    at_most(r, n, "deck.length", *b.deck_length_m, 1e4, units::kLength);
+    if (!(*b.deck_length_m > 0.0)) r.fail(n, "deck.length", "expected a length > 0");
+  }
   const toml::node* dm = deck->get("mass");
   if (!dm) missing(r, "deck.mass", "the deck mass (kg)");
   b.deck_mass_kg = r.number(*dm, "deck.mass", units::kMass);
@@ -185,7 +204,12 @@ void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   const toml::table* pier = table_at(r, root, "pier", "pier");
   if (!pier) missing(r, "pier.stiffness", "the pier stiffness (N/m) in [pier]");
   check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping", "law", "yield_force",
-                                  "yield_displacement", "post_yield_ratio"});
+                                  "yield_displacement", "post_yield_ratio", "height"});
+  if (const toml::node* n = pier->get("height")) {
+    b.pier_height_m = r.number(*n, "pier.height", units::kLength);
+    at_most(r, n, "pier.height", *b.pier_height_m, 1e3, units::kLength);
+    if (!(*b.pier_height_m >= 0.0)) r.fail(n, "pier.height", "expected a height >= 0");
+  }
   for (const auto& [k, v] : *pier) b.origins["pier." + std::string(k.str())] = r.origin(v);
   const toml::node* ps = pier->get("stiffness");
   if (!ps) missing(r, "pier.stiffness", "the pier stiffness (N/m)");
@@ -227,8 +251,9 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
     r.fail(n, (st && st->get(k) ? prefix : std::string("abutments.")) + std::string(k), why);
   };
   if (!caltrans) {
+    // (each message made only when it is needed: a sweep reads a bridge per case)
     for (const char* k : {"backwall_width", "backwall_height", "skew"})
-      if (given[side_key(k)])  // (the message made only when it is needed: a sweep reads a bridge per case)
+      if (given[side_key(k)] && !(a.seat_width_minimum && std::string_view(k) == "skew"))
         idle(k, fmt::format("a Caltrans backfill (\"caltrans-sdc-2.0\", \"caltrans-sdc-1.7\"): the backwall's "
                           "dimensions have no effect on the \"{}\" one",
                           law));
@@ -250,7 +275,7 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
   const double w = *a.backwall_width_m / kFoot_m;
   double h = *a.backwall_height_m / kFoot_m;
   if (a.backfill == model::BackfillLaw::kCaltransSdc17) {
-    idle("skew", "no skew with \"caltrans-sdc-1.7\": its form has no skew factor (give the projected width), "
+    if (!a.seat_width_minimum) idle("skew", "no skew with \"caltrans-sdc-1.7\": its form has no skew factor (give the projected width), "
                  "SDC 2.0's has");
     a.stiffness_N_per_m = 50.0 * w * (h / 5.5) * kKip_N / kInch_m;        // K_i = 50 kip/in/ft
     a.passive_capacity_N = w * h * 5.0 * (h / 5.5) * kKip_N;               // 5.0 ksf on A_e = w h
@@ -319,6 +344,15 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
       if (n) b.origins[prefix + std::string(k)] = r.origin(*n);
     }
     derive_backfill(r, *ab, st, prefix, given, a, b.warnings);
+    if (a.seat_width_minimum) {
+      const toml::node* n = st && st->get("seat_width") ? st->get("seat_width") : ab->get("seat_width");
+      if (!b.deck_length_m || !b.pier_height_m)
+        r.fail(n, (st && st->get("seat_width") ? prefix : std::string("abutments.")) + "seat_width",
+               "deck.length and pier.height too: the AASHTO minimum seat width is (305 + 2.5 L + 10 H)(1 + 0.000125 "
+               "S^2) mm");
+      const double sk = a.skew_deg.value_or(0.0);
+      a.seat_width_m = (305.0 + 2.5 * *b.deck_length_m + 10.0 * *b.pier_height_m) * (1.0 + 0.000125 * sk * sk) * 1e-3;
+    }
     if (!given[side_key("gap")]) missing(r, prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
     if (!given[side_key("stiffness")])
       missing(r, prefix + "stiffness", "the abutment stiffness (N/m): give abutments.stiffness or " + prefix + "stiffness");
@@ -519,6 +553,13 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   read_deck(r, root, b);
   read_pier(r, root, b);
   read_abutments(r, root, b);
+  if (!b.left.seat_width_minimum && !b.right.seat_width_minimum)
+    for (const char* key : {"deck.length", "pier.height"})
+      if (const auto it = b.origins.find(key); it != b.origins.end())
+        b.warnings.push_back(fmt::format("{}{}: {} has no effect: only abutments.seat_width = \"aashto-minimum\" reads "
+                                         "it",
+                                         it->second.file,
+                                         it->second.line > 0 ? fmt::format(":{}", it->second.line) : std::string(), key));
   check_derived_damping(r, root, b);
   read_motion(r, root, base_dir, b);
   read_initial(r, root, b);

@@ -331,6 +331,9 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
             ? std::string("ratio x 2 sqrt(k m_d) on the ") + model::damping_basis_name(b.damping_basis) +
                   " basis, from equivalent_damping_ratio"
             : from(p + "equivalent_damping", "not given"));
+    if (a.seat_width_m)
+      put(p + "seat_width", *a.seat_width_m, "m",
+          a.seat_width_minimum ? "the AASHTO minimum from deck.length, pier.height and skew" : from(p + "seat_width"));
     if (a.impact_stiffness_N_per_m) put(p + "impact_stiffness", *a.impact_stiffness_N_per_m, "N/m", from(p + "impact_stiffness"));
     if (a.hertz_stiffness_N_per_m1_5)
       put(p + "hertz_stiffness", *a.hertz_stiffness_N_per_m1_5, "N/m^1.5", from(p + "hertz_stiffness"));
@@ -458,6 +461,13 @@ nlohmann::json summary_json(const run::Analysis& a) {
       json o = {{"spring_N", s.spring_N}};
       if (s.backfill_set_m) o["backfill_set_m"] = *s.backfill_set_m;
       if (s.backfill_plastic_work_J) o["backfill_plastic_work_J"] = *s.backfill_plastic_work_J;
+      if (s.seat)
+        o["seat"] = {{"width_m", s.seat->width_m},
+                     {"width_from", s.seat->minimum ? "the AASHTO minimum (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm"
+                                                    : "given"},
+                     {"deck_displacement_away_m", s.seat->displacement_m},
+                     {"margin_m", s.seat->margin_m},
+                     {"unseated", s.seat->unseated}};
       if (impacts) {
         o["spring_tension_N"] = s.spring_tension_N;
         o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);

@@ -68,6 +68,16 @@ Response response(const Analysis& a) {
     out.pier_yield = y;
   }
   out.pier_damper_N = b.pier_damping() * std::max(std::abs(r.v_max_m_s[d]), std::abs(r.v_min_m_s[d]));
+  // Seats: the deck moves away from the right abutment at x < 0 and from the left at x > 0.
+  auto seat = [](const model::AbutmentSpec& a, double away) -> std::optional<SeatCheck> {
+    if (!a.seat_width_m) return std::nullopt;
+    SeatCheck c;
+    c.width_m = *a.seat_width_m, c.minimum = a.seat_width_minimum;
+    c.displacement_m = std::max(0.0, away), c.margin_m = c.width_m - c.displacement_m, c.unseated = c.margin_m < 0.0;
+    return c;
+  };
+  out.right.seat = seat(b.right, -r.deck_min_x_m);
+  out.left.seat = seat(b.left, r.deck_max_x_m);
   if (m.kind == model::ModelKind::kClassicalImpact) {
     // dofs 0 = left abutment, 2 = right; the fill is x > 0 on the right and x < 0 on the left.
     auto soil = [&](AbutmentResponse& s, const model::AbutmentSpec& spec, double into, double away) {

@@ -72,6 +72,11 @@ struct AbutmentSpec {
   std::optional<double> passive_capacity_N;
   std::optional<double> backwall_width_m, backwall_height_m;
   std::optional<double> skew_deg;
+  /// The seat's width, m (the unseating check): given, or the AASHTO / Caltrans minimum
+  /// N = (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm (seat_width = "aashto-minimum"; L
+  /// deck.length, H pier.height in m, S the skew in degrees); none: no check.
+  std::optional<double> seat_width_m;
+  bool seat_width_minimum = false;
 };
 
 /// The integrators' parameters unless set (AnalysisSpec's and integrate::SolverSettings').
@@ -111,6 +116,9 @@ struct BridgeSpec {
   std::string file;
   std::string title;
   double deck_mass_kg = 0.0;
+  /// The deck's length to the next expansion joint and the pier's height, m: what the
+  /// AASHTO minimum seat width reads (AbutmentSpec::seat_width_minimum).
+  std::optional<double> deck_length_m, pier_height_m;
   double pier_stiffness_N_per_m = 0.0;
   std::optional<double> pier_damping_N_s_per_m;
   std::optional<double> pier_damping_ratio;

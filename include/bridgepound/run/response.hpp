@@ -25,6 +25,17 @@ struct Periods {
 };
 Periods periods(const model::BridgeSpec& bridge, model::ModelKind kind);
 
+/// The unseating check at an abutment's seat (AbutmentSpec::seat_width_m): the deck's
+/// largest displacement away from that abutment, the seat moving with the ground (exact:
+/// the deck's extremes), against the seat's width.
+struct SeatCheck {
+  double width_m = 0.0;
+  bool minimum = false;         ///< the AASHTO minimum, not a given width
+  double displacement_m = 0.0;  ///< the deck's largest displacement away from the abutment
+  double margin_m = 0.0;        ///< width - displacement
+  bool unseated = false;        ///< margin < 0
+};
+
 /// One abutment's peak forces, N (magnitudes), and displacements, m.
 struct AbutmentResponse {
   double spring_N = 0.0;           ///< the abutment (soil) spring pushed into the fill
@@ -38,6 +49,7 @@ struct AbutmentResponse {
   /// model 2's the abutment mass's, has grown), m. spring_N is then at most its capacity.
   std::optional<double> backfill_set_m;
   std::optional<double> backfill_plastic_work_J;  ///< P s
+  std::optional<SeatCheck> seat;
 };
 
 /// A yielding pier's (BridgeSpec::pier_yield_force_N) deformation, m being its peak
