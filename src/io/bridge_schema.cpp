@@ -235,6 +235,12 @@ void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
 
 constexpr double kFoot_m = 0.3048, kInch_m = 0.0254, kKip_N = 4448.2216152605;
 
+/// A side key's name as written: the side's own (prefix, "abutments.left.") where its table
+/// gives it, else the common "abutments." one.
+std::string written_key(const toml::table* side, const std::string& prefix, std::string_view k) {
+  return (side && side->get(k) ? prefix : std::string("abutments.")) + std::string(k);
+}
+
 /// A side's backfill: its keys checked against its law (a value the law does not read is
 /// an error), and a Caltrans law's stiffness and capacity derived from the backwall.
 void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* st, const std::string& prefix,
@@ -244,11 +250,9 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
     return n ? n : ab.get(k);
   };
   const char* law = model::backfill_law_name(a.backfill);
-  const bool caltrans = a.backfill == model::BackfillLaw::kCaltransSdc20 || a.backfill == model::BackfillLaw::kCaltransSdc17;
-  auto idle = [&](std::string_view k, const std::string& why) {  // (named as written: common or the side's)
-    if (!given[side_key(k)]) return;
-    const toml::node* n = node(k);
-    r.fail(n, (st && st->get(k) ? prefix : std::string("abutments.")) + std::string(k), why);
+  const bool caltrans = model::is_caltrans(a.backfill);
+  auto idle = [&](std::string_view k, const std::string& why) {
+    if (given[side_key(k)]) r.fail(node(k), written_key(st, prefix, k), why);
   };
   if (!caltrans) {
     // (each message made only when it is needed: a sweep reads a bridge per case)
@@ -275,8 +279,9 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
   const double w = *a.backwall_width_m / kFoot_m;
   double h = *a.backwall_height_m / kFoot_m;
   if (a.backfill == model::BackfillLaw::kCaltransSdc17) {
-    if (!a.seat_width_minimum) idle("skew", "no skew with \"caltrans-sdc-1.7\": its form has no skew factor (give the projected width), "
-                 "SDC 2.0's has");
+    if (!a.seat_width_minimum)
+      idle("skew", "no skew with \"caltrans-sdc-1.7\": its form has no skew factor (give the projected width), SDC "
+                   "2.0's has");
     a.stiffness_N_per_m = 50.0 * w * (h / 5.5) * kKip_N / kInch_m;        // K_i = 50 kip/in/ft
     a.passive_capacity_N = w * h * 5.0 * (h / 5.5) * kKip_N;               // 5.0 ksf on A_e = w h
   } else {
@@ -347,7 +352,7 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
     if (a.seat_width_minimum) {
       const toml::node* n = st && st->get("seat_width") ? st->get("seat_width") : ab->get("seat_width");
       if (!b.deck_length_m || !b.pier_height_m)
-        r.fail(n, (st && st->get("seat_width") ? prefix : std::string("abutments.")) + "seat_width",
+        r.fail(n, written_key(st, prefix, "seat_width"),
                "deck.length and pier.height too: the AASHTO minimum seat width is (305 + 2.5 L + 10 H)(1 + 0.000125 "
                "S^2) mm");
       const double sk = a.skew_deg.value_or(0.0);

@@ -305,9 +305,11 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
     const model::AbutmentSpec& a = std::string(side) == "left" ? b.left : b.right;
     const std::string p = std::string("abutments.") + side + ".";
     put(p + "gap", a.gap_m, "m", from(p + "gap"));
-    const bool caltrans = a.backfill == model::BackfillLaw::kCaltransSdc20 || a.backfill == model::BackfillLaw::kCaltransSdc17;
-    const std::string derived = std::string("derived by ") + model::backfill_law_name(a.backfill) +
-                                " from the backwall's width, height and skew";
+    const bool caltrans = model::is_caltrans(a.backfill);
+    const std::string derived =
+        caltrans ? std::string("derived by ") + model::backfill_law_name(a.backfill) + " from the backwall's width, "
+                                                                                        "height and skew"
+                 : std::string();
     put(p + "stiffness", a.stiffness_N_per_m, "N/m", caltrans ? derived : from(p + "stiffness"));
     put(p + "backfill", model::backfill_law_name(a.backfill), "", from(p + "backfill"));
     if (a.backfill != model::BackfillLaw::kLinear)

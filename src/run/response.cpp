@@ -12,8 +12,9 @@ namespace {
 double period(double m, double k) { return k > 0.0 && m > 0.0 ? 2.0 * std::numbers::pi * std::sqrt(m / k) : 0.0; }
 
 /// A yielding backfill's gap (the model's gaps with a capacity: models 1 and 3's abutment
-/// gaps, model 2's fills): its set, and its peak force capped at the capacity (its set grows
-/// only while it is at the capacity, so k times the largest closure is exact until then).
+/// gaps, model 2's fills): its set, its plastic work P s (taken off the pier's), and its
+/// peak force capped at the capacity (its set grows only while it is at the capacity, so k
+/// times the largest closure is exact until then).
 void backfill(const model::Model& m, const integrate::RunResult& r, Response& out) {
   for (std::size_t i = 0; i < m.gaps.size(); ++i) {
     const model::GapSpring& g = m.gaps[i];
@@ -21,6 +22,7 @@ void backfill(const model::Model& m, const integrate::RunResult& r, Response& ou
     AbutmentResponse& s = g.side == model::Side::kLeft ? out.left : out.right;
     s.backfill_set_m = r.gap_sets_m.at(i);
     s.backfill_plastic_work_J = g.capacity_N * r.gap_sets_m[i];
+    if (out.pier_yield) out.pier_yield->plastic_work_J -= *s.backfill_plastic_work_J;
     s.spring_N = std::min(s.spring_N, g.capacity_N);
   }
 }
@@ -61,9 +63,7 @@ Response response(const Analysis& a) {
     y.yielded = r.deck_peak_abs_x_m > y.yield_displacement_m;
     // model.plastic_springs[0] is the pier's (add_pier).
     y.residual_displacement_m = (1.0 - hr) * r.plastic_offsets_m.at(0);
-    double fills = 0.0;
-    for (std::size_t i = 0; i < m.gaps.size(); ++i) fills += m.gaps[i].capacity_N * r.gap_sets_m.at(i);
-    y.plastic_work_J = r.energy.plastic_J - fills;
+    y.plastic_work_J = r.energy.plastic_J;  // (less the fills' below: backfill)
     if (y.yielded) out.pier_spring_N = fy + hr * b.pier_stiffness_N_per_m * (r.deck_peak_abs_x_m - y.yield_displacement_m);
     out.pier_yield = y;
   }

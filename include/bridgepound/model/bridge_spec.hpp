@@ -48,6 +48,10 @@ enum class BackfillLaw {
 };
 /// "linear", "elastoplastic", "caltrans-sdc-2.0", "caltrans-sdc-1.7".
 const char* backfill_law_name(BackfillLaw law);
+/// The Caltrans laws, which derive the stiffness and capacity from the backwall.
+inline bool is_caltrans(BackfillLaw law) {
+  return law == BackfillLaw::kCaltransSdc20 || law == BackfillLaw::kCaltransSdc17;
+}
 
 /// One abutment: the gap in front of it and its backfill.
 struct AbutmentSpec {
