@@ -75,14 +75,18 @@ add_library(bridgepound
   src/fragility/fragility.cpp
   src/model/bridge_spec.cpp
   src/model/model.cpp
+  src/model/frames_model.cpp
   src/io/bridge_file.cpp
   src/io/bridge_schema.cpp
+  src/io/frames_schema.cpp
   src/io/overrides.cpp
   src/io/toml_reader.cpp
   src/io/outputs.cpp
+  src/io/frames_outputs.cpp
   src/run/run.cpp
   src/run/agreement.cpp
   src/run/response.cpp
+  src/run/frames_response.cpp
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
   src/study/study.cpp
@@ -123,7 +127,7 @@ set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-
 
 add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp
                app/spectrum_command.cpp app/fragility_command.cpp
-               app/signals.cpp)
+               app/signals.cpp app/run_summary.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)
 

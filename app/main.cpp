@@ -32,6 +32,7 @@
 #include "spectrum_command.hpp"
 #include "subcommand.hpp"
 #include "sweep_command.hpp"
+#include "run_summary.hpp"
 #include "warnings.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -77,79 +78,6 @@ struct CommonOptions : bridgepound::cli::AnalysisOptions {
   }
 };
 
-std::string integrator_text(const bp::integrate::SolverSettings& s) {
-  std::string t = bp::model::integrator_name(s.integrator);
-  if (s.integrator == bp::model::IntegratorKind::kWilsonTheta) t += fmt::format(" (theta = {})", s.theta);
-  return t;
-}
-
-void print_run_summary(const bp::run::Analysis& a, const fs::path& dir, const bp::cli::ConsoleUnits& u) {
-  const auto& r = a.result;
-  const auto& e = r.energy;
-  const bool impacts = a.model.kind == bp::model::ModelKind::kClassicalImpact;
-  fmt::print("{} ({}), {} s of {} at dt = {} s, {} integrator\n", bp::model::model_name(a.model.kind),
-             a.bridge.title.empty() ? a.bridge.file : a.bridge.title, r.duration_s, a.record.source, a.settings.dt_s,
-             integrator_text(a.settings));
-  fmt::print("  deck peak |x| = {} at t = {:.3f} s  (max {}, min {})\n", u.length(r.deck_peak_abs_x_m),
-             r.deck_peak_time_s, u.length(r.deck_max_x_m), u.length(r.deck_min_x_m));
-  if (impacts)
-    fmt::print("  impacts: {} left, {} right; impact dissipation {}, deck loss L2 {}\n", r.impacts_left,
-               r.impacts_right, u.energy(e.impact_dissipated_J), u.energy(e.deck_impact_loss_J));
-  else
-    fmt::print("  gap closings: {} left, {} right\n", r.closures_left, r.closures_right);
-  if (a.model.kind == bp::model::ModelKind::kEquivalentDamper)
-    fmt::print("  equivalent damper energy L3 {} ({} left, {} right, {})\n", u.energy(e.equivalent_damper_J),
-               u.damping(a.model.gaps[1].damping_N_s_per_m), u.damping(a.model.gaps[0].damping_N_s_per_m),
-               a.model.damper == bp::model::DamperVariant::kPlain ? "plain" : "compression-only");
-  if (!r.x_max_m.empty()) {
-    const auto p = bp::run::response(a);
-    fmt::print("  periods: deck on pier {:.4g} s; with the right abutment closed {:.4g} s, the left {:.4g} s",
-               p.periods.deck_on_pier_s, p.periods.deck_on_pier_and_right_abutment_s,
-               p.periods.deck_on_pier_and_left_abutment_s);
-    if (impacts)
-      fmt::print("; abutment mass on its soil {:.4g} s (right), {:.4g} s (left)", *p.periods.right_abutment_on_soil_s,
-                 *p.periods.left_abutment_on_soil_s);
-    fmt::print("\n");
-    fmt::print("  peak forces: pier {} (spring) and {} (damper)", u.force(p.pier_spring_N), u.force(p.pier_damper_N));
-    fmt::print("; right abutment {} ({})", u.force(p.right.spring_N), impacts ? "soil spring" : "spring");
-    if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.right.damper_N));
-    fmt::print("; left abutment {} ({})", u.force(p.left.spring_N), impacts ? "soil spring" : "spring");
-    if (a.model.kind == bp::model::ModelKind::kEquivalentDamper) fmt::print(" and {} (damper)", u.force(p.left.damper_N));
-    fmt::print("\n");
-    for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
-      if (side->backfill_set_m)
-        fmt::print("  {} backfill: {} (set {}, by which its gap has grown; plastic work {})\n", name,
-                   *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m),
-                   u.energy(*side->backfill_plastic_work_J));
-    for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
-      if (side->seat)
-        fmt::print("  {} seat: {} ({}), the deck {} away from it: margin {}{}\n", name, u.length(side->seat->width_m),
-                   side->seat->minimum ? "the AASHTO minimum" : "given", u.length(side->seat->displacement_m),
-                   u.length(side->seat->margin_m), side->seat->unseated ? " - UNSEATED" : "");
-    if (p.pier_yield)
-      fmt::print("  pier: {} (yield at {}); ductility {:.4g}, residual displacement {}, plastic work {}\n",
-                 p.pier_yield->yielded ? "yielded" : "elastic", u.length(p.pier_yield->yield_displacement_m),
-                 p.pier_yield->ductility, u.length(p.pier_yield->residual_displacement_m),
-                 u.energy(p.pier_yield->plastic_work_J));
-    if (impacts) {
-      fmt::print("  largest impact: closing speed {}, impulse on the deck {}\n", u.velocity(*p.max_closing_speed_m_s),
-                 u.impulse(*p.max_impact_impulse_N_s));
-      fmt::print("  abutment masses: right {} into the fill ({} away), left {} into the fill ({} away)\n",
-                 u.length(*p.right.displacement_into_fill_m), u.length(*p.right.displacement_away_m),
-                 u.length(*p.left.displacement_into_fill_m), u.length(*p.left.displacement_away_m));
-    }
-  }
-  fmt::print("  energy: input {}, damping {}{}, balance error {:.2e} (relative)\n", u.energy(e.input_J),
-             u.energy(e.damping_J), bp::model::yields(a.model) ? ", plastic " + u.energy(e.plastic_J) : std::string(),
-             r.balance_error_rel);
-  if (r.substeps_per_step > 1)
-    fmt::print("  note: each step was split into {} sub-steps (h = {:.3g} s) in the contact states that need it "
-               "(shortest period {:.4g} s, shortest damping time {:.3g} s)\n",
-               r.substeps_per_step, a.settings.dt_s / r.substeps_per_step, r.shortest_period_s,
-               r.shortest_damping_time_s);
-  fmt::print("  results in {}/\n", dir.string());
-}
-
 int cmd_run(const std::string& bridge_file, const std::string& model_text, const std::string& contact,
             const CommonOptions& opt) {
   const auto kind = bp::model::parse_model_kind(model_text);
@@ -180,7 +108,7 @@ int cmd_run(const std::string& bridge_file, const std::string& model_text, const
   events.close();
   bp::io::write_run_outputs(a, dir.staging());
   dir.commit();
-  print_run_summary(a, dir.target(), bp::cli::ConsoleUnits(opt.units));
+  bp::cli::print_run_summary(a, dir.target(), bp::cli::ConsoleUnits(opt.units));
   return 0;
 }
 
@@ -273,7 +201,7 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
     dir.commit();
     fmt::print("calibration of model 3 against model 2 ({}), {} s of {}, {} integrator at dt = {} s\n",
                bridge.title.empty() ? bridge.file : bridge.title, c.model2.result.duration_s, record.source,
-               integrator_text(c.model2.settings), c.model2.settings.dt_s);
+               bp::cli::integrator_text(c.model2.settings), c.model2.settings.dt_s);
     print_calibration(c, u);
   } else {
     std::string table = "restitution,equivalent_damping_N_s_m,zeta_deck_on_abutment,zeta_deck_on_pier,"
@@ -297,7 +225,7 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
                            c.achieved_deck_loss_J, c.reached, c.agreement.peak_ratio, c.agreement.rms_error_rel,
                            c.agreement.correlation, c.reached ? fmt::format("{}", c.certainty.c_change_per_percent_target) : "",
                            k.done ? fmt::format("{}", k.change_rel) : "", k.done ? (k.converged ? "true" : "false") : "");
-      integrator = fmt::format("{} integrator at dt = {} s", integrator_text(c.model2.settings), c.model2.settings.dt_s);
+      integrator = fmt::format("{} integrator at dt = {} s", bp::cli::integrator_text(c.model2.settings), c.model2.settings.dt_s);
       if (c.reached)
         lines += fmt::format("  {:>5.2f}  {:>18}  {:>8.2f}  {:>8.2f}  {:>8.2f}  {:>14}  {:>6.3f}{}\n", e,
                              u.damping(c.c_eq_N_s_per_m), 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,

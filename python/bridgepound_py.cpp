@@ -388,6 +388,7 @@ void interruptibly(Work&& work) {
 
 py::dict run(const bp::model::BridgeSpec& bridge, const py::handle& model, bool history) {
   const auto kind = model_kind(model);
+  bp::model::refuse_frames(bridge, "the Python module");
   warn_about(bridge);
   bp::run::Analysis a;
   interruptibly([&] { a = bp::run::analyze(bridge, kind, history); });

@@ -148,6 +148,7 @@ int check_half_step(const model::BridgeSpec& bridge, const motion::GroundMotion&
 }  // namespace
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
+  model::refuse_frames(bridge, "calibrate");
   check_settings(s);
   Result r;
   auto run_model2 = [&] { r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true); };

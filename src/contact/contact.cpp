@@ -157,6 +157,7 @@ ContactModel contact_model(const model::Model& base, ContactLaw law, double stif
 ContactModel build_contact_model(const model::BridgeSpec& bridge, ContactLaw law) {
   if (law == ContactLaw::kClassical)
     throw std::logic_error("build_contact_model: the classical law runs the model-2 engine");
+  model::refuse_frames(bridge, "--contact");
   if (bridge.pier_yield_force_N) {
     // (the adaptive integrator has no events to locate a yield or an unloading at)
     const char* key = bridge.origins.count("pier.yield_force") ? "pier.yield_force" : "pier.yield_displacement";

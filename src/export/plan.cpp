@@ -463,6 +463,7 @@ void impact_approximations(const Context& c, Plan& p, double kc) {
 
 Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
                const Options& options) {
+  model::refuse_frames(bridge, "export opensees");
   model::BridgeSpec b = bridge;
   if (options.calibration) {
     if (kind != model::ModelKind::kEquivalentDamper)

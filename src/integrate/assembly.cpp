@@ -2,6 +2,8 @@
 // (the links of every element in its state, the stuck pairs' constraints by union of dofs,
 // reduced to the groups that move together), and the time scales over the states.
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <limits>
@@ -17,6 +19,8 @@ namespace {
 /// (the fastest frequency, the largest c/m, each state's macro step) are exact; beyond,
 /// states are assembled on first visit and the bounds come from every link at once.
 constexpr std::size_t kEagerStates = 64;
+/// The most switch bits a model may have: 2^20 states, of which those visited are made.
+constexpr std::size_t kMaxSwitches = 20;
 
 }  // namespace
 
@@ -24,7 +28,12 @@ Engine::Engine(const model::Model& m, const motion::GroundMotion& motion, const 
     : m_(m), ag_(motion), s_(s), n_(m.dof()), duration_(motion.analysis_end_s()) {
   if (n_ < 1 || n_ > kMaxDof) throw NumericalError("model has an unsupported number of dofs", 0.0);
   lower_elements(m, low_);
-  if (low_.switches.size() > 12) throw NumericalError("too many switching elements", 0.0);
+  if (low_.switches.size() > kMaxSwitches)
+    throw InputError({"", 0, "model", fmt::format("{} switch bits", low_.switches.size()),
+                      fmt::format("a model whose elements have at most {} switch bits (each gap, impact pair, cable "
+                                  "and bilinear soil spring 1, each yielding spring or fill 2): fewer frames or yielding "
+                                  "elements",
+                                  kMaxSwitches)});
   offsets_ = low_.initial_offsets;
   stepper_.settings = &s_;
   mass_.resize(n_);
@@ -39,7 +48,9 @@ Engine::Engine(const model::Model& m, const motion::GroundMotion& motion, const 
   for (int i = 0; i < n_; ++i) w += mass_(i) * 9.80665;
   force_tol_ = 1e-10 * w;
   track_all_ = s.track_extremes;
-  if (track_all_) x_range_.resize(n_), v_range_.resize(n_), gap_rate_.assign(m.gaps.size(), 0.0);
+  if (track_all_)
+    x_range_.resize(n_), v_range_.resize(n_), gap_rate_.assign(m.gaps.size(), 0.0),
+        pair_range_.resize(m.tracked_pairs.size());
   // Gershgorin's bound on the largest eigenvalue of Mr^-1 Kr (and of Mr^-1 Cr): cheap, and
   // an upper bound; over every state, or over every link at once (a bound on each state's:
   // a group's row sums and mass are sums over its dofs).

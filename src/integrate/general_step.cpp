@@ -209,9 +209,12 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
   out.final_deck_energy_J = deck_energy(k);
   out.plastic_offsets_m.assign(m_.plastic_springs.size(), 0.0);
   out.gap_sets_m.assign(m_.gaps.size(), 0.0);
-  for (const LoweredElement& el : low_.elements) {  // (the types with a moving offset)
+  for (std::size_t e = 0; e < low_.elements.size(); ++e) {  // (the types with a moving offset)
+    const LoweredElement& el = low_.elements[e];
     if (el.slot < 0) continue;
-    const double o = offsets_[static_cast<std::size_t>(el.slot)];
+    const double kept = offsets_[static_cast<std::size_t>(el.slot)];
+    const double o = el.offset_now ? el.offset_now(*this, static_cast<int>(e), mask, k) : kept;
+    if (el.label >= 0) out.plastic_work_J[static_cast<std::size_t>(el.label)] += el.plastic_force_N * std::abs(o - kept);
     (el.rank == 0 ? out.gap_sets_m : out.plastic_offsets_m)[static_cast<std::size_t>(el.index)] = o;
   }
   if (track_all_) {
@@ -222,6 +225,7 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
       out.v_max_m_s.push_back(v_range_[i].max), out.v_min_m_s.push_back(v_range_[i].min);
     }
     out.gap_rate_max_m_s = gap_rate_;
+    for (const Range& u : pair_range_) out.pair_max_m.push_back(u.max), out.pair_min_m.push_back(u.min);
   }
   const double scale = std::max(out.max_abs_input_J, energy_.initial_J);
   out.balance_error_rel = scale > 0.0 ? max_residual_ / scale : 0.0;
@@ -230,13 +234,16 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
 RunResult Engine::run() {
   RunResult out;
   out.history.dof = n_;
+  out.engagements.assign(m_.labels.size(), 0);
+  out.plastic_work_J.assign(m_.labels.size(), 0.0);
   const long nsteps = step_count(duration_, s_.dt_s);
   out.duration_s = duration_;
   out.steps = nsteps;
   Kinematics k;
   std::uint32_t mask = start_state(k, out);
   double t = 0.0;
-  const bool kernels = s_.locate_events && s_.recurrence_kernel;
+  // (The kernels keep no pair's extremes: a model that tracks pairs takes the general step.)
+  const bool kernels = s_.locate_events && s_.recurrence_kernel && pair_range_.empty();
   for (long n = 0; n < nsteps; ++n) {
     // Whole steps clear of every event by the state's recurrence; the general step below
     // takes the step it stops at (an event, a close call, or the last step).

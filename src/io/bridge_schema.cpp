@@ -145,92 +145,109 @@ void read_deck(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   if (b.deck_mass_kg <= 0.0) r.fail(dm, "deck.mass", "expected a mass > 0");
 }
 
-/// [pier]'s law and yield: a force or a displacement (F_y = k_p u_y), and, bilinear, the
-/// post-yield ratio. A yield value for the elastic law (or a ratio for the elastoplastic)
-/// could not take effect: an error.
-void read_pier_yield(const Reader& r, const toml::table& pier, model::BridgeSpec& b) {
+/// A pier's law and yield (prefix "pier." or a frame's "frames[2].pier."): a force or a
+/// displacement (F_y = k u_y), and, bilinear, the post-yield ratio. A yield value for the
+/// elastic law (or a ratio for the elastoplastic) could not take effect: an error.
+void read_pier_yield(const Reader& r, const toml::table& pier, const std::string& pre, model::PierSpec& p) {
   const toml::node* law = pier.get("law");
   const toml::node* fy = pier.get("yield_force");
   const toml::node* uy = pier.get("yield_displacement");
   const toml::node* hr = pier.get("post_yield_ratio");
   if (law) {
-    const std::string v = r.string(*law, "pier.law");
-    if (v == "elastic") b.pier_law = model::PierLaw::kElastic;
-    else if (v == "elastoplastic") b.pier_law = model::PierLaw::kElastoplastic;
-    else if (v == "bilinear") b.pier_law = model::PierLaw::kBilinear;
-    else r.fail(law, "pier.law", "expected \"elastic\" (the default), \"elastoplastic\" or \"bilinear\"");
+    const std::string v = r.string(*law, pre + "law");
+    if (v == "elastic") p.law = model::PierLaw::kElastic;
+    else if (v == "elastoplastic") p.law = model::PierLaw::kElastoplastic;
+    else if (v == "bilinear") p.law = model::PierLaw::kBilinear;
+    else r.fail(law, pre + "law", "expected \"elastic\" (the default), \"elastoplastic\" or \"bilinear\"");
   }
-  const bool yields = b.pier_law != model::PierLaw::kElastic;
-  const char* law_text = law ? "pier.law = \"elastic\"" : "pier.law = \"elastic\" (the default)";
-  for (const auto& [n, key] : {std::pair{fy, "pier.yield_force"}, std::pair{uy, "pier.yield_displacement"}})
+  const bool yields = p.law != model::PierLaw::kElastic;
+  const std::string law_text = pre + (law ? "law = \"elastic\"" : "law = \"elastic\" (the default)");
+  for (const auto& [n, key] : {std::pair{fy, "yield_force"}, std::pair{uy, "yield_displacement"}})
     if (n && !yields)
-      r.fail(n, key, fmt::format("pier.law = \"elastoplastic\" or \"bilinear\": a yield value has no effect on a pier "
-                                 "with {}", law_text));
-  if (fy && uy) r.fail(uy, "pier.yield_displacement", "give yield_force or yield_displacement, not both");
+      r.fail(n, pre + key, fmt::format("{}law = \"elastoplastic\" or \"bilinear\": a yield value has no effect on a "
+                                       "pier with {}",
+                                       pre, law_text));
+  if (fy && uy) r.fail(uy, pre + "yield_displacement", "give yield_force or yield_displacement, not both");
   if (yields && !fy && !uy)
-    missing(r, "pier.yield_force", fmt::format("the yield force of the {} pier (N): give pier.yield_force or "
-                                               "pier.yield_displacement", model::pier_law_name(b.pier_law)));
-  if (yields && !(b.pier_stiffness_N_per_m > 0.0))
-    r.fail(law, "pier.law", "a pier with stiffness > 0 (a yielding pier of stiffness 0 has no elastic range)");
+    missing(r, pre + "yield_force", fmt::format("the yield force of the {} pier (N): give {}yield_force or "
+                                                "{}yield_displacement",
+                                                model::pier_law_name(p.law), pre, pre));
+  if (yields && !(p.stiffness_N_per_m > 0.0))
+    r.fail(law, pre + "law", "a pier with stiffness > 0 (a yielding pier of stiffness 0 has no elastic range)");
   if (fy) {
-    const double v = r.number(*fy, "pier.yield_force", units::kForce);
-    at_most(r, fy, "pier.yield_force", v, limits::kForce_N, units::kForce);
-    if (!(v > 0.0)) r.fail(fy, "pier.yield_force", "expected a yield force > 0");
-    b.pier_yield_force_N = v;
+    const double v = r.number(*fy, pre + "yield_force", units::kForce);
+    at_most(r, fy, pre + "yield_force", v, limits::kForce_N, units::kForce);
+    if (!(v > 0.0)) r.fail(fy, pre + "yield_force", "expected a yield force > 0");
+    p.yield_force_N = v;
   }
   if (uy) {
-    const double v = r.number(*uy, "pier.yield_displacement", units::kLength);
-    at_most(r, uy, "pier.yield_displacement", v, limits::kGap_m, units::kLength);
-    if (!(v > 0.0)) r.fail(uy, "pier.yield_displacement", "expected a yield displacement > 0");
-    b.pier_yield_force_N = b.pier_stiffness_N_per_m * v;
+    const double v = r.number(*uy, pre + "yield_displacement", units::kLength);
+    at_most(r, uy, pre + "yield_displacement", v, limits::kGap_m, units::kLength);
+    if (!(v > 0.0)) r.fail(uy, pre + "yield_displacement", "expected a yield displacement > 0");
+    p.yield_force_N = p.stiffness_N_per_m * v;
   }
-  if (hr && b.pier_law != model::PierLaw::kBilinear)
-    r.fail(hr, "pier.post_yield_ratio",
-           fmt::format("pier.law = \"bilinear\": the {} pier has no post-yield stiffness",
-                       model::pier_law_name(b.pier_law)));
-  if (b.pier_law == model::PierLaw::kBilinear) {
+  if (hr && p.law != model::PierLaw::kBilinear)
+    r.fail(hr, pre + "post_yield_ratio",
+           fmt::format("{}law = \"bilinear\": the {} pier has no post-yield stiffness", pre,
+                       model::pier_law_name(p.law)));
+  if (p.law == model::PierLaw::kBilinear) {
     if (!hr)
-      missing(r, "pier.post_yield_ratio", "the bilinear pier's post-yield stiffness as a fraction of its stiffness "
-                                          "(pier.post_yield_ratio, 0 <= b < 1; a few per cent for RC columns)");
-    const double v = r.number(*hr, "pier.post_yield_ratio", units::kDimensionless);
+      missing(r, pre + "post_yield_ratio",
+              fmt::format("the bilinear pier's post-yield stiffness as a fraction of its stiffness ({}post_yield_ratio, "
+                          "0 <= b < 1; a few per cent for RC columns)",
+                          pre));
+    const double v = r.number(*hr, pre + "post_yield_ratio", units::kDimensionless);
     if (!(v >= 0.0 && v < 1.0))
-      r.fail(hr, "pier.post_yield_ratio", "expected 0 <= b < 1 (the post-yield stiffness as a fraction of k_p)");
-    b.pier_post_yield_ratio = v;
+      r.fail(hr, pre + "post_yield_ratio", "expected 0 <= b < 1 (the post-yield stiffness as a fraction of k_p)");
+    p.post_yield_ratio = v;
   }
 }
 
-/// [pier]: its stiffness and damping (a ratio or a coefficient), and its yield.
+}  // namespace
+
+/// A pier's table (prefix "pier." or "frames[2].pier."): its stiffness, damping (a ratio or
+/// a coefficient), height and yield, with where each key was written.
+void read_pier_table(const Reader& r, const toml::table& pier, const std::string& pre, model::PierSpec& p,
+                     std::map<std::string, model::Origin>& origins) {
+  check_keys(r, pier, pre, {"stiffness", "damping_ratio", "damping", "law", "yield_force",
+                            "yield_displacement", "post_yield_ratio", "height"});
+  if (const toml::node* n = pier.get("height")) {
+    p.height_m = r.number(*n, pre + "height", units::kLength);
+    at_most(r, n, pre + "height", *p.height_m, 1e3, units::kLength);
+    if (!(*p.height_m >= 0.0)) r.fail(n, pre + "height", "expected a height >= 0");
+  }
+  for (const auto& [k, v] : pier) origins[pre + std::string(k.str())] = r.origin(v);
+  const toml::node* ps = pier.get("stiffness");
+  if (!ps) missing(r, pre + "stiffness", "the pier stiffness (N/m)");
+  p.stiffness_N_per_m = r.number(*ps, pre + "stiffness", units::kStiffness);
+  at_most(r, ps, pre + "stiffness", p.stiffness_N_per_m, limits::kStiffness_N_per_m, units::kStiffness);
+  if (p.stiffness_N_per_m < 0.0) r.fail(ps, pre + "stiffness", "expected a stiffness >= 0");
+  const toml::node* pz = pier.get("damping_ratio");
+  const toml::node* pc = pier.get("damping");
+  if (pz && pc) r.fail(pc, pre + "damping", "give damping or damping_ratio, not both");
+  if (pz) {
+    const double z = r.number(*pz, pre + "damping_ratio", units::kDimensionless);
+    if (z < 0.0 || z >= 1.0) r.fail(pz, pre + "damping_ratio", "expected 0 <= ratio < 1");
+    p.damping_ratio = z;
+  }
+  if (pc) {
+    const double c = r.number(*pc, pre + "damping", units::kDampingCoefficient);
+    at_most(r, pc, pre + "damping", c, limits::kDamping_N_s_per_m, units::kDampingCoefficient);
+    if (c < 0.0) r.fail(pc, pre + "damping", "expected a damping coefficient >= 0");
+    p.damping_N_s_per_m = c;
+  }
+  read_pier_yield(r, pier, pre, p);
+}
+
+namespace {
+
+/// [pier].
 void read_pier(const Reader& r, const toml::table& root, model::BridgeSpec& b) {
   const toml::table* pier = table_at(r, root, "pier", "pier");
   if (!pier) missing(r, "pier.stiffness", "the pier stiffness (N/m) in [pier]");
-  check_keys(r, *pier, "pier.", {"stiffness", "damping_ratio", "damping", "law", "yield_force",
-                                  "yield_displacement", "post_yield_ratio", "height"});
-  if (const toml::node* n = pier->get("height")) {
-    b.pier_height_m = r.number(*n, "pier.height", units::kLength);
-    at_most(r, n, "pier.height", *b.pier_height_m, 1e3, units::kLength);
-    if (!(*b.pier_height_m >= 0.0)) r.fail(n, "pier.height", "expected a height >= 0");
-  }
-  for (const auto& [k, v] : *pier) b.origins["pier." + std::string(k.str())] = r.origin(v);
-  const toml::node* ps = pier->get("stiffness");
-  if (!ps) missing(r, "pier.stiffness", "the pier stiffness (N/m)");
-  b.pier_stiffness_N_per_m = r.number(*ps, "pier.stiffness", units::kStiffness);
-  at_most(r, ps, "pier.stiffness", b.pier_stiffness_N_per_m, limits::kStiffness_N_per_m, units::kStiffness);
-  if (b.pier_stiffness_N_per_m < 0.0) r.fail(ps, "pier.stiffness", "expected a stiffness >= 0");
-  const toml::node* pz = pier->get("damping_ratio");
-  const toml::node* pc = pier->get("damping");
-  if (pz && pc) r.fail(pc, "pier.damping", "give damping or damping_ratio, not both");
-  if (pz) {
-    const double z = r.number(*pz, "pier.damping_ratio", units::kDimensionless);
-    if (z < 0.0 || z >= 1.0) r.fail(pz, "pier.damping_ratio", "expected 0 <= ratio < 1");
-    b.pier_damping_ratio = z;
-  }
-  if (pc) {
-    const double c = r.number(*pc, "pier.damping", units::kDampingCoefficient);
-    at_most(r, pc, "pier.damping", c, limits::kDamping_N_s_per_m, units::kDampingCoefficient);
-    if (c < 0.0) r.fail(pc, "pier.damping", "expected a damping coefficient >= 0");
-    b.pier_damping_N_s_per_m = c;
-  }
-  read_pier_yield(r, *pier, b);
+  model::PierSpec p;
+  read_pier_table(r, *pier, "pier.", p, b.origins);
+  b.set_pier(p);
 }
 
 constexpr double kFoot_m = 0.3048, kInch_m = 0.0254, kKip_N = 4448.2216152605;
@@ -350,13 +367,18 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
     }
     derive_backfill(r, *ab, st, prefix, given, a, b.warnings);
     if (a.seat_width_minimum) {
+      // L and H: the deck's and the pier's, or those of the frame on this seat.
       const toml::node* n = st && st->get("seat_width") ? st->get("seat_width") : ab->get("seat_width");
-      if (!b.deck_length_m || !b.pier_height_m)
+      const bool left = std::string(side) == "left";
+      const model::FrameSpec* f = b.frames.empty() ? nullptr : left ? &b.frames.front() : &b.frames.back();
+      const std::optional<double> L = f ? f->length_m : b.deck_length_m, H = f ? f->pier.height_m : b.pier_height_m;
+      if (!L || !H)
         r.fail(n, written_key(st, prefix, "seat_width"),
-               "deck.length and pier.height too: the AASHTO minimum seat width is (305 + 2.5 L + 10 H)(1 + 0.000125 "
-               "S^2) mm");
+               fmt::format("{} too: the AASHTO minimum seat width is (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm",
+                           f ? fmt::format("frames[{0}].length and frames[{0}].pier.height", left ? 1 : b.frames.size())
+                             : std::string("deck.length and pier.height")));
       const double sk = a.skew_deg.value_or(0.0);
-      a.seat_width_m = (305.0 + 2.5 * *b.deck_length_m + 10.0 * *b.pier_height_m) * (1.0 + 0.000125 * sk * sk) * 1e-3;
+      a.seat_width_m = (305.0 + 2.5 * *L + 10.0 * *H) * (1.0 + 0.000125 * sk * sk) * 1e-3;
     }
     if (!given[side_key("gap")]) missing(r, prefix + "gap", "the gap (m): give abutments.gap or " + prefix + "gap");
     if (!given[side_key("stiffness")])
@@ -368,7 +390,8 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
 /// Damping derived from a ratio, 2 zeta sqrt(k m), must be finite too: k m overflows past
 /// 1.8e308 although k and m are finite.
 void check_derived_damping(const Reader& r, const toml::table& root, const model::BridgeSpec& b) {
-  const toml::node* pz = root.get("pier")->as_table()->get("damping_ratio");
+  const toml::table* pier = root.get("pier") ? root.get("pier")->as_table() : nullptr;  // ([[frames]]: checked there)
+  const toml::node* pz = pier ? pier->get("damping_ratio") : nullptr;
   const toml::table* ab = root.get("abutments")->as_table();
   if (pz && !std::isfinite(b.pier_damping()))
     r.fail(pz, "pier.damping_ratio",
@@ -546,6 +569,29 @@ void read_analysis(const Reader& r, const toml::table& root, const SourceTexts& 
   }
 }
 
+/// The lengths and heights only an AASHTO minimum seat width reads, given where no seat
+/// reads them: a warning each (`frames`: how many [[frames]] entries, 0 for [deck] and [pier]).
+void warn_unread_lengths(model::BridgeSpec& b, std::size_t frames) {
+  std::vector<std::pair<std::string, bool>> keys;  // (key, read)
+  if (frames == 0) {
+    const bool read = b.left.seat_width_minimum || b.right.seat_width_minimum;
+    keys = {{"deck.length", read}, {"pier.height", read}};
+  }
+  for (std::size_t i = 1; i <= frames; ++i) {
+    const bool read = (i == 1 && b.left.seat_width_minimum) || (i == frames && b.right.seat_width_minimum);
+    keys.emplace_back(fmt::format("frames[{}].length", i), read);
+    keys.emplace_back(fmt::format("frames[{}].pier.height", i), read);
+  }
+  for (const auto& [key, read] : keys) {
+    const auto it = b.origins.find(key);
+    if (read || it == b.origins.end()) continue;
+    b.warnings.push_back(fmt::format("{}{}: {} has no effect: only abutments.seat_width = \"aashto-minimum\" reads it{}",
+                                     it->second.file,
+                                     it->second.line > 0 ? fmt::format(":{}", it->second.line) : std::string(), key,
+                                     frames > 0 ? " (at the abutment its frame stands on)" : ""));
+  }
+}
+
 }  // namespace
 
 model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts, const std::string& name,
@@ -553,20 +599,21 @@ model::BridgeSpec read_bridge(const toml::table& root, const SourceTexts& texts,
   const Reader r(name, texts);
   model::BridgeSpec b;
   b.file = name;
-  check_keys(r, root, "", {"title", "deck", "pier", "abutments", "motion", "initial", "analysis"});
+  check_keys(r, root, "", {"title", "deck", "pier", "frames", "hinges", "abutments", "motion", "initial", "analysis"});
   if (const toml::node* n = root.get("title")) b.title = r.string(*n, "title");
-  read_deck(r, root, b);
-  read_pier(r, root, b);
+  const bool frames = root.get("frames") || root.get("hinges");
+  if (frames) {
+    read_frames(r, root, b);
+  } else {
+    read_deck(r, root, b);
+    read_pier(r, root, b);
+  }
   read_abutments(r, root, b);
-  if (!b.left.seat_width_minimum && !b.right.seat_width_minimum)
-    for (const char* key : {"deck.length", "pier.height"})
-      if (const auto it = b.origins.find(key); it != b.origins.end())
-        b.warnings.push_back(fmt::format("{}{}: {} has no effect: only abutments.seat_width = \"aashto-minimum\" reads "
-                                         "it",
-                                         it->second.file,
-                                         it->second.line > 0 ? fmt::format(":{}", it->second.line) : std::string(), key));
+  warn_unread_lengths(b, frames ? std::max<std::size_t>(b.frames.size(), 1) : 0);
   check_derived_damping(r, root, b);
   read_motion(r, root, base_dir, b);
+  if (const toml::node* n = root.get("initial"); n && !b.frames.empty())
+    r.fail(n, "initial", "no [initial] with [[frames]]: a bridge of several frames starts at rest");
   read_initial(r, root, b);
   read_analysis(r, root, texts, b);
   return b;

@@ -13,6 +13,7 @@
 #include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/run/response.hpp"
+#include "outputs_detail.hpp"
 
 namespace bridgepound::io {
 
@@ -70,10 +71,22 @@ char* put_value(char* p, double value, char after) {
   return p;
 }
 
+/// events.csv's header for a bridge of frames: each event names its element, and the
+/// velocities are of the element's two ends (its end toward the left abutment, then toward
+/// the right; the ground's 0; a pier's frame as its left end).
+constexpr const char* kFramesEventsHeader =
+    "t_s,element,kind,closing_speed_m_s,left_v_before_m_s,right_v_before_m_s,"
+    "left_v_after_m_s,right_v_after_m_s,dissipated_J,frames_loss_J\n";
+
 /// One line of events.csv (the abutments' velocities only where impacts move them), straight
-/// into the buffer.
-void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts) {
-  const std::string_view side = model::side_name(e.side), kind = integrate::event_kind_name(e.kind);
+/// into the buffer; for a bridge of frames (`labels`), the element's name instead of the side
+/// and both ends' velocities.
+void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts,
+                const std::vector<std::string>* labels = nullptr) {
+  const std::string_view side = labels ? std::string_view((*labels)[static_cast<std::size_t>(e.element)])
+                                       : std::string_view(model::side_name(e.side));
+  const std::string_view kind = integrate::event_kind_name(e.kind);
+  impacts = impacts || labels;
   const std::size_t at = b.size();
   b.resize(at + 8 * kValueChars + side.size() + kind.size() + 4);  // (8 values, 9 separators)
   char* p = b.data() + at;
@@ -96,17 +109,23 @@ void event_line(fmt::memory_buffer& b, const integrate::Event& e, bool impacts) 
 }  // namespace
 
 struct HistoryCsv::Impl {
-  Impl(const model::Model& m, const fs::path& file) : w(file), n(m.dof()), d(m.deck) {
+  // A bridge of frames: each mass's x and v in order, no deck energy; a model that yields:
+  // its plastic work too (the balance's last term).
+  Impl(const model::Model& m, const fs::path& file)
+      : w(file), n(m.dof()), d(m.frames.empty() ? m.deck : -1), plastic(model::yields(m)) {
     auto& b = w.buf();
-    fmt::format_to(std::back_inserter(b), "t_s,deck_x_m,deck_v_m_s,deck_energy_J");
+    fmt::format_to(std::back_inserter(b), "t_s");
+    if (d >= 0) fmt::format_to(std::back_inserter(b), ",deck_x_m,deck_v_m_s,deck_energy_J");
     for (int i = 0; i < n; ++i)
       if (i != d) fmt::format_to(std::back_inserter(b), ",{0}_x_m,{0}_v_m_s", m.masses[i].name);
     fmt::format_to(std::back_inserter(b),
-                   ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,deck_impact_loss_J,"
-                   "equivalent_damper_J,balance_residual_J\n");
+                   ",input_J,kinetic_J,strain_J,damping_J,impact_dissipated_J,{}_impact_loss_J,"
+                   "equivalent_damper_J{},balance_residual_J\n",
+                   d >= 0 ? "deck" : "frames", plastic ? ",plastic_J" : "");
   }
   Writer w;
   int n, d;
+  bool plastic;
 };
 
 HistoryCsv::HistoryCsv(const model::Model& model, const fs::path& file)
@@ -120,14 +139,16 @@ void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_e
   auto& b = impl_->w.buf();
   const int n = impl_->n, d = impl_->d;
   const std::size_t at = b.size();
-  b.resize(at + kValueChars * static_cast<std::size_t>(2 * n + 10));
+  b.resize(at + kValueChars * static_cast<std::size_t>(2 * n + 12));
   char* p = b.data() + at;
   auto put = [&p](double value, char after) { p = put_value(p, value, after); };
-  put(t_s, ','), put(x[d], ','), put(v[d], ','), put(deck_energy_J, ',');
+  put(t_s, ',');
+  if (d >= 0) put(x[d], ','), put(v[d], ','), put(deck_energy_J, ',');
   for (int i = 0; i < n; ++i)
     if (i != d) put(x[i], ','), put(v[i], ',');
   put(e.input_J, ','), put(e.kinetic_J, ','), put(e.strain_J, ','), put(e.damping_J, ',');
   put(e.impact_dissipated_J, ','), put(e.deck_impact_loss_J, ','), put(e.equivalent_damper_J, ',');
+  if (impl_->plastic) put(e.plastic_J, ',');
   put(e.residual_J(), '\n');
   b.resize(static_cast<std::size_t>(p - b.data()));
   impl_->w.flush_if_large();
@@ -136,11 +157,13 @@ void HistoryCsv::row(double t_s, const double* x, const double* v, double deck_e
 void HistoryCsv::close() { impl_->w.close(); }
 
 struct EventsCsv::Impl {
-  Impl(const model::Model& m, const fs::path& file) : w(file), impacts(m.kind == model::ModelKind::kClassicalImpact) {
-    fmt::format_to(std::back_inserter(w.buf()), "{}", kEventsHeader);
+  Impl(const model::Model& m, const fs::path& file)
+      : w(file), impacts(m.kind == model::ModelKind::kClassicalImpact), frames(!m.frames.empty()), labels(m.labels) {
+    fmt::format_to(std::back_inserter(w.buf()), "{}", frames ? kFramesEventsHeader : kEventsHeader);
   }
   Writer w;
-  bool impacts;
+  bool impacts, frames;
+  std::vector<std::string> labels;  ///< a bridge of frames' element names (a copy: the model may go first)
 };
 
 EventsCsv::EventsCsv(const model::Model& model, const fs::path& file) : impl_(std::make_unique<Impl>(model, file)) {}
@@ -148,7 +171,7 @@ EventsCsv::~EventsCsv() = default;
 
 void EventsCsv::events(const integrate::Event* events, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i) {
-    event_line(impl_->w.buf(), events[i], impl_->impacts);
+    event_line(impl_->w.buf(), events[i], impl_->impacts, impl_->frames ? &impl_->labels : nullptr);
     impl_->w.flush_if_large();
   }
 }
@@ -168,10 +191,11 @@ void write_history(const run::Analysis& a, const fs::path& file) {
 void write_events(const run::Analysis& a, const fs::path& file) {
   Writer w(file);
   auto& b = w.buf();
-  fmt::format_to(std::back_inserter(b), "{}", kEventsHeader);
+  const std::vector<std::string>* labels = a.model.frames.empty() ? nullptr : &a.model.labels;
+  fmt::format_to(std::back_inserter(b), "{}", labels ? kFramesEventsHeader : kEventsHeader);
   const bool impacts = a.model.kind == model::ModelKind::kClassicalImpact;
   for (const auto& e : a.result.events) {
-    event_line(b, e, impacts);
+    event_line(b, e, impacts, labels);
     w.flush_if_large();
   }
   w.close();
@@ -285,14 +309,18 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
   };
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   put("title", b.title, "", from("title", b.title.empty() ? "not given" : "the file"));
-  put("deck.mass", b.deck_mass_kg, "kg", from("deck.mass"));
-  put("pier.stiffness", b.pier_stiffness_N_per_m, "N/m", from("pier.stiffness"));
-  if (b.pier_damping_ratio) put("pier.damping_ratio", *b.pier_damping_ratio, "", from("pier.damping_ratio"));
-  put("pier.damping", b.pier_damping(), "N s/m",
-      b.pier_damping_N_s_per_m ? from("pier.damping")
-      : b.pier_damping_ratio   ? "2 zeta sqrt(k_p m_d) from pier.damping_ratio"
-                               : "default (no pier damping)");
-  put("pier.law", model::pier_law_name(b.pier_law), "", from("pier.law"));
+  if (!b.frames.empty()) {
+    j.update(detail::frames_bridge_json(b));
+  } else {
+    put("deck.mass", b.deck_mass_kg, "kg", from("deck.mass"));
+    put("pier.stiffness", b.pier_stiffness_N_per_m, "N/m", from("pier.stiffness"));
+    if (b.pier_damping_ratio) put("pier.damping_ratio", *b.pier_damping_ratio, "", from("pier.damping_ratio"));
+    put("pier.damping", b.pier_damping(), "N s/m",
+        b.pier_damping_N_s_per_m ? from("pier.damping")
+        : b.pier_damping_ratio   ? "2 zeta sqrt(k_p m_d) from pier.damping_ratio"
+                                 : "default (no pier damping)");
+    put("pier.law", model::pier_law_name(b.pier_law), "", from("pier.law"));
+  }
   if (b.pier_yield_force_N) {
     put("pier.yield_force", *b.pier_yield_force_N, "N",
         b.origins.count("pier.yield_force") ? from("pier.yield_force") : "k_p u_y from pier.yield_displacement");
@@ -331,7 +359,7 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
         "N s/m",
         a.equivalent_damping_ratio
             ? std::string("ratio x 2 sqrt(k m_d) on the ") + model::damping_basis_name(b.damping_basis) +
-                  " basis, from equivalent_damping_ratio"
+                  " basis, from equivalent_damping_ratio" + (b.frames.empty() ? "" : " (m_d: the frame on it)")
             : from(p + "equivalent_damping", "not given"));
     if (a.seat_width_m)
       put(p + "seat_width", *a.seat_width_m, "m",
@@ -371,6 +399,30 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
   return j;
 }
 
+nlohmann::json detail::abutment_json(const run::AbutmentResponse& s, model::ModelKind kind) {
+  using nlohmann::json;
+  const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  json o = {{"spring_N", s.spring_N}};
+  if (s.backfill_set_m) o["backfill_set_m"] = *s.backfill_set_m;
+  if (s.backfill_plastic_work_J) o["backfill_plastic_work_J"] = *s.backfill_plastic_work_J;
+  if (s.seat)
+    o["seat"] = {{"width_m", s.seat->width_m},
+                 {"width_from", s.seat->minimum ? "the AASHTO minimum (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm"
+                                                : "given"},
+                 {"deck_displacement_away_m", s.seat->displacement_m},
+                 {"margin_m", s.seat->margin_m},
+                 {"unseated", s.seat->unseated}};
+  if (kind == model::ModelKind::kClassicalImpact) {
+    o["spring_tension_N"] = s.spring_tension_N;
+    o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);
+    o["displacement_away_from_fill_m"] = opt(s.displacement_away_m);
+  } else {
+    o["closure_beyond_gap_m"] = s.penetration_m;
+    if (kind == model::ModelKind::kEquivalentDamper) o["damper_N"] = s.damper_N;
+  }
+  return o;
+}
+
 nlohmann::json summary_json(const run::Analysis& a) {
   using nlohmann::json;
   const auto& r = a.result;
@@ -401,16 +453,19 @@ nlohmann::json summary_json(const run::Analysis& a) {
                  {"applied_pga_m_s2", a.motion.pga_m_s2()},
                  {"applied_points", a.motion.points()}};
   j["duration_s"] = r.duration_s;
-  j["deck"] = {{"max_displacement_m", r.deck_max_x_m},
+  const bool frames = !a.bridge.frames.empty();
+  if (!frames) j["deck"] = {{"max_displacement_m", r.deck_max_x_m},
                {"min_displacement_m", r.deck_min_x_m},
                {"peak_abs_displacement_m", r.deck_peak_abs_x_m},
                {"peak_time_s", r.deck_peak_time_s},
                {"final_energy_J", r.final_deck_energy_J}};
-  if (impacts) {
+  if (impacts && !frames) {
     j["impacts"] = {{"count", r.impacts_left + r.impacts_right}, {"left", r.impacts_left}, {"right", r.impacts_right}};
     j["persistent_contacts"] = integrate::tally_events(r).contact_begins;
-  } else {
+  } else if (!frames) {
     j["closures"] = {{"left", r.closures_left}, {"right", r.closures_right}};
+  } else {
+    j["persistent_contacts"] = integrate::tally_events(r).contact_begins;
   }
   j["energy"] = {{"initial_J", e.initial_J},
                  {"input_J", e.input_J},
@@ -423,7 +478,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
                  {"balance_residual_J", e.residual_J()},
                  {"balance_error_rel", r.balance_error_rel}};
   if (model::yields(a.model)) j["energy"]["plastic_J"] = e.plastic_J;  // (yielding elements only)
-  if (a.model.kind == model::ModelKind::kEquivalentDamper) {
+  if (a.model.kind == model::ModelKind::kEquivalentDamper && !frames) {
     j["equivalent_damper"] = {
         {"variant", a.model.damper == model::DamperVariant::kPlain ? "plain" : "compression-only"},
         {"left_N_s_m", a.model.gaps[1].damping_N_s_per_m},
@@ -444,7 +499,9 @@ nlohmann::json summary_json(const run::Analysis& a) {
                          : std::string("none needed");
   j["coarse"] = h > integrate::kMaxStepOverPeriod * r.shortest_period_s * (1 + 1e-9) ||
                 h > integrate::kMaxStepOverDampingTime * r.shortest_damping_time_s * (1 + 1e-9);
-  if (!r.x_max_m.empty()) {
+  if (!r.x_max_m.empty() && frames) {
+    detail::frames_summary(a, j);
+  } else if (!r.x_max_m.empty()) {
     const auto p = run::response(a);
     const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
     json periods = {{"deck_on_pier", p.periods.deck_on_pier_s},
@@ -459,27 +516,7 @@ nlohmann::json summary_json(const run::Analysis& a) {
       periods["deck_with_left_abutment"] = opt(p.periods.deck_with_left_abutment_s);
     }
     j["periods_s"] = periods;
-    auto side = [&](const run::AbutmentResponse& s) {
-      json o = {{"spring_N", s.spring_N}};
-      if (s.backfill_set_m) o["backfill_set_m"] = *s.backfill_set_m;
-      if (s.backfill_plastic_work_J) o["backfill_plastic_work_J"] = *s.backfill_plastic_work_J;
-      if (s.seat)
-        o["seat"] = {{"width_m", s.seat->width_m},
-                     {"width_from", s.seat->minimum ? "the AASHTO minimum (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm"
-                                                    : "given"},
-                     {"deck_displacement_away_m", s.seat->displacement_m},
-                     {"margin_m", s.seat->margin_m},
-                     {"unseated", s.seat->unseated}};
-      if (impacts) {
-        o["spring_tension_N"] = s.spring_tension_N;
-        o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);
-        o["displacement_away_from_fill_m"] = opt(s.displacement_away_m);
-      } else {
-        o["closure_beyond_gap_m"] = s.penetration_m;
-        if (a.model.kind == model::ModelKind::kEquivalentDamper) o["damper_N"] = s.damper_N;
-      }
-      return o;
-    };
+    auto side = [&](const run::AbutmentResponse& s) { return detail::abutment_json(s, a.model.kind); };
     json peaks = {{"pier_spring_N", p.pier_spring_N}, {"pier_damper_N", p.pier_damper_N},
                   {"left_abutment", side(p.left)}, {"right_abutment", side(p.right)},
                   {"deck_max_velocity_m_s", std::max(std::abs(r.v_max_m_s[a.model.deck]), std::abs(r.v_min_m_s[a.model.deck]))}};

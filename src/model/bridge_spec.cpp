@@ -42,6 +42,24 @@ const char* backfill_law_name(BackfillLaw law) {
   return "?";
 }
 
+double PierSpec::damping(double mass_kg) const {
+  if (damping_N_s_per_m) return *damping_N_s_per_m;
+  if (damping_ratio) return 2.0 * *damping_ratio * std::sqrt(stiffness_N_per_m * mass_kg);
+  return 0.0;
+}
+
+PierSpec BridgeSpec::pier() const {
+  return {pier_stiffness_N_per_m, pier_damping_N_s_per_m, pier_damping_ratio, pier_law, pier_yield_force_N,
+          pier_post_yield_ratio, pier_height_m};
+}
+
+void BridgeSpec::set_pier(const PierSpec& p) {
+  pier_stiffness_N_per_m = p.stiffness_N_per_m;
+  pier_damping_N_s_per_m = p.damping_N_s_per_m, pier_damping_ratio = p.damping_ratio;
+  pier_law = p.law, pier_yield_force_N = p.yield_force_N, pier_post_yield_ratio = p.post_yield_ratio;
+  pier_height_m = p.height_m;
+}
+
 double BridgeSpec::pier_damping() const {
   if (pier_damping_N_s_per_m) return *pier_damping_N_s_per_m;
   if (pier_damping_ratio) return 2.0 * *pier_damping_ratio * std::sqrt(pier_stiffness_N_per_m * deck_mass_kg);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "bridgepound/core/error.hpp"
+#include "model_parts.hpp"
 
 namespace bridgepound::model {
 
@@ -33,6 +34,10 @@ bool yields(const Model& m) {
 }
 
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
+  if (side.equivalent_damping_ratio && !bridge.frames.empty()) {  // (the frame on that abutment's m)
+    const double m = (&side == &bridge.left ? bridge.frames.front() : bridge.frames.back()).mass_kg;
+    return *side.equivalent_damping_ratio * 2.0 * std::sqrt(side.stiffness_N_per_m * m);
+  }
   if (side.equivalent_damping_ratio) {
     const double kp = bridge.pier_stiffness_N_per_m, ka = side.stiffness_N_per_m;
     const double k = bridge.damping_basis == DampingBasis::kDeckOnAbutment ? ka
@@ -43,7 +48,7 @@ double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side) {
   return side.equivalent_damping_N_s_per_m.value_or(0.0);
 }
 
-namespace {
+namespace detail {
 
 void require(const BridgeSpec& bridge, bool present, const char* side, const char* key,
              const char* why) {
@@ -58,23 +63,25 @@ double capacity(const AbutmentSpec& a) {
   return a.backfill == BackfillLaw::kLinear ? 0.0 : a.passive_capacity_N.value_or(0.0);
 }
 
-/// The pier on dof d: a ground spring k_p; yielding, bilinear with kinematic hardening as
-/// the sum of a spring b k_p and an elastic-perfectly-plastic spring (1 - b) k_p yielding at
-/// (1 - b) F_y (both ends at u_y = F_y / k_p: the bilinear law exactly).
-void add_pier(const BridgeSpec& bridge, int d, Model& m) {
-  const double k = bridge.pier_stiffness_N_per_m;
-  if (!bridge.pier_yield_force_N) {
+void add_pier(const PierSpec& p, int d, Model& m, int label) {
+  const double k = p.stiffness_N_per_m;
+  if (!p.yield_force_N) {
     m.ground_springs.push_back({d, k, k});
     return;
   }
-  const double b = bridge.pier_post_yield_ratio;
+  const double b = p.post_yield_ratio;
   m.ground_springs.push_back({d, b * k, b * k});
-  m.plastic_springs.push_back({d, (1.0 - b) * k, (1.0 - b) * *bridge.pier_yield_force_N, 0.0, Side::kRight});
+  m.plastic_springs.push_back({d, (1.0 - b) * k, (1.0 - b) * *p.yield_force_N, 0.0, Side::kRight, label});
 }
 
-}  // namespace
+}  // namespace detail
+
+using detail::add_pier;
+using detail::capacity;
+using detail::require;
 
 Model build_model(const BridgeSpec& bridge, ModelKind kind) {
+  if (!bridge.frames.empty()) return detail::build_frames_model(bridge, kind);
   Model m;
   m.kind = kind;
   m.damper = bridge.damper;
@@ -84,7 +91,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     // One degree of freedom: the deck on its pier, the abutments as gap springs to ground.
     m.masses = {{"deck", bridge.deck_mass_kg}};
     m.deck = 0;
-    add_pier(bridge, 0, m);
+    add_pier(bridge.pier(), 0, m, -1);
     if (c_pier > 0.0) m.ground_dashpots = {{0, c_pier}};
     const bool damper = kind == ModelKind::kEquivalentDamper;
     // Model 3 without its damper would run as model 1 without a word.
@@ -128,7 +135,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
   // capacity, the ground spring keeping the tension branch only.
   const double pl = capacity(bridge.left), pr = capacity(bridge.right);
   m.ground_springs.push_back({0, bridge.left.tension_stiffness_N_per_m, pl > 0.0 ? 0.0 : bridge.left.stiffness_N_per_m});
-  add_pier(bridge, 1, m);
+  add_pier(bridge.pier(), 1, m, -1);
   m.ground_springs.push_back({2, pr > 0.0 ? 0.0 : bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
   if (pr > 0.0) m.gaps.push_back({2, kGround, 0.0, bridge.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr});
   if (pl > 0.0) m.gaps.push_back({kGround, 0, 0.0, bridge.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl});
@@ -148,6 +155,13 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     if (d < 0.0) throw_initial_overlap(bridge.file, p.side, d);
   }
   return m;
+}
+
+void refuse_frames(const BridgeSpec& bridge, const std::string& what) {
+  if (bridge.frames.empty()) return;
+  throw InputError({bridge.file, 0, "frames", std::to_string(bridge.frames.size()) + " frames",
+                    "one deck ([deck] and [pier], or a single [[frames]] entry): " + what +
+                        " is not built for a bridge of several frames yet; `bridgepound run` analyses it"});
 }
 
 void throw_initial_overlap(const std::string& file, Side side, double separation_m) {

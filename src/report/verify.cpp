@@ -32,6 +32,7 @@ struct Method {
 }  // namespace
 
 std::vector<VerifyRow> verify(const model::BridgeSpec& bridge, const motion::GroundMotion& motion, int levels) {
+  model::refuse_frames(bridge, "verify");
   model::BridgeSpec b = bridge;
   for (auto* a : {&b.left, &b.right})
     if (a->equivalent_damping_N_s_per_m.value_or(0.0) == 0.0 && !a->equivalent_damping_ratio) a->equivalent_damping_N_s_per_m = 2e6;

@@ -130,6 +130,7 @@ void PreparedStudy::Impl::build_bridges(int jobs_asked) {
     }
     Prepared& pc = prepared[c.index];
     pc.bridge = parsed[t]->instantiate(o);
+    model::refuse_frames(pc.bridge, "a study (sweep, paper)");
     // Checks what the model needs; a calibrated model 3 gets its damper from the calibration.
     const bool calibrated = s.calibrate && c.model == model::ModelKind::kEquivalentDamper;
     if (!calibrated) (void)model::build_model(pc.bridge, c.model);

@@ -119,7 +119,8 @@ enum class EventKind {
 };
 const char* event_kind_name(EventKind kind);
 
-/// One row of events.csv. Velocities are of the deck and of that side's abutment mass.
+/// One row of events.csv. Velocities are of the deck and of that side's abutment mass (a
+/// bridge of frames, model::Model::frames: of the element's ends a and b, "deck" a).
 struct Event {
   double t_s = 0.0;
   model::Side side = model::Side::kRight;
@@ -131,6 +132,7 @@ struct Event {
   double abut_v_after_m_s = 0.0;
   double dissipated_J = 0.0;
   double deck_loss_J = 0.0;
+  int element = -1;  ///< the element's label (model::Model::labels), or -1
 };
 
 /// Cumulative energies from t = 0 (physics.md, Energy).
@@ -185,6 +187,12 @@ struct RunResult {
   std::vector<double> plastic_offsets_m, gap_sets_m;
   int closures_left = 0;
   int closures_right = 0;
+  /// Per label (model::Model::labels): how often that element engaged, a gap closing, a
+  /// pair colliding, a cable going taut or a spring yielding (the labelled elements count
+  /// here only, not in closures_* and impacts_*).
+  std::vector<int> engagements;
+  /// ... and its plastic work, J (a yielding element's, F |d offset| summed; 0 for others).
+  std::vector<double> plastic_work_J;
   int impacts_left = 0;
   int impacts_right = 0;
   long steps = 0;                   ///< steps of the requested dt
@@ -206,6 +214,9 @@ struct RunResult {
   /// ... and per gap (model.gaps): the largest |u'| while it is engaged, its damper's force
   /// being c times that (0 if it never engaged).
   std::vector<double> gap_rate_max_m_s;
+  /// ... and per model::Model::tracked_pairs: the extremes of x_a - x_b (a hinge's closure
+  /// and opening), at step ends, events and inside steps as the dofs' displacements.
+  std::vector<double> pair_max_m, pair_min_m;
 };
 
 /// The tally of every event of a run: those streamed and those kept.

@@ -115,6 +115,52 @@ enum class PierLaw {
 /// "elastic", "elastoplastic", "bilinear".
 const char* pier_law_name(PierLaw law);
 
+/// A pier: the one of [pier], or a frame's bent (the longitudinal stiffness of its columns).
+struct PierSpec {
+  double stiffness_N_per_m = 0.0;
+  std::optional<double> damping_N_s_per_m;
+  std::optional<double> damping_ratio;  ///< of 2 sqrt(k m), m the deck's (the frame's) mass
+  PierLaw law = PierLaw::kElastic;
+  std::optional<double> yield_force_N;  ///< the yielding laws only
+  double post_yield_ratio = 0.0;        ///< bilinear: b, the post-yield stiffness b k
+  std::optional<double> height_m;
+  /// c in N s/m: given directly, or 2 zeta sqrt(k m), or 0.
+  double damping(double mass_kg) const;
+};
+
+/// One frame of a bridge of several ([[frames]]): a deck mass on its bent.
+struct FrameSpec {
+  std::string name;       ///< as given, or "frame_1", "frame_2", ...
+  double mass_kg = 0.0;
+  std::optional<double> length_m;  ///< what an AASHTO minimum seat width reads
+  PierSpec pier;
+};
+
+/// A restrainer cable across a hinge (its units together): tension only, taut once the
+/// hinge opens past its slack, yielding at yield_force with its slack growing by the
+/// elongation (OpenSees' ElasticPPGap in tension with `damage`).
+struct RestrainerSpec {
+  double stiffness_N_per_m = 0.0;  ///< n E A / L
+  double slack_m = 0.0;
+  std::optional<double> yield_force_N;  ///< none: elastic
+};
+
+/// An in-span hinge between frames i and i + 1 ([[hinges]], in order): the gap that closes
+/// when frame i moves toward frame i + 1, treated as the bridge's --model treats every gap
+/// (or as its own `model`): a gap spring (model 1), Newton's impact between the frames
+/// (model 2), the spring with an equivalent damper (model 3).
+struct HingeSpec {
+  std::string name;  ///< as given, or "hinge_1", ...
+  double gap_m = 0.0;
+  double stiffness_N_per_m = 0.0;  ///< models 1 and 3 (a pounding stiffness)
+  std::optional<double> restitution;  ///< model 2
+  std::optional<double> equivalent_damping_N_s_per_m;  ///< model 3
+  std::optional<double> equivalent_damping_ratio;      ///< of 2 sqrt(k m1 m2 / (m1 + m2))
+  std::optional<int> model;  ///< 1, 2, 3: this hinge's treatment whatever --model says
+  std::optional<RestrainerSpec> restrainer;
+  std::optional<double> seat_width_m;  ///< the unseating check on the hinge's opening
+};
+
 /// Everything a bridge file says. `file` is kept so later errors can name it.
 struct BridgeSpec {
   std::string file;
@@ -136,6 +182,12 @@ struct BridgeSpec {
   DamperVariant damper = DamperVariant::kPlain;
   /// What abutments.equivalent_damping_ratio is a fraction of.
   DampingBasis damping_basis = DampingBasis::kDeckOnAbutment;
+
+  /// A bridge of several frames ([[frames]], at least two; a single [[frames]] entry is read
+  /// as [deck] and [pier]) and the hinges between them (one fewer). deck_mass_kg and the
+  /// pier_* values are then unused (0).
+  std::vector<FrameSpec> frames;
+  std::vector<HingeSpec> hinges;
 
   motion::MotionRequest motion;   ///< source resolved against the bridge file's folder
   double motion_scale = 1.0;
@@ -160,6 +212,9 @@ struct BridgeSpec {
   double pier_damping() const;
   /// The pier's yield displacement F_y / k_p, m (0 for a linear pier).
   double pier_yield_displacement() const;
+  /// [pier] as a PierSpec, and back.
+  PierSpec pier() const;
+  void set_pier(const PierSpec& p);
 };
 
 }  // namespace bridgepound::model

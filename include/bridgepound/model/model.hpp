@@ -16,6 +16,8 @@ namespace bridgepound::model {
 
 /// The degrees of freedom an engine built for this project handles at most.
 inline constexpr int kMaxDof = 8;
+/// The frames a bridge may have ([[frames]]): model 2 adds the two abutment masses.
+inline constexpr int kMaxFrames = kMaxDof - 2;
 /// Index standing for the ground in an element's end.
 inline constexpr int kGround = -1;
 
@@ -65,6 +67,11 @@ struct GapSpring {
   bool compression_only = false;
   Side side = Side::kRight;
   double capacity_N = 0.0;  ///< 0: none (linear behind its gap)
+  int label = -1;           ///< its name in Model::labels (events.csv's element), or -1
+  /// A restrainer cable (a = the far frame, b = the near one: taut while the hinge opens past
+  /// its slack, yielding at its capacity with its slack growing): its events are taut and
+  /// slack, not close and open.
+  bool cable = false;
 };
 
 /// Two masses that collide by Newton's law: separation d = gap - (x_a - x_b) >= 0; at
@@ -76,6 +83,7 @@ struct ImpactPair {
   double gap_m = 0.0;
   double restitution = 0.0;
   Side side = Side::kRight;
+  int label = -1;  ///< its name in Model::labels, or -1
 };
 
 /// A spring and a dashpot between two masses (or a mass and the ground, kGround): with
@@ -98,6 +106,7 @@ struct Cable {
   double stiffness_N_per_m = 0.0;
   double damping_N_s_per_m = 0.0;
   Side side = Side::kRight;  ///< the side its events report
+  int label = -1;            ///< its name in Model::labels, or -1
 };
 
 /// An elastic-perfectly-plastic spring from a mass to the ground: force k (x - x_p) while
@@ -110,6 +119,13 @@ struct ElastoPlasticSpring {
   double yield_force_N = 0.0;
   double initial_offset_m = 0.0;  ///< x_p at t = 0
   Side side = Side::kRight;       ///< the side its events report
+  int label = -1;                 ///< its name in Model::labels, or -1
+};
+
+/// Two dofs whose relative displacement x_a - x_b the run's extremes track (a hinge's
+/// closure and opening; SolverSettings::track_extremes): RunResult::pair_max_m, pair_min_m.
+struct TrackedPair {
+  int a = 0, b = 0;
 };
 
 struct Model {
@@ -122,7 +138,16 @@ struct Model {
   std::vector<SpringDashpot> springs;
   std::vector<Cable> cables;
   std::vector<ElastoPlasticSpring> plastic_springs;
-  int deck = 0;  ///< the deck's dof (deck energy and outputs)
+  int deck = 0;  ///< the deck's dof (deck energy and outputs; a bridge of frames: the first frame)
+  /// A bridge of several frames (build_model from BridgeSpec::frames): each frame's dof, in
+  /// order; its impacts' deck loss is the frames' (every frame's kinetic energy lost), and
+  /// its events report the velocities of each element's two ends (a, b). Empty: the source
+  /// study's bridge, one deck.
+  std::vector<int> frames;
+  /// The names of the elements that carry a label (events.csv's element column,
+  /// RunResult::engagements); empty where none does (the source study's bridge).
+  std::vector<std::string> labels;
+  std::vector<TrackedPair> tracked_pairs;
   std::vector<double> initial_x_m;
   std::vector<double> initial_v_m_s;
   DamperVariant damper = DamperVariant::kPlain;  ///< what model 3's gaps use, for reports
@@ -139,12 +164,16 @@ bool yields(const Model& m);
 /// InputError naming the bridge file and key when something is missing.
 Model build_model(const BridgeSpec& bridge, ModelKind kind);
 
+/// InputError (key "frames") where the bridge has several frames: `what` (a command, an
+/// option) analyses only the source study's bridge so far; `run` analyses any.
+void refuse_frames(const BridgeSpec& bridge, const std::string& what);
+
 /// The InputError (key "initial") of an initial state in which the pair on `side` overlaps,
 /// its separation < 0: what build_model, the engine and the contact-law engine all say.
 [[noreturn]] void throw_initial_overlap(const std::string& file, Side side, double separation_m);
 
-/// Model 3's damper coefficient for one side: equivalent_damping, or
-/// ratio * 2 sqrt(k_abutment m_deck).
+/// Model 3's damper coefficient for one side (bridge.left or bridge.right): equivalent_damping,
+/// or ratio * 2 sqrt(k_abutment m_deck) (a bridge of frames: m of the frame on that abutment).
 double equivalent_damping(const BridgeSpec& bridge, const AbutmentSpec& side);
 
 }  // namespace bridgepound::model

@@ -101,6 +101,11 @@ struct SwitchDef {
 /// The state an element starts in: its bits (relative to its first), from the initial
 /// state; throws InputError where the state violates the element (a closed stuck pair).
 using StartRule = std::uint32_t (*)(const Engine& engine, int element, const Kinematics& k);
+/// The value of an element's moving offset at k in `mask`: the kept one, or, while it
+/// yields, the one that moves with the state (kept only from the event that ends the
+/// yielding). Engine::finish reports it.
+using OffsetNow = double (*)(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k);
+
 /// The start rule of an element of one bit that acts (a gap closed, a cable taut) where
 /// the switching function of its set bit is > 0 at the start (elements/gap_spring.cpp).
 std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics& k);
@@ -122,6 +127,11 @@ struct LoweredElement {
   /// The element's own numbers its crossing rules need (a yield force, an offset slot).
   double param[4] = {};
   int slot = -1;
+  /// A moving offset's: its value now (none: the kept one), and the force that does plastic
+  /// work along it (its work F |d offset|, booked per label: RunResult::plastic_work_J).
+  OffsetNow offset_now = nullptr;
+  double plastic_force_N = 0.0;
+  int label = -1;  ///< the model element's (model::Model::labels), or -1
   int state(std::uint32_t mask) const { return static_cast<int>((mask >> first_bit) & ((1u << bits) - 1u)); }
 };
 

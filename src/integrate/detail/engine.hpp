@@ -82,6 +82,26 @@ class Engine {
   }
   double mass(int i) const { return mass_(i); }
   int deck() const { return m_.deck; }
+  /// An event's velocities where the rule has no pair of its own to report: the deck's; on
+  /// a bridge of frames, the element's ends a and b (the ground's 0) as "deck" and "abut".
+  /// And its label.
+  template <class Element>
+  void event_ends(Event& ev, const Element& e, int a, int b, const Kinematics& k) const {
+    ev.element = e.label;
+    if (m_.frames.empty()) {
+      ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(m_.deck);
+      return;
+    }
+    ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v_at(a);
+    ev.abut_v_before_m_s = ev.abut_v_after_m_s = k.v_at(b);
+  }
+  /// Counts an engagement of a labelled element (RunResult::engagements); false for one
+  /// without a label, which its side's count takes.
+  static bool engaged(int label, RunResult& out) {
+    if (label < 0) return false;
+    ++out.engagements[static_cast<std::size_t>(label)];
+    return true;
+  }
   Energy& energy() { return energy_; }
   int& impacts_this_step() { return impacts_this_step_; }
   /// Accelerations from equilibrium at (x, v, t) in state `mask`.
@@ -248,6 +268,11 @@ class Engine {
   template <class Note>
   void exact_interior_extreme(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h,
                               int dof, Note&& note);
+  /// The same for a quantity of the state, of(y) of its x, v and a (linear in y: a pair's
+  /// relative displacement).
+  template <class Of, class Note>
+  void exact_interior_extreme_of(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h,
+                                 Of&& of, Note&& note);
   /// SolverSettings::track_extremes: every dof's displacement and velocity and every
   /// tracked link's rate at a state (note_state), and inside a step from k0 to k1 in `mask`
   /// (note_interior; the deck's displacement is interior_peak's).
@@ -373,7 +398,7 @@ class Engine {
   Lowering low_;
   std::vector<double> offsets_;  ///< the moving offsets (Lowering::initial_offsets at t = 0)
   long offsets_version_ = 0;     ///< bumped at each move (StateSystem::offsets_version)
-  std::vector<StateSystem> systems_;
+  StateTable systems_;
   Stepper stepper_;
   Vec mass_;
   double force_tol_ = 0.0;
@@ -383,6 +408,7 @@ class Engine {
   /// and velocity, and each tracked link's |u'| while it acts.
   bool track_all_ = false;
   std::vector<Range> x_range_, v_range_;
+  std::vector<Range> pair_range_;  ///< model::Model::tracked_pairs' x_a - x_b
   std::vector<double> gap_rate_;
   int impacts_this_step_ = 0;
   std::vector<std::unique_ptr<Recurrence>> recurrences_;  ///< per contact state, built on first visit

@@ -102,6 +102,8 @@ inline void Engine::note_state(std::uint32_t mask, const Kinematics& k) {
   }
   for (const Link& l : systems_[mask].rates)
     gap_rate_[l.rate] = std::max(gap_rate_[l.rate], std::abs(pair_u(l.a, l.b, k.v)));
+  for (std::size_t p = 0; p < pair_range_.size(); ++p)
+    pair_range_[p].note(pair_u(m_.tracked_pairs[p].a, m_.tracked_pairs[p].b, k.x));
 }
 
 inline void Engine::note_interior(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h) {
@@ -123,6 +125,17 @@ inline void Engine::note_interior(std::uint32_t mask, const Kinematics& k0, cons
     r.note(u0), r.note(u1);
     r.note_hermite(u0, pair_u(l.a, l.b, k0.a), u1, pair_u(l.a, l.b, k1.a), h);
     gap_rate_[l.rate] = std::max({gap_rate_[l.rate], std::abs(r.max), std::abs(r.min)});
+  }
+  for (std::size_t p = 0; p < pair_range_.size(); ++p) {
+    const int a = m_.tracked_pairs[p].a, b = m_.tracked_pairs[p].b;
+    Range& u = pair_range_[p];
+    if (exact) {
+      exact_interior_extreme_of(mask, k0, k1, t, h, [a, b](const Vec& y) { return pair_u(a, b, y); },
+                                [&u](double ui, double) { u.note(ui); });
+    } else {
+      const double a0 = pair_u(a, b, k0.a), a1 = pair_u(a, b, k1.a);
+      u.note_cubic(pair_u(a, b, k0.x), pair_u(a, b, k0.v), 0.5 * a0, (a1 - a0) / (6.0 * h), h);
+    }
   }
 }
 

@@ -2,6 +2,9 @@
 /// One contact state's linear system and the state a step moves: the engine between two
 /// events is this linear system with a constant offset force (docs/theory.md §2).
 
+#include <cstddef>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "elements.hpp"
@@ -38,6 +41,35 @@ struct StateSystem {
   /// The moving offsets (plastic offsets) its f and fr were formed with
   /// (Engine::offsets_version_); 0 before any moved.
   long offsets_version = 0;
+};
+
+/// The contact states' systems by mask: all 2^S of them in one vector (up to kDenseStates,
+/// every model of the source study's bridge), or, past that (a bridge of several frames with
+/// many yielding elements: 2^S states of which a run visits few), each made on first access.
+class StateTable {
+ public:
+  static constexpr std::size_t kDenseStates = std::size_t{1} << 12;
+  void resize(std::size_t n) {
+    size_ = n;
+    if (n <= kDenseStates) dense_.resize(n);
+  }
+  std::size_t size() const { return size_; }
+  StateSystem& operator[](std::size_t mask) { return size_ > kDenseStates ? at(mask) : dense_[mask]; }
+  const StateSystem& operator[](std::size_t mask) const { return size_ > kDenseStates ? at(mask) : dense_[mask]; }
+  /// (The dense table's states: what the loops over every state read, which run on tables
+  /// of at most kEagerStates.)
+  std::vector<StateSystem>::const_iterator begin() const { return dense_.begin(); }
+  std::vector<StateSystem>::const_iterator end() const { return dense_.end(); }
+
+ private:
+  StateSystem& at(std::size_t mask) const {
+    std::unique_ptr<StateSystem>& p = sparse_[mask];
+    if (!p) p = std::make_unique<StateSystem>();
+    return *p;
+  }
+  std::size_t size_ = 0;
+  std::vector<StateSystem> dense_;
+  mutable std::unordered_map<std::size_t, std::unique_ptr<StateSystem>> sparse_;
 };
 
 /// Displacements, velocities and accelerations of every full dof at one instant.

@@ -20,8 +20,9 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.side = c.side;
   ev.kind = taking_up ? EventKind::kTaut : EventKind::kSlack;
   ev.closing_speed_m_s = k.v_at(c.b) - k.v_at(c.a);  // the rate of stretch
-  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
+  engine.event_ends(ev, c, c.a, c.b, k);
   out.events.push_back(ev);
+  if (taking_up) (void)Engine::engaged(c.label, out);
 }
 
 }  // namespace

@@ -26,7 +26,11 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   const bool positive = bit == el.first_bit;
   const bool yielding = !((mask >> bit) & 1u);
   const double xy = s.yield_force_N / s.stiffness_N_per_m;
-  if (!yielding) engine.set_offset(el.slot, k.x(s.dof) - (positive ? xy : -xy));
+  if (!yielding) {
+    const double now = k.x(s.dof) - (positive ? xy : -xy);
+    if (s.label >= 0) out.plastic_work_J[static_cast<std::size_t>(s.label)] += s.yield_force_N * std::abs(now - engine.offset(el.slot));
+    engine.set_offset(el.slot, now);
+  }
   mask ^= 1u << bit;
   engine.system(mask);
   Event ev;
@@ -34,8 +38,20 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.side = s.side;
   ev.kind = yielding ? EventKind::kYield : EventKind::kUnload;
   ev.closing_speed_m_s = k.v(s.dof);
-  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
+  engine.event_ends(ev, s, s.dof, model::kGround, k);
   out.events.push_back(ev);
+  if (yielding) (void)Engine::engaged(s.label, out);
+}
+
+double offset_now(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k) {
+  const LoweredElement& el = engine.element(element);
+  const model::ElastoPlasticSpring& s = engine.model().plastic_springs[static_cast<std::size_t>(el.index)];
+  const double xy = s.yield_force_N / s.stiffness_N_per_m;
+  switch (el.state(mask)) {
+    case 1: return k.x(s.dof) - xy;  // yielding in +x
+    case 2: return k.x(s.dof) + xy;  // ... in -x
+    default: return engine.offset(el.slot);
+  }
 }
 
 std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
@@ -56,6 +72,7 @@ void lower_elastoplastic_spring(const model::ElastoPlasticSpring& e, int index, 
     throw InputError({"", 0, "plastic spring", "", "an elastic-plastic spring with stiffness > 0 and yield force > 0"});
   LoweredElement& el = out.add(4, 2, index, e.side);
   el.slot = out.new_offset(e.initial_offset_m);
+  el.offset_now = offset_now, el.plastic_force_N = e.yield_force_N, el.label = e.label;
   const double xy = e.yield_force_N / e.stiffness_N_per_m;
   Link elastic;  // k (x - x_p)
   elastic.a = e.dof, elastic.k_N_per_m = e.stiffness_N_per_m;

@@ -30,11 +30,11 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   Event ev;
   ev.t_s = t;
   ev.side = g.side;
-  ev.kind = engaging ? EventKind::kClose : EventKind::kOpen;
+  ev.kind = g.cable ? (engaging ? EventKind::kTaut : EventKind::kSlack) : (engaging ? EventKind::kClose : EventKind::kOpen);
   ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
-  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
+  engine.event_ends(ev, g, g.a, g.b, k);
   out.events.push_back(ev);
-  if (engaging) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
+  if (engaging && !Engine::engaged(g.label, out)) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
 }
 
 }  // namespace

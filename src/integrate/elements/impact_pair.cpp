@@ -5,12 +5,32 @@
 // contact: the pair moves as one body (its bit set, a constraint) while the contact force
 // presses it together, and parts where that force reaches zero.
 
+#include <utility>
+
 #include "../detail/engine.hpp"
 #include "../detail/switching.hpp"
 
 namespace bridgepound::integrate::detail {
 
 namespace {
+
+/// The ends an event reports as "deck" and "abut": the deck and the other (the source
+/// study's bridge), or a and b (a bridge of frames).
+std::pair<int, int> reported(const Engine& engine, const model::ImpactPair& p) {
+  if (!engine.model().frames.empty()) return {p.a, p.b};
+  const int deck = engine.deck();
+  return {deck, p.a == deck ? p.b : p.a};
+}
+
+/// The deck's kinetic energy lost from `before` to `after`: the deck's (the source study's
+/// bridge), or every frame's (a bridge of frames).
+double deck_loss(const Engine& engine, const Vec& before, const Vec& after) {
+  auto lost = [&](int i) { return 0.5 * engine.mass(i) * (before(i) * before(i) - after(i) * after(i)); };
+  if (engine.model().frames.empty()) return lost(engine.deck());
+  double sum = 0.0;
+  for (const int i : engine.model().frames) sum += lost(i);
+  return sum;
+}
 
 const model::ImpactPair& pair_of(const Engine& engine, int bit) {
   return engine.model().impacts[static_cast<std::size_t>(engine.element(engine.switch_def(bit).element).index)];
@@ -50,30 +70,30 @@ void impact(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double 
     for (int j = 0; j < n; ++j)
       if (sys.group[j] == group) state.v(j) += dv;
   };
-  const int deck = engine.deck();
-  const int abut = p.a == deck ? p.b : p.a;
+  const auto [deck, abut] = reported(engine, p);
   Energy& energy = engine.energy();
   Event ev;
   ev.t_s = t;
   ev.side = p.side;
   ev.kind = EventKind::kImpact;
+  ev.element = p.label;
   const double w = k.v(p.a) - k.v(p.b);  // closing speed
   ev.closing_speed_m_s = w;
   ev.deck_v_before_m_s = k.v(deck);
   ev.abut_v_before_m_s = k.v(abut);
-  const double vd_before = k.v(deck);
+  const Vec v_before = k.v;
   if (w > 0.0) {
     const double e = p.restitution;
     kick(k, ga, -(1.0 + e) * mb / (ma + mb) * w);
     kick(k, gb, (1.0 + e) * ma / (ma + mb) * w);
     ev.dissipated_J = (1.0 - e * e) * ma * mb * w * w / (2.0 * (ma + mb));
-    ev.deck_loss_J = 0.5 * engine.mass(deck) * (vd_before * vd_before - k.v(deck) * k.v(deck));
+    ev.deck_loss_J = deck_loss(engine, v_before, k.v);
   }
   ev.deck_v_after_m_s = k.v(deck);
   ev.abut_v_after_m_s = k.v(abut);
   energy.impact_dissipated_J += ev.dissipated_J;
   energy.deck_impact_loss_J += ev.deck_loss_J;
-  (p.side == model::Side::kLeft ? out.impacts_left : out.impacts_right) += 1;
+  if (!Engine::engaged(p.label, out)) (p.side == model::Side::kLeft ? out.impacts_left : out.impacts_right) += 1;
   out.events.push_back(ev);
   const int impacts = ++engine.impacts_this_step();
 
@@ -107,13 +127,14 @@ void impact(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double 
   c.t_s = t;
   c.side = p.side;
   c.kind = EventKind::kContactBegin;
+  c.element = p.label;
   c.closing_speed_m_s = wr;
   c.deck_v_before_m_s = before.v(deck);
   c.abut_v_before_m_s = before.v(abut);
   c.deck_v_after_m_s = plastic.v(deck);
   c.abut_v_after_m_s = plastic.v(abut);
   c.dissipated_J = engine.kinetic(before.v) - engine.kinetic(plastic.v);
-  c.deck_loss_J = 0.5 * engine.mass(deck) * (before.v(deck) * before.v(deck) - plastic.v(deck) * plastic.v(deck));
+  c.deck_loss_J = deck_loss(engine, before.v, plastic.v);
   energy.impact_dissipated_J += c.dissipated_J;
   energy.deck_impact_loss_J += c.deck_loss_J;
   out.events.push_back(c);
@@ -132,8 +153,8 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = p.side;
   ev.kind = EventKind::kContactEnd;
-  const int deck = engine.deck();
-  const int abut = p.a == deck ? p.b : p.a;
+  ev.element = p.label;
+  const auto [deck, abut] = reported(engine, p);
   ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(deck);
   ev.abut_v_before_m_s = ev.abut_v_after_m_s = k.v(abut);
   out.events.push_back(ev);

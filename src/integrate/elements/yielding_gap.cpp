@@ -26,18 +26,28 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = g.side;
   ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
-  ev.deck_v_before_m_s = ev.deck_v_after_m_s = k.v(engine.deck());
+  engine.event_ends(ev, g, g.a, g.b, k);
   if (bit == el.first_bit) {
     ev.kind = was_set ? EventKind::kUnload : EventKind::kYield;
-    if (was_set)  // the set where the force is P: continuous into the elastic state
-      engine.set_offset(el.slot, k.x_at(g.a) - k.x_at(g.b) - g.gap_m - g.capacity_N / g.stiffness_N_per_m);
+    if (was_set) {  // the set where the force is P: continuous into the elastic state
+      const double now = k.x_at(g.a) - k.x_at(g.b) - g.gap_m - g.capacity_N / g.stiffness_N_per_m;
+      if (g.label >= 0) out.plastic_work_J[static_cast<std::size_t>(g.label)] += g.capacity_N * std::abs(now - engine.offset(el.slot));
+      engine.set_offset(el.slot, now);
+    }
   } else {
-    ev.kind = was_set ? EventKind::kClose : EventKind::kOpen;
-    if (was_set) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
+    ev.kind = g.cable ? (was_set ? EventKind::kTaut : EventKind::kSlack) : (was_set ? EventKind::kClose : EventKind::kOpen);
+    if (was_set && !Engine::engaged(g.label, out)) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
   }
   mask ^= 1u << bit;
   engine.system(mask);
   out.events.push_back(ev);
+}
+
+double offset_now(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k) {
+  const LoweredElement& el = engine.element(element);
+  const model::GapSpring& g = engine.model().gaps[static_cast<std::size_t>(el.index)];
+  if (el.state(mask) & 1) return k.x_at(g.a) - k.x_at(g.b) - g.gap_m - g.capacity_N / g.stiffness_N_per_m;  // yielding
+  return engine.offset(el.slot);
 }
 
 std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
@@ -57,6 +67,7 @@ void lower_yielding_gap(const model::GapSpring& e, int index, Lowering& out) {
     throw InputError({"", 0, "gap", "", "a gap spring with a capacity: stiffness > 0, and a plain damper"});
   LoweredElement& el = out.add(0, 2, index, e.side);
   el.slot = out.new_offset(0.0);
+  el.offset_now = offset_now, el.plastic_force_N = e.capacity_N, el.label = e.label;
   const double xy = e.capacity_N / e.stiffness_N_per_m;
   Link elastic;  // k (u - gap - s) + c u'
   elastic.a = e.a, elastic.b = e.b, elastic.k_N_per_m = e.stiffness_N_per_m, elastic.c_N_s_per_m = e.damping_N_s_per_m;
