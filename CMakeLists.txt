@@ -98,6 +98,7 @@ add_library(bridgepound
   src/report/paper_inverse.cpp
   src/export/opensees.cpp
   src/export/plan.cpp
+  src/export/frames_plan.cpp
   src/export/python_writer.cpp
   src/export/tcl_writer.cpp
   src/report/verify.cpp

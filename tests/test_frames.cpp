@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/export/opensees.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/run/frames_response.hpp"
 #include "bridgepound/run/run.hpp"
@@ -332,6 +333,31 @@ TEST(Frames, TheOutputsNameEachFrameAndElement) {
   EXPECT_TRUE(j["bridge"].contains("frames[2].pier.stiffness"));
   EXPECT_FALSE(j.contains("deck"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(Frames, TheExportWritesEachElementWithItsOpenSeesCounterpart) {
+  // examples/two-frame-bridge.toml, model 1: Steel01 bents, the SDC 2.0 fills as ElasticPPGap
+  // in compression with damage, the hinge as ElasticPPGap in compression (gap -1.5 in) between
+  // the frames' nodes, the restrainer as ElasticPPGap in tension (gap +0.5 in, F_y > 0, damage).
+  const auto b = bp::io::load_bridge_file(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml");
+  bp::opensees::Options o;
+  o.generator = "test";
+  const std::string tcl = bp::opensees::script(b, ModelKind::kGapSpring, bp::run::read_record(b), o);
+  auto has = [&](const std::string& line) { EXPECT_NE(tcl.find(line), std::string::npos) << line; };
+  has("uniaxialMaterial Steel01 1 4270292.75065008 87563417.62323818 0.03\n");
+  has("uniaxialMaterial ElasticPPGap 5 371268890.7225299 -5669863.068596554 -0.0254 0.0 damage\n");
+  has("uniaxialMaterial ElasticPPGap 7 4378170881.161909 -1e+20 -0.038099999999999995 0.0\n");
+  has("uniaxialMaterial ElasticPPGap 8 19439078.712358877 1040883.857970957 0.0127 0.0 damage\n");
+  has("element zeroLength 5 1 2 -mat 7 -dir 1\n");  // frame_1 (iNode) to frame_2: x_2 - x_1
+  has("element zeroLength 6 1 2 -mat 8 -dir 1\n");
+  has("recorder Node -file frames_disp.out -time -node 1 2 -dof 1 disp");
+  // Model 2: the hinge's impact as a stiff ViscoelasticGap between the frames (nodes 2, 3).
+  const std::string two = bp::opensees::script(b, ModelKind::kClassicalImpact, bp::run::read_record(b), o);
+  EXPECT_NE(two.find("(APPROXIMATE)"), std::string::npos);
+  EXPECT_NE(two.find("ViscoelasticGap"), std::string::npos);
+  EXPECT_NE(two.find("element zeroLength"), std::string::npos);
+  // Model 3 with the yielding fills: ViscoelasticGap does not yield.
+  EXPECT_THROW(bp::opensees::script(b, ModelKind::kEquivalentDamper, bp::run::read_record(b), o), bp::InputError);
 }
 
 }  // namespace

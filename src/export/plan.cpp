@@ -20,21 +20,14 @@ namespace bridgepound::opensees::detail {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-template <typename... Args>
-void add(std::vector<std::string>& lines, fmt::format_string<Args...> f, Args&&... args) {
-  lines.push_back(fmt::format(f, std::forward<Args>(args)...));
-}
-
 const model::GapSpring& gap_of(const model::Model& m, model::Side side) {
   for (const auto& g : m.gaps)
     if (g.side == side) return g;
   throw std::logic_error("model without a gap on each side");
 }
 
-/// Accelerations from equilibrium at t = 0 of the model OpenSees runs (plain gap springs,
-/// soil branches, dashpots; see docs/theory.md 2 for the signs).
+}  // namespace
+
 std::vector<double> equilibrium_accel(const model::Model& m, double ag0) {
   const int n = m.dof();
   std::vector<double> f(n, 0.0);
@@ -56,7 +49,6 @@ std::vector<double> equilibrium_accel(const model::Model& m, double ag0) {
   return a;
 }
 
-/// The zeroLength elements' sign convention, said once in every script.
 void sign_note(std::vector<std::string>& h) {
   add(h, "Signs. x is each node's displacement relative to the ground, positive toward the right abutment;");
   add(h, "the record loads every mass by -m a_g(t) (pattern UniformExcitation). A zeroLength element's");
@@ -104,6 +96,8 @@ void integrator_plan(const integrate::SolverSettings& s, Plan& p) {
   throw std::logic_error("unknown integrator");
 }
 
+namespace {
+
 std::string integrator_title(const integrate::SolverSettings& s) {
   switch (s.integrator) {
     case model::IntegratorKind::kWilsonTheta: return fmt::format("Wilson theta, theta = {}", num(s.theta));
@@ -132,14 +126,13 @@ model::Model opensees_model(const model::Model& m, const model::BridgeSpec& b, d
   return o;
 }
 
-/// The pier's material: Elastic, or yielding ElasticPP (E, epsyP = u_y) or Steel01 (F_y, E0,
-/// b; no isotropic hardening), each bridgepound's law exactly (a zeroLength's strain is its
-/// deformation).
-Material pier_material(const model::BridgeSpec& b, int tag) {
-  const double kp = b.pier_stiffness_N_per_m;
-  if (!b.pier_yield_force_N) return {tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}};
-  const double fy = *b.pier_yield_force_N, hr = b.pier_post_yield_ratio;
-  if (b.pier_law == model::PierLaw::kElastoplastic)
+}  // namespace
+
+Material pier_material(const model::PierSpec& b, int tag) {
+  const double kp = b.stiffness_N_per_m;
+  if (!b.yield_force_N) return {tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}};
+  const double fy = *b.yield_force_N, hr = b.post_yield_ratio;
+  if (b.law == model::PierLaw::kElastoplastic)
     return {tag, "ElasticPP", {kp, fy / kp},
             {fmt::format("pier spring, elastic-perfectly plastic: k_p = {} N/m, F_y = {} N (ElasticPP E epsyP, "
                          "epsyP = u_y = F_y / k_p)",
@@ -149,6 +142,8 @@ Material pier_material(const model::BridgeSpec& b, int tag) {
                        "Fy E0 b, no isotropic hardening)",
                        num(fy), num(kp), num(hr))}};
 }
+
+namespace {
 
 struct Context {
   const model::BridgeSpec& bridge;
@@ -281,7 +276,7 @@ Plan plan_gap_models(const Context& c) {
   int tag = 0;
   Element pier{1, kGroundNode, kDeckNode, {}, {}};
   add(pier.note, "pier: ground (iNode {}) to deck (jNode {}); deformation = x_deck", kGroundNode, kDeckNode);
-  p.materials.push_back(pier_material(c.bridge, ++tag));
+  p.materials.push_back(pier_material(c.bridge.pier(), ++tag));
   pier.mats.push_back(tag);
   if (!m.ground_dashpots.empty()) {
     const double cp = m.ground_dashpots[0].damping_N_s_per_m;
@@ -358,7 +353,7 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
   int tag = 0;
   Element pier{1, kGroundNode, kDeckNode, {}, {}};
   add(pier.note, "pier: ground (iNode {}) to deck (jNode {}); deformation = x_deck", kGroundNode, kDeckNode);
-  p.materials.push_back(pier_material(b, ++tag));
+  p.materials.push_back(pier_material(b.pier(), ++tag));
   pier.mats.push_back(tag);
   const double cp = b.pier_damping();
   if (cp > 0.0) {
@@ -463,7 +458,7 @@ void impact_approximations(const Context& c, Plan& p, double kc) {
 
 Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
                const Options& options) {
-  model::refuse_frames(bridge, "export opensees");
+  if (!bridge.frames.empty()) return frames_plan(bridge, kind, record, options);
   model::BridgeSpec b = bridge;
   if (options.calibration) {
     if (kind != model::ModelKind::kEquivalentDamper)

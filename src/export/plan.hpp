@@ -8,7 +8,11 @@
 #include <fmt/format.h>
 
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "bridgepound/integrate/simulate.hpp"
+#include "bridgepound/model/model.hpp"
 
 #include "bridgepound/export/opensees.hpp"
 
@@ -84,6 +88,29 @@ struct Plan {
   int nsub = 1;
   long nsteps = 0;  ///< steps of length h
 };
+
+constexpr double kPi = 3.14159265358979323846;
+
+template <typename... Args>
+void add(std::vector<std::string>& lines, fmt::format_string<Args...> f, Args&&... args) {
+  lines.push_back(fmt::format(f, std::forward<Args>(args)...));
+}
+
+/// Accelerations from equilibrium at t = 0 of the model OpenSees runs (plain gap springs,
+/// soil branches, dashpots; see docs/theory.md 2 for the signs).
+std::vector<double> equilibrium_accel(const model::Model& m, double ag0);
+/// The zeroLength elements' sign convention, said once in every script.
+void sign_note(std::vector<std::string>& h);
+/// The integrator's command and its note.
+void integrator_plan(const integrate::SolverSettings& s, Plan& p);
+/// A pier's material: Elastic, or yielding ElasticPP (E, epsyP = u_y) or Steel01 (F_y, E0,
+/// b; no isotropic hardening), each bridgepound's law exactly (a zeroLength's strain is its
+/// deformation).
+Material pier_material(const model::PierSpec& pier, int tag);
+
+/// The plan of a bridge of several frames (frames_plan.cpp).
+Plan frames_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
+                 const Options& options);
 
 /// The plan of the script of `kind` for `bridge` under `record` (opensees::script's).
 Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
