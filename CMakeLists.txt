@@ -79,6 +79,7 @@ add_library(bridgepound
   src/io/bridge_file.cpp
   src/io/bridge_schema.cpp
   src/io/frames_schema.cpp
+  src/io/bearing_schema.cpp
   src/io/overrides.cpp
   src/io/toml_reader.cpp
   src/io/outputs.cpp
@@ -107,11 +108,16 @@ add_library(bridgepound
   src/contact/analysis.cpp
   src/contact/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/two_frame_bridge.cpp
+  src/report/paper_frames.cpp
 )
 # The example bridge is compiled in, so `bridgepound paper` needs no file beside it.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/two-span-overcrossing.toml BRIDGEPOUND_EXAMPLE_TOML)
 configure_file(cmake/example_bridge.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/example_bridge.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/two-span-overcrossing.toml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/two-frame-bridge.toml BRIDGEPOUND_TWO_FRAME_TOML)
+configure_file(cmake/two_frame_bridge.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/two_frame_bridge.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/two-frame-bridge.toml)
 target_include_directories(bridgepound PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Real records are read beside the repository (../shared), never copied into it; a build of

@@ -19,6 +19,15 @@ namespace {
 
 void print_frames(const run::Analysis& a, const ConsoleUnits& u);
 
+/// A seat's bearings: their stiffness and largest force, and whether they slid.
+void print_bearing(const char* indent, const char* name, const run::BearingResponse& b, const ConsoleUnits& u) {
+  fmt::print("{}{} bearings: {}, largest force {}", indent, name, u.stiffness(b.stiffness_N_per_m), u.force(b.force_N));
+  if (b.slip_force_N)
+    fmt::print("; {} at {} (slip {} at the end, friction work {})", b.slid ? "slid" : "did not slide",
+               u.force(*b.slip_force_N), u.length(b.slip_m), u.energy(b.plastic_work_J));
+  fmt::print("\n");
+}
+
 }  // namespace
 
 void print_run_summary(const run::Analysis& a, const std::filesystem::path& dir, const ConsoleUnits& u) {
@@ -62,6 +71,8 @@ void print_run_summary(const run::Analysis& a, const std::filesystem::path& dir,
           fmt::print("  {} backfill: {} (set {}, by which its gap has grown; plastic work {})\n", name,
                      *side->backfill_set_m > 0.0 ? "yielded" : "elastic", u.length(*side->backfill_set_m),
                      u.energy(*side->backfill_plastic_work_J));
+      for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
+        if (side->bearing) print_bearing("  ", name, *side->bearing, u);
       for (const auto& [name, side] : {std::pair{"right", &p.right}, std::pair{"left", &p.left}})
         if (side->seat)
           fmt::print("  {} seat: {} ({}), the deck {} away from it: margin {}{}\n", name, u.length(side->seat->width_m),
@@ -130,6 +141,7 @@ void print_frames(const run::Analysis& a, const ConsoleUnits& u) {
       fmt::print("; backfill {} (set {}, plastic work {})", *s->backfill_set_m > 0.0 ? "yielded" : "elastic",
                  u.length(*s->backfill_set_m), u.energy(*s->backfill_plastic_work_J));
     fmt::print("\n");
+    if (s->bearing) print_bearing("    ", "its", *s->bearing, u);
     if (s->seat)
       fmt::print("    seat: {} ({}), the frame {} away from it: margin {}{}\n", u.length(s->seat->width_m),
                  s->seat->minimum ? "the AASHTO minimum" : "given", u.length(s->seat->displacement_m),

@@ -162,8 +162,8 @@ TEST(Frames, ARestrainerTakesUpItsSlackAsTheClosedFormSays) {
   EXPECT_NEAR(r.events[0].t_s, t1, 1e-10);
   EXPECT_EQ(r.events[1].kind, bp::integrate::EventKind::kSlack);
   EXPECT_NEAR(r.events[1].t_s, t1 + std::numbers::pi / w, 1e-9);
-  // "deck" and "abut" are the element's ends a (the far frame) and b: its stretch rate reversed.
-  EXPECT_NEAR(r.events[1].deck_v_after_m_s - r.events[1].abut_v_after_m_s, -v0, 1e-9);
+  // "deck" and "abut" are the element's left and right ends: the stretch rate reversed.
+  EXPECT_NEAR(r.events[1].abut_v_after_m_s - r.events[1].deck_v_after_m_s, -v0, 1e-9);
   EXPECT_EQ(r.engagements.at(0), 1);
   EXPECT_LT(r.balance_error_rel, 1e-12);
 }
@@ -186,7 +186,7 @@ TEST(Frames, AYieldingRestrainerKeepsTheElongationAsSlack) {
   EXPECT_EQ(r.events[2].kind, K::kUnload);
   EXPECT_NEAR(r.events[2].t_s, r.events[1].t_s + mu * std::sqrt(wy2) / fy, 1e-9);
   EXPECT_EQ(r.events[3].kind, K::kSlack);
-  EXPECT_NEAR(r.events[3].deck_v_after_m_s - r.events[3].abut_v_after_m_s, -w * fy / k, 1e-9);
+  EXPECT_NEAR(r.events[3].abut_v_after_m_s - r.events[3].deck_v_after_m_s, -w * fy / k, 1e-9);
   EXPECT_NEAR(r.gap_sets_m.at(0), grow, 1e-12);
   EXPECT_NEAR(r.plastic_work_J.at(0), fy * grow, 1e-9 * fy * grow);
   EXPECT_NEAR(r.energy.plastic_J, fy * grow, 1e-9 * fy * grow);

@@ -128,6 +128,8 @@ TEST(UnitsParseQuantity, EveryKnownUnitName) {
       {"2 Pa", 2.0, pressure},
       {"2 kPa", 2000.0, pressure},
       {"2 MPa", 2e6, pressure},
+      {"100 psi", 100 * 4.4482216152605 / (0.0254 * 0.0254), pressure},
+      {"0.1 ksi", 0.1 * 4448.2216152605 / (0.0254 * 0.0254), pressure},
   };
   for (const Case& c : cases) {
     EXPECT_QUANTITY(c.text, c.si, c.dimension);
@@ -269,7 +271,7 @@ TEST(UnitsParseQuantityErrors, UnknownUnitNamesItAndListsKnownOnes) {
   listed.push_back(rest);
   const std::vector<std::string> expected = {
       "kg", "t",  "g",  "gal", "kip", "kips", "k",    "lb",   "lbf",  "N",  "kN", "MN", "m",  "mm",  "cm", "km",
-      "in", "inch", "inches", "ft", "foot", "feet", "s", "ms", "min", "Hz", "J",  "kJ", "Pa", "kPa", "MPa"};
+      "in", "inch", "inches", "ft", "foot", "feet", "s", "ms", "min", "Hz", "J",  "kJ", "Pa", "kPa", "MPa", "psi", "ksi"};
   EXPECT_EQ(listed, expected) << message;
   EXPECT_NE(quantity_error("5 kN/furlong").find("'furlong'"), std::string::npos);
   EXPECT_NE(quantity_error("5 gram").find("'gram'"), std::string::npos);

@@ -98,6 +98,27 @@ struct Builder {
 
 }  // namespace
 
+Material bearing_material(const model::BearingSpec& b, int tag, const std::string& what) {
+  const double k = b.stiffness_N_per_m;
+  if (!b.slip_force_N) return {tag, "Elastic", {k}, {fmt::format("{}: elastomeric bearings, k = n G A / h_rt = {} N/m", what, num(k))}};
+  return {tag, "ElasticPP", {k, *b.slip_force_N / k},
+          {fmt::format("{}: elastomeric bearings k = {} N/m sliding at mu N = {} N (ElasticPP E epsyP, epsyP = mu N / k)",
+                       what, num(k), num(*b.slip_force_N))}};
+}
+
+void abutment_bearings(const model::BridgeSpec& b, int left_node, int right_node, int ground, Plan& p, int& tag,
+                       int& etag) {
+  for (const bool left : {true, false}) {
+    const auto& bearing = (left ? b.left : b.right).bearing;
+    if (!bearing) continue;
+    const char* name = left ? "bearings on the left seat" : "bearings on the right seat";
+    p.materials.push_back(bearing_material(*bearing, ++tag, name));
+    Element e{++etag, ground, left ? left_node : right_node, {tag}, {}};
+    add(e.note, "{}: ground (iNode {}) to the deck (jNode {}); deformation = x", name, e.i, e.j);
+    p.elements.push_back(std::move(e));
+  }
+}
+
 Plan frames_plan(const model::BridgeSpec& b, model::ModelKind kind, const motion::GroundMotion& record,
                  const Options& options) {
   if (options.calibration)
@@ -166,6 +187,11 @@ Plan frames_plan(const model::BridgeSpec& b, model::ModelKind kind, const motion
     }
   }
   for (const auto& g : ops.gaps) e.gap(g);
+  abutment_bearings(b, m.frames.front() + 1, m.frames.back() + 1, ground, p, e.tag, e.etag);
+  for (std::size_t i = 0; i < b.hinges.size(); ++i)
+    if (const auto& bearing = b.hinges[i].bearing)
+      e.element(m.frames[i], m.frames[i] + 1, {bearing_material(*bearing, 0, b.hinges[i].name + "'s bearings")},
+                b.hinges[i].name + "'s bearings");
 
   p.dt = s.dt_s;
   p.end_s = mo.analysis_end_s();

@@ -325,6 +325,7 @@ Plan plan_gap_models(const Context& c) {
           kDeckNode, kRightNode);
     p.elements.push_back(e);
   }
+  abutment_bearings(c.bridge, kDeckNode, kDeckNode, kGroundNode, p, tag, etag);
   if (damper) {
     add(p.element_note, "ViscoelasticGap (OpenSees 3.5.0 or later) is model 3's abutment exactly for the plain damper:");
     add(p.element_note, "spring and dashpot act only while the gap is closed and the dashpot may pull. With an older");
@@ -425,6 +426,7 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
       p.elements.push_back(fe);
     }
   }
+  abutment_bearings(b, kDeckNode, kDeckNode, kGroundNode, p, tag, etag);
   add(p.element_note, "ViscoelasticGap (OpenSees 3.5.0 or later): K (strain - gap) + C strainRate while strain < gap");
   add(p.element_note, "(gap < 0), else 0. It may pull briefly at the end of a contact, as its documentation warns; that");
   add(p.element_note, "is what restores e exactly for an isolated collision. Its tangent omits C: Newton converges");

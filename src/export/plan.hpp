@@ -108,6 +108,14 @@ void integrator_plan(const integrate::SolverSettings& s, Plan& p);
 /// deformation).
 Material pier_material(const model::PierSpec& pier, int tag);
 
+/// Bearings' material (frames_plan.cpp): Elastic k, or sliding ElasticPP (E = k, epsyP =
+/// mu N / k), their law exactly.
+Material bearing_material(const model::BearingSpec& b, int tag, const std::string& what);
+/// The bearings on the abutments' seats as zeroLength elements from the ground to the deck's
+/// (or end frames') nodes, tags after `tag` and `etag`.
+void abutment_bearings(const model::BridgeSpec& b, int left_node, int right_node, int ground, Plan& p, int& tag,
+                       int& etag);
+
 /// The plan of a bridge of several frames (frames_plan.cpp).
 Plan frames_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
                  const Options& options);

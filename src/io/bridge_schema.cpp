@@ -23,10 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
-constexpr std::array<std::string_view, 16> kSideKeys = {
+constexpr std::array<std::string_view, 23> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
     "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness",
-    "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew", "seat_width"};
+    "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew", "seat_width",
+    "bearing_stiffness", "bearing_shear_modulus", "bearing_area", "bearing_rubber_thickness", "bearing_count",
+    "bearing_friction", "bearing_normal_force"};
 using SideKeys = std::bitset<kSideKeys.size()>;
 constexpr std::size_t side_key(std::string_view k) {
   for (std::size_t i = 0; i < kSideKeys.size(); ++i)
@@ -366,6 +368,13 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
       if (n) b.origins[prefix + std::string(k)] = r.origin(*n);
     }
     derive_backfill(r, *ab, st, prefix, given, a, b.warnings);
+    a.bearing = read_bearing(r,
+                             {[&](std::string_view k) {
+                                const toml::node* n = st ? st->get(k) : nullptr;
+                                return n ? n : ab->get(k);
+                              },
+                              [&](std::string_view k) { return written_key(st, prefix, k); }},
+                             true);
     if (a.seat_width_minimum) {
       // L and H: the deck's and the pier's, or those of the frame on this seat.
       const toml::node* n = st && st->get("seat_width") ? st->get("seat_width") : ab->get("seat_width");

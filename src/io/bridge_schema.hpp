@@ -3,8 +3,11 @@
 
 #pragma once
 
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <toml++/toml.h>
 
 #include "bridgepound/model/model.hpp"
@@ -18,6 +21,19 @@ namespace bridgepound::io::detail {
 /// key was written (bridge_schema.cpp).
 void read_pier_table(const Reader& r, const toml::table& pier, const std::string& prefix, model::PierSpec& p,
                      std::map<std::string, model::Origin>& origins);
+
+/// Where a bearing's keys are: node(k) their value (a side's own table first, then the
+/// common one; a hinge's table), key(k) their name as written.
+struct BearingKeys {
+  std::function<const toml::node*(std::string_view)> node;
+  std::function<std::string(std::string_view)> key;
+};
+/// The bearing_* keys (bearing_schema.cpp): none given, none; `sliding` false (a hinge's)
+/// refuses a friction.
+std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKeys& at, bool sliding);
+inline constexpr std::string_view kBearingKeys[] = {"bearing_stiffness", "bearing_shear_modulus", "bearing_area",
+                                                    "bearing_rubber_thickness", "bearing_count", "bearing_friction",
+                                                    "bearing_normal_force"};
 
 /// [[frames]] and [[hinges]] into b.frames and b.hinges; a single frame into b's deck and
 /// pier (frames_schema.cpp).

@@ -59,6 +59,7 @@ json frames_bridge_json(const model::BridgeSpec& b) {
       put(p + "restrainer.yield_force", opt(h.restrainer->yield_force_N), "N", from(p + "restrainer"));
     }
     if (h.seat_width_m) put(p + "seat_width", *h.seat_width_m, "m", from(p + "seat_width"));
+    if (h.bearing) put(p + "bearing_stiffness", h.bearing->stiffness_N_per_m, "N/m", from(p + "bearing_stiffness", "n G A / h_rt from the bearing_* keys"));
   }
   return j;
 }

@@ -115,7 +115,9 @@ void read_restrainer(const Reader& r, const toml::table& t, const std::string& p
 void read_hinge(const Reader& r, const toml::table& t, int i, model::BridgeSpec& b, std::set<std::string>& names) {
   const std::string pre = fmt::format("hinges[{}].", i + 1);
   check_keys(r, t, pre, {"name", "gap", "stiffness", "restitution", "equivalent_damping", "equivalent_damping_ratio",
-                         "model", "restrainer", "seat_width"});
+                         "model", "restrainer", "seat_width"},
+             {kBearingKeys[0], kBearingKeys[1], kBearingKeys[2], kBearingKeys[3], kBearingKeys[4], kBearingKeys[5],
+              kBearingKeys[6]});
   model::HingeSpec h;
   h.name = element_name(r, t, pre, fmt::format("hinge_{}", i + 1), names);
   for (const auto& [k, v] : t) b.origins[pre + std::string(k.str())] = r.origin(v);
@@ -147,6 +149,8 @@ void read_hinge(const Reader& r, const toml::table& t, int i, model::BridgeSpec&
   if (const toml::table* rt = table_at(r, t, "restrainer", pre + "restrainer")) read_restrainer(r, *rt, pre + "restrainer.", h);
   h.seat_width_m = number_at(r, t, pre, "seat_width", units::kLength, limits::kGap_m, 0.0, true,
                              "expected a seat width > 0");
+  h.bearing = read_bearing(r, {[&](std::string_view k) { return t.get(k); }, [&](std::string_view k) { return pre + std::string(k); }},
+                           false);
   b.hinges.push_back(std::move(h));
 }
 

@@ -364,6 +364,13 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
     if (a.seat_width_m)
       put(p + "seat_width", *a.seat_width_m, "m",
           a.seat_width_minimum ? "the AASHTO minimum from deck.length, pier.height and skew" : from(p + "seat_width"));
+    if (a.bearing) {
+      const bool given = b.origins.count(p + "bearing_stiffness") > 0;
+      put(p + "bearing_stiffness", a.bearing->stiffness_N_per_m, "N/m",
+          given ? from(p + "bearing_stiffness") : "n G A / h_rt from the bearing_* keys");
+      if (a.bearing->slip_force_N)
+        put(p + "bearing_slip_force", *a.bearing->slip_force_N, "N", "mu N from bearing_friction and bearing_normal_force");
+    }
     if (a.impact_stiffness_N_per_m) put(p + "impact_stiffness", *a.impact_stiffness_N_per_m, "N/m", from(p + "impact_stiffness"));
     if (a.hertz_stiffness_N_per_m1_5)
       put(p + "hertz_stiffness", *a.hertz_stiffness_N_per_m1_5, "N/m^1.5", from(p + "hertz_stiffness"));
@@ -412,6 +419,13 @@ nlohmann::json detail::abutment_json(const run::AbutmentResponse& s, model::Mode
                  {"deck_displacement_away_m", s.seat->displacement_m},
                  {"margin_m", s.seat->margin_m},
                  {"unseated", s.seat->unseated}};
+  if (s.bearing) {
+    const run::BearingResponse& g = *s.bearing;
+    o["bearing"] = {{"stiffness_N_per_m", g.stiffness_N_per_m}, {"force_N", g.force_N}};
+    if (g.slip_force_N)
+      o["bearing"].update({{"slip_force_N", *g.slip_force_N}, {"slid", g.slid}, {"slip_m", g.slip_m},
+                           {"plastic_work_J", g.plastic_work_J}});
+  }
   if (kind == model::ModelKind::kClassicalImpact) {
     o["spring_tension_N"] = s.spring_tension_N;
     o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);

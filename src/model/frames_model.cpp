@@ -96,6 +96,7 @@ void add_hinge(const BridgeSpec& b, ModelKind kind, const HingeSpec& h, std::siz
     m.gaps.push_back({a + 1, a, r.slack_m, r.stiffness_N_per_m, 0.0, false, Side::kRight, r.yield_force_N.value_or(0.0),
                       add_label(m, h.name + "_restrainer"), true});
   }
+  if (h.bearing) m.springs.push_back({a, a + 1, h.bearing->stiffness_N_per_m, 0.0});  // (elastic: they do not slide)
   m.tracked_pairs.push_back({a, a + 1});
 }
 
@@ -133,6 +134,7 @@ Model build_frames_model(const BridgeSpec& b, ModelKind kind) {
     if (const double c = f.pier.damping(f.mass_kg); c > 0.0) m.ground_dashpots.push_back({d, c});
   }
   for (std::size_t i = 0; i < b.hinges.size(); ++i) add_hinge(b, kind, b.hinges[i], i, first + static_cast<int>(i), m);
+  add_bearings(b, first, last, m);
   m.initial_x_m.assign(m.masses.size(), 0.0);
   m.initial_v_m_s.assign(m.masses.size(), 0.0);
   return m;

@@ -74,8 +74,21 @@ void add_pier(const PierSpec& p, int d, Model& m, int label) {
   m.plastic_springs.push_back({d, (1.0 - b) * k, (1.0 - b) * *p.yield_force_N, 0.0, Side::kRight, label});
 }
 
+void add_bearings(const BridgeSpec& b, int left_dof, int right_dof, Model& m) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const auto& bearing = (side == Side::kLeft ? b.left : b.right).bearing;
+    if (!bearing) continue;
+    m.labels.push_back(side == Side::kLeft ? "bearing_left" : "bearing_right");
+    const int label = static_cast<int>(m.labels.size()) - 1, d = side == Side::kLeft ? left_dof : right_dof;
+    const double k = bearing->stiffness_N_per_m;
+    if (bearing->slip_force_N) m.plastic_springs.push_back({d, k, *bearing->slip_force_N, 0.0, side, label});
+    else m.ground_springs.push_back({d, k, k});
+  }
+}
+
 }  // namespace detail
 
+using detail::add_bearings;
 using detail::add_pier;
 using detail::capacity;
 using detail::require;
@@ -114,6 +127,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
       throw InputError({bridge.file, 0, "abutments.equivalent_damper", "compression-only",
                         "\"plain\" with a yielding backfill (the compression-only damper on a yielding fill is not "
                         "built)"});
+    add_bearings(bridge, 0, 0, m);
     m.initial_x_m = {bridge.initial_deck_displacement_m};
     m.initial_v_m_s = {bridge.initial_deck_velocity_m_s};
     return m;
@@ -146,6 +160,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
   // meets the deck (b), d_L = g_L - (x_L - x_d).
   m.impacts.push_back({0, 1, bridge.left.gap_m, *bridge.left.restitution, Side::kLeft});
   m.impacts.push_back({1, 2, bridge.right.gap_m, *bridge.right.restitution, Side::kRight});
+  add_bearings(bridge, 1, 1, m);
   m.initial_x_m = {bridge.left.initial_displacement_m, bridge.initial_deck_displacement_m,
                    bridge.right.initial_displacement_m};
   m.initial_v_m_s = {bridge.left.initial_velocity_m_s, bridge.initial_deck_velocity_m_s,

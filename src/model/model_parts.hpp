@@ -17,6 +17,11 @@ double capacity(const AbutmentSpec& a);
 /// (1 - b) F_y (both ends at u_y = F_y / k_p: the bilinear law exactly), labelled `label`.
 void add_pier(const PierSpec& p, int d, Model& m, int label);
 
+/// The bearings on the abutments' seats (AbutmentSpec::bearing): from the deck's (the end
+/// frames') dofs to the ground, a spring or (sliding) an elastic-perfectly-plastic spring
+/// labelled bearing_left / bearing_right; added last, so the other elements keep their places.
+void add_bearings(const BridgeSpec& b, int left_dof, int right_dof, Model& m);
+
 /// The model of a bridge of several frames (BridgeSpec::frames).
 Model build_frames_model(const BridgeSpec& bridge, ModelKind kind);
 

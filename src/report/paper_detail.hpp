@@ -82,6 +82,9 @@ void study_as_published(PaperContext& c);
 void beyond_the_study(PaperContext& c);
 /// Which parameter sets calibrate near the paper's 3 % and 6 %, and how fragile that is.
 void which_bridge(PaperContext& c);
+/// The source study's question asked of a bridge of two frames (paper_frames.cpp): how
+/// much the impact changes the response, with yielding bents and with linear ones.
+void several_frames(PaperContext& c);
 
 // ---- small helpers --------------------------------------------------------------------
 

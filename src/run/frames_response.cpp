@@ -114,6 +114,7 @@ void abutment(const Analysis& a, model::Side side, AbutmentResponse& s, int& eng
   // The frame moves toward the right abutment at x > 0 and toward the left at x < 0.
   const double toward = left ? -r.x_min_m[end] : r.x_max_m[end], away = left ? r.x_max_m[end] : -r.x_min_m[end];
   s.seat = seat(spec.seat_width_m, spec.seat_width_minimum, away);
+  s.bearing = bearing_response(a, side, std::max(std::abs(r.x_max_m[end]), std::abs(r.x_min_m[end])));
   const int g = gap_of(m, label);
   if (m.kind == model::ModelKind::kClassicalImpact) {
     const auto d = static_cast<std::size_t>(left ? 0 : m.dof() - 1);  // its mass; the fill at x < 0 on the left

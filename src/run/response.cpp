@@ -29,6 +29,26 @@ void backfill(const model::Model& m, const integrate::RunResult& r, Response& ou
 
 }  // namespace
 
+std::optional<BearingResponse> bearing_response(const Analysis& a, model::Side side, double peak_abs_x_m) {
+  const model::AbutmentSpec& spec = side == model::Side::kLeft ? a.bridge.left : a.bridge.right;
+  if (!spec.bearing) return std::nullopt;
+  const auto& labels = a.model.labels;
+  const auto it = std::find(labels.begin(), labels.end(), side == model::Side::kLeft ? "bearing_left" : "bearing_right");
+  const auto label = static_cast<std::size_t>(it - labels.begin());
+  BearingResponse o;
+  o.stiffness_N_per_m = spec.bearing->stiffness_N_per_m;
+  o.slip_force_N = spec.bearing->slip_force_N;
+  o.force_N = o.stiffness_N_per_m * peak_abs_x_m;
+  if (o.slip_force_N) {
+    o.slid = a.result.engagements.at(label) > 0;
+    if (o.slid) o.force_N = *o.slip_force_N;
+    o.plastic_work_J = a.result.plastic_work_J.at(label);
+    for (std::size_t p = 0; p < a.model.plastic_springs.size(); ++p)
+      if (a.model.plastic_springs[p].label == static_cast<int>(label)) o.slip_m = a.result.plastic_offsets_m.at(p);
+  }
+  return o;
+}
+
 Periods periods(const model::BridgeSpec& b, model::ModelKind kind) {
   Periods p;
   const double md = b.deck_mass_kg, kp = b.pier_stiffness_N_per_m;
@@ -78,6 +98,11 @@ Response response(const Analysis& a) {
   };
   out.right.seat = seat(b.right, -r.deck_min_x_m);
   out.left.seat = seat(b.left, r.deck_max_x_m);
+  for (const auto side : {model::Side::kLeft, model::Side::kRight}) {
+    AbutmentResponse& s = side == model::Side::kLeft ? out.left : out.right;
+    s.bearing = bearing_response(a, side, r.deck_peak_abs_x_m);
+    if (s.bearing && out.pier_yield) out.pier_yield->plastic_work_J -= s.bearing->plastic_work_J;  // (its own)
+  }
   if (m.kind == model::ModelKind::kClassicalImpact) {
     // dofs 0 = left abutment, 2 = right; the fill is x > 0 on the right and x < 0 on the left.
     auto soil = [&](AbutmentResponse& s, const model::AbutmentSpec& spec, double into, double away) {

@@ -61,6 +61,8 @@ constexpr UnitDef kUnits[] = {
     {"Pa", 1.0, 1.0, kPressure},
     {"kPa", 1e3, 1.0, kPressure},
     {"MPa", 1e6, 1.0, kPressure},
+    {"psi", kPoundForce_N, 0.0254 * 0.0254, kPressure},
+    {"ksi", kKip_N, 0.0254 * 0.0254, kPressure},
 };
 
 /// Powers beyond this are surely typing errors (and would overflow the exponents).

@@ -53,6 +53,14 @@ inline bool is_caltrans(BackfillLaw law) {
   return law == BackfillLaw::kCaltransSdc20 || law == BackfillLaw::kCaltransSdc17;
 }
 
+/// Elastomeric bearings between a deck (a frame) and its seat: their shear stiffness
+/// k = n G A / h_rt (given, or from the pads), sliding at mu N where a friction is given
+/// (elastic-perfectly plastic then: F_y = mu N; N the dead load on them, held constant).
+struct BearingSpec {
+  double stiffness_N_per_m = 0.0;
+  std::optional<double> slip_force_N;  ///< mu N; none: they do not slide
+};
+
 /// One abutment: the gap in front of it and its backfill.
 struct AbutmentSpec {
   double gap_m = 0.0;
@@ -81,6 +89,10 @@ struct AbutmentSpec {
   /// deck.length, H pier.height in m, S the skew in degrees); none: no check.
   std::optional<double> seat_width_m;
   bool seat_width_minimum = false;
+  /// The deck's (the end frame's) bearings on this abutment's seat: a spring to the ground
+  /// in every model (the seat stands on the abutment's foundation; the abutment mass of
+  /// model 2 is its backwall and fill).
+  std::optional<BearingSpec> bearing;
 };
 
 /// The integrators' parameters unless set (AnalysisSpec's and integrate::SolverSettings').
@@ -159,6 +171,7 @@ struct HingeSpec {
   std::optional<int> model;  ///< 1, 2, 3: this hinge's treatment whatever --model says
   std::optional<RestrainerSpec> restrainer;
   std::optional<double> seat_width_m;  ///< the unseating check on the hinge's opening
+  std::optional<BearingSpec> bearing;  ///< a frame's bearings on the other's seat (they do not slide)
 };
 
 /// Everything a bridge file says. `file` is kept so later errors can name it.

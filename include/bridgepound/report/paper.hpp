@@ -39,6 +39,8 @@ std::filesystem::path default_motions_dir();
 
 /// The example bridge of examples/two-span-overcrossing.toml (embedded at build time).
 const char* example_bridge_toml();
+/// examples/two-frame-bridge.toml, compiled in (the report's section on several frames).
+const char* two_frame_bridge_toml();
 
 /// Runs the whole study into `dir` (which must exist): figures, data, report.md.
 PaperResult run_paper(const PaperOptions& options, const std::filesystem::path& dir);

@@ -36,6 +36,19 @@ struct SeatCheck {
   bool unseated = false;        ///< margin < 0
 };
 
+/// The bearings on an abutment's seat (AbutmentSpec::bearing): their largest force, N
+/// (k times the deck's largest |x| until they slide, then mu N: exact), whether they slid,
+/// how far they stand displaced at the end (their slip offset, m) and their plastic
+/// (friction) work, J.
+struct BearingResponse {
+  double stiffness_N_per_m = 0.0;
+  std::optional<double> slip_force_N;
+  double force_N = 0.0;
+  bool slid = false;
+  double slip_m = 0.0;
+  double plastic_work_J = 0.0;
+};
+
 /// One abutment's peak forces, N (magnitudes), and displacements, m.
 struct AbutmentResponse {
   double spring_N = 0.0;           ///< the abutment (soil) spring pushed into the fill
@@ -50,6 +63,7 @@ struct AbutmentResponse {
   std::optional<double> backfill_set_m;
   std::optional<double> backfill_plastic_work_J;  ///< P s
   std::optional<SeatCheck> seat;
+  std::optional<BearingResponse> bearing;
 };
 
 /// A yielding pier's (BridgeSpec::pier_yield_force_N) deformation, m being its peak
@@ -84,5 +98,9 @@ struct Response {
 /// From an analysis run with track_extremes (run::analyze does); throws std::logic_error
 /// for one without.
 Response response(const Analysis& a);
+
+/// The bearings on `side`'s seat, the deck (or end frame) on them at most `peak_abs_x_m`
+/// from the seat; none where the side has none.
+std::optional<BearingResponse> bearing_response(const Analysis& a, model::Side side, double peak_abs_x_m);
 
 }  // namespace bridgepound::run

@@ -32,7 +32,8 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.side = g.side;
   ev.kind = g.cable ? (engaging ? EventKind::kTaut : EventKind::kSlack) : (engaging ? EventKind::kClose : EventKind::kOpen);
   ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
-  engine.event_ends(ev, g, g.a, g.b, k);
+  if (g.cable) engine.event_ends(ev, g, g.b, g.a, k);  // (its left end is b)
+  else engine.event_ends(ev, g, g.a, g.b, k);
   out.events.push_back(ev);
   if (engaging && !Engine::engaged(g.label, out)) (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
 }

@@ -26,7 +26,8 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = g.side;
   ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
-  engine.event_ends(ev, g, g.a, g.b, k);
+  if (g.cable) engine.event_ends(ev, g, g.b, g.a, k);  // (its left end is b)
+  else engine.event_ends(ev, g, g.a, g.b, k);
   if (bit == el.first_bit) {
     ev.kind = was_set ? EventKind::kUnload : EventKind::kYield;
     if (was_set) {  // the set where the force is P: continuous into the elastic state
