@@ -131,7 +131,14 @@ void print_calibration(const bp::calibrate::Result& c, const bp::cli::ConsoleUni
   const double rel = c.target_deck_loss_J > 0
                          ? std::abs(c.achieved_deck_loss_J - c.target_deck_loss_J) / c.target_deck_loss_J
                          : 0.0;
-  if (c.reached) {
+  if (c.reached && !c.model2.bridge.frames.empty()) {
+    fmt::print("  one ratio for every gap: zeta = {:.2f} % (c = zeta 2 sqrt(k m) of each gap's own k and masses):",
+               100 * c.zeta_deck_on_abutment);
+    const auto& m = c.model3.model;
+    for (const auto& g : m.gaps)
+      if (!g.cable && g.label >= 0) fmt::print(" {} {}", m.labels[static_cast<std::size_t>(g.label)], u.damping(g.damping_N_s_per_m));
+    fmt::print("\n");
+  } else if (c.reached) {
     fmt::print("  c_eq = {}  (zeta {:.2f} % deck-on-abutment, {:.2f} % deck-on-pier, {:.2f} % deck-on-pier+abutment)\n",
                u.damping(c.c_eq_N_s_per_m), 100 * c.zeta_deck_on_abutment, 100 * c.zeta_deck_on_pier,
                100 * c.zeta_deck_on_pier_and_abutment);
@@ -214,6 +221,7 @@ int cmd_calibrate(const std::string& bridge_file, const std::vector<std::string>
     for (double e : es) {
       auto b = bridge;
       b.left.restitution = b.right.restitution = e;
+      for (auto& h : b.hinges) h.restitution = e;  // (every gap's, as --model treats every gap)
       const auto c = bp::calibrate::calibrate(b, record, settings);
       duration_run = c.model2.result.duration_s;
       const fs::path sub = dir.staging() / fmt::format("e{:.2f}", e);

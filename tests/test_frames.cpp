@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/calibrate/calibrate.hpp"
 #include "bridgepound/export/opensees.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/run/frames_response.hpp"
@@ -358,6 +359,31 @@ TEST(Frames, TheExportWritesEachElementWithItsOpenSeesCounterpart) {
   EXPECT_NE(two.find("element zeroLength"), std::string::npos);
   // Model 3 with the yielding fills: ViscoelasticGap does not yield.
   EXPECT_THROW(bp::opensees::script(b, ModelKind::kEquivalentDamper, bp::run::read_record(b), o), bp::InputError);
+}
+
+TEST(Frames, TheCalibrationFindsOneRatioForEveryGap) {
+  // The energy criterion over every gap: every damper's energy L3 against every frame's
+  // impact loss L2, one ratio zeta for all, each gap's c = zeta 2 sqrt(k m) of its own; the
+  // bridge file given that ratio at every gap is the calibrated model 3.
+  const auto b = bp::io::load_bridge_file(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml");
+  const auto c = bp::calibrate::calibrate(b, bp::run::read_record(b), {});
+  ASSERT_TRUE(c.reached);
+  EXPECT_GT(c.target_deck_loss_J, 0.0);
+  EXPECT_NEAR(c.achieved_deck_loss_J, c.target_deck_loss_J, 1e-8 * c.target_deck_loss_J);
+  const double zeta = c.zeta_deck_on_abutment;
+  EXPECT_NEAR(c.c_eq_N_s_per_m, zeta * bp::calibrate::damping_unit(b), 1e-9 * c.c_eq_N_s_per_m);
+  auto given = b;
+  for (auto* a : {&given.left, &given.right}) a->equivalent_damping_ratio = zeta;
+  given.hinges[0].equivalent_damping_ratio = zeta;
+  const auto a = bp::run::analyze(given, ModelKind::kEquivalentDamper, false);
+  EXPECT_NEAR(a.result.energy.equivalent_damper_J, c.target_deck_loss_J, 1e-8 * c.target_deck_loss_J);
+  const double m1 = b.frames[0].mass_kg, m2 = b.frames[1].mass_kg;
+  for (const auto& g : a.model.gaps)
+    if (a.model.labels[static_cast<std::size_t>(g.label)] == "hinge") {
+      EXPECT_NEAR(g.damping_N_s_per_m, zeta * 2 * std::sqrt(g.stiffness_N_per_m * m1 * m2 / (m1 + m2)), 1e-6 * g.damping_N_s_per_m);
+    }
+  BP_MEASURED("two-frame example, synthetic x 1.5: one ratio %.4f for every gap, L2 = L3 = %.6g J, %d model-3 runs",
+              zeta, c.target_deck_loss_J, c.model3_runs);
 }
 
 }  // namespace

@@ -19,7 +19,16 @@
 
 namespace bridgepound::calibrate {
 
+double damping_unit(const model::BridgeSpec& b) {
+  const double m = b.frames.empty() ? b.deck_mass_kg : b.frames.back().mass_kg;
+  return 2.0 * std::sqrt(b.right.stiffness_N_per_m * m);
+}
+
 Ratios damping_ratios(const model::BridgeSpec& b, double c) {
+  if (!b.frames.empty()) {  // one ratio shared by every gap; the pier bases do not apply
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {c / damping_unit(b), nan, nan};
+  }
   const double m = b.deck_mass_kg, kr = b.right.stiffness_N_per_m, kp = b.pier_stiffness_N_per_m;
   auto z = [&](double k) { return k > 0 ? c / (2.0 * std::sqrt(k * m)) : 0.0; };
   return {z(kr), z(kp), z(kp + kr)};
@@ -27,9 +36,16 @@ Ratios damping_ratios(const model::BridgeSpec& b, double c) {
 
 namespace {
 
-/// The bridge with model 3's damper set to c on both sides.
+/// The bridge with model 3's damper set to c on both sides; a bridge of frames: every gap's
+/// to the one ratio zeta = c / damping_unit, each gap's c = zeta 2 sqrt(k m) of its own.
 model::BridgeSpec with_damper(const model::BridgeSpec& b, double c) {
   model::BridgeSpec out = b;
+  if (!b.frames.empty()) {
+    const double zeta = c / damping_unit(b);
+    for (auto* side : {&out.left, &out.right}) side->equivalent_damping_N_s_per_m.reset(), side->equivalent_damping_ratio = zeta;
+    for (auto& h : out.hinges) h.equivalent_damping_N_s_per_m.reset(), h.equivalent_damping_ratio = zeta;
+    return out;
+  }
   for (auto* side : {&out.left, &out.right}) {
     side->equivalent_damping_ratio.reset();
     side->equivalent_damping_N_s_per_m = c;
@@ -148,7 +164,6 @@ int check_half_step(const model::BridgeSpec& bridge, const motion::GroundMotion&
 }  // namespace
 
 Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Settings& s) {
-  model::refuse_frames(bridge, "calibrate");
   check_settings(s);
   Result r;
   auto run_model2 = [&] { r.model2 = run::analyze(bridge, model::ModelKind::kClassicalImpact, record, true); };
@@ -158,14 +173,17 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
                       "the calibration's range is set in damping ratios of the deck on the abutment "
                       "spring; expected an abutment stiffness > 0"});
   }
-  const double c_unit = 2.0 * std::sqrt(bridge.right.stiffness_N_per_m * bridge.deck_mass_kg);
+  const double c_unit = damping_unit(bridge);
   r.c_min_N_s_per_m = s.zeta_min * c_unit;
   r.c_max_N_s_per_m = s.zeta_max * c_unit;
 
   // Every model-3 run differs only in the dampers' coefficient: the model, the prepared
   // motion (prepared as the model-2 run prepares it) and the solver settings are made once
   // and the coefficient set in a copy.
-  const model::Model base = model::build_model(with_damper(bridge, 0.0), model::ModelKind::kEquivalentDamper);
+  // (A bridge of frames: each gap's damper at c = c_unit, zeta 1, scaled by c / c_unit: one
+  // shared ratio; its restrainers have none.)
+  const bool frames = !bridge.frames.empty();
+  const model::Model base = model::build_model(with_damper(bridge, frames ? c_unit : 0.0), model::ModelKind::kEquivalentDamper);
   motion::GroundMotion motion;
   try {
     motion = motion::prepare(record, bridge.motion_scale, bridge.motion_duration_s, bridge.motion_pad_s);
@@ -184,7 +202,7 @@ Result calibrate(const model::BridgeSpec& bridge, const motion::GroundMotion& re
   std::atomic<int> runs{0};
   auto damper_loss = [&](double c) {
     model::Model m = base;
-    for (auto& g : m.gaps) g.damping_N_s_per_m = c;
+    for (auto& g : m.gaps) g.damping_N_s_per_m = frames ? g.damping_N_s_per_m * (c / c_unit) : c;
     return integrate::simulate(m, motion, settings).energy.equivalent_damper_J;
   };
   auto loss = [&](double c) {

@@ -566,7 +566,8 @@ nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Set
   const auto& g = c.agreement;
   json scan = json::array();
   for (const auto& p : c.scan) scan.push_back({{"c_N_s_m", p.c_N_s_per_m}, {"deck_loss_J", p.deck_loss_J}});
-  return json{
+  const bool frames = !c.model2.bridge.frames.empty();
+  json out = json{
       {"equivalent_damping_N_s_m", c.c_eq_N_s_per_m},
       {"equivalent_damping_ratio",
        {{"deck_on_abutment", c.zeta_deck_on_abutment},
@@ -598,7 +599,10 @@ nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Set
                                 {"why", c.model2.bridge.analysis.integrator == model::IntegratorKind::kExact
                                             ? "the exact integrator: c_eq does not depend on dt"
                                             : "not asked for"}}},
-      {"search", {{"basis", "zeta = c / (2 sqrt(k_R m_d))"},
+      {"search", {{"basis", frames ? "zeta = c / (2 sqrt(k_R m)), m the frame on the right abutment: one ratio shared by "
+                                     "every gap, each gap's c = zeta 2 sqrt(k m) of its own (an abutment: its k and the "
+                                     "frame on it; a hinge: its pounding stiffness and m1 m2 / (m1 + m2))"
+                                   : "zeta = c / (2 sqrt(k_R m_d))"},
                   {"zeta_min", s.zeta_min},
                   {"zeta_max", s.zeta_max},
                   {"c_min_N_s_m", c.c_min_N_s_per_m},
@@ -611,6 +615,20 @@ nlohmann::json calibration_json(const calibrate::Result& c, const calibrate::Set
                      {"energy_rms_error_rel", g.energy_rms_error_rel},
                      {"energy_correlation", g.energy_correlation}}},
   };
+  if (frames) {
+    // One ratio for every gap (the basis above): each gap's own damper.
+    json gaps = json::array();
+    const auto& m = c.model3.model;
+    for (const auto& gap : m.gaps)
+      if (!gap.cable && gap.label >= 0)
+        gaps.push_back({{"element", m.labels[static_cast<std::size_t>(gap.label)]}, {"c_N_s_m", gap.damping_N_s_per_m}});
+    out["shared_ratio"] = c.zeta_deck_on_abutment;
+    out["gaps"] = gaps;
+    out["equivalent_damping_N_s_m_is"] = "the right abutment's";
+    out["agreement_of"] = "the first frame (the model's deck)";
+    out["target_is"] = "every frame's kinetic energy lost in the impacts (abutments and hinges), against every damper's";
+  }
+  return out;
 }
 
 void write_calibration_outputs(const calibrate::Result& c, const calibrate::Settings& s, const fs::path& dir) {

@@ -176,8 +176,8 @@ void refuse_frames(const BridgeSpec& bridge, const std::string& what) {
   if (bridge.frames.empty()) return;
   throw InputError({bridge.file, 0, "frames", std::to_string(bridge.frames.size()) + " frames",
                     "one deck ([deck] and [pier], or a single [[frames]] entry): " + what +
-                        " is not built for a bridge of several frames yet; `bridgepound run` analyses it (and `export "
-                        "opensees` writes it)"});
+                        " is not built for a bridge of several frames yet; `bridgepound run` analyses it (`calibrate` "
+                        "and `export opensees` too)"});
 }
 
 void throw_initial_overlap(const std::string& file, Side side, double separation_m) {

@@ -18,6 +18,12 @@
 
 namespace bridgepound::calibrate {
 
+/// What the scan's c is a ratio of: 2 sqrt(k_R m_d) (a bridge of frames: m of the frame on
+/// the right abutment, and every gap's damper c_g = (c / that) 2 sqrt(k_g m_g), one shared
+/// ratio: an abutment's k and the frame on it, a hinge's pounding stiffness and
+/// m1 m2 / (m1 + m2)).
+double damping_unit(const model::BridgeSpec& bridge);
+
 struct Settings {
   /// Scanned range as damping ratios on the deck-on-abutment basis,
   /// zeta = c / (2 sqrt(k_R m_d)).
