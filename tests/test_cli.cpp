@@ -284,6 +284,33 @@ TEST_F(Cli, TomlSyntaxErrorIsRejectedWithItsLine) {
   expect_bad_file(text, {at("bad.toml", text, "dt = = 0.01")});
 }
 
+TEST_F(Cli, TheTwoFrameExampleRunsStreamsItsEventsAndExports) {
+  // `run` streams history.csv and events.csv (HistoryCsv, EventsCsv): a column per mass, each
+  // event's element by name; the console a line per frame, hinge and abutment; export and
+  // calibrate take it, a sweep refuses it (exit 2).
+  input("frames.toml", bptest::slurp(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml"));
+  const auto r = run({"run", "frames.toml", "--model", "2", "--out", "res", "--units", "us"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("frame_1: peak |x|"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hinge (classical-impact, gap 1.5 in)"), std::string::npos) << r.out;
+  const std::string history = bptest::slurp(work_ / "res" / "history.csv");
+  EXPECT_EQ(history.rfind("t_s,abut_left_x_m,abut_left_v_m_s,frame_1_x_m,frame_1_v_m_s,frame_2_x_m,", 0), 0u);
+  EXPECT_NE(history.substr(0, history.find('\n')).find(",plastic_J,balance_residual_J"), std::string::npos);
+  const std::string events = bptest::slurp(work_ / "res" / "events.csv");
+  EXPECT_EQ(events.rfind("t_s,element,kind,", 0), 0u);
+  for (const char* e : {",hinge,impact,", ",hinge_restrainer,taut,", ",frame_2_pier,yield,", ",abutment_left,impact,"})
+    EXPECT_NE(events.find(e), std::string::npos) << e;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "res" / "summary.json"));
+  EXPECT_EQ(j["frames"].size(), 2u);
+  EXPECT_LT(j["energy"]["balance_error_rel"].get<double>(), 1e-10);
+  EXPECT_EQ(run({"export", "opensees", "frames.toml", "--model", "1", "--out", "model.tcl"}).status, 0);
+  EXPECT_EQ(run({"calibrate", "frames.toml", "--out", "cal"}).status, 0);
+  input("study.toml", "bridge = \"frames.toml\"\nmodels = [1]\n[vary]\n\"abutments.gap\" = [0.02, 0.03]\n");
+  const auto s = run({"sweep", "study.toml", "--out", "sw"});
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("key 'frames'"), std::string::npos) << s.err;
+}
+
 // ---------------------------------------------------------------------------------------
 // --set
 
