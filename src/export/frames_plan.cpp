@@ -193,19 +193,7 @@ Plan frames_plan(const model::BridgeSpec& b, model::ModelKind kind, const motion
       e.element(m.frames[i], m.frames[i] + 1, {bearing_material(*bearing, 0, b.hinges[i].name + "'s bearings")},
                 b.hinges[i].name + "'s bearings");
 
-  p.dt = s.dt_s;
-  p.end_s = mo.analysis_end_s();
-  try {
-    p.nsub = integrate::substeps_needed(ops, s.dt_s);
-  } catch (const InputError& ex) {
-    throw run::with_origin(b, ex);
-  }
-  p.h = s.dt_s / p.nsub;
-  p.nsteps = integrate::step_count(p.end_s, p.h);
-  p.values = mo.accel_m_s2;
-  p.record_dt = mo.dt_s;
-  p.factor = b.motion_scale;
-  integrator_plan(s, p);
+  steps_plan(b, ops, s, mo, p);
   add(h, "Record: {}; dt = {} s, {} samples, scale {}", mo.source, num(mo.dt_s), mo.points(), num(b.motion_scale));
   add(h, "Analysis: {} s at dt = {} s{}", num(p.end_s), num(p.dt),
       p.nsub > 1 ? fmt::format(" in {} sub-steps of h = {} s", p.nsub, num(p.h)) : std::string());

@@ -96,6 +96,23 @@ void integrator_plan(const integrate::SolverSettings& s, Plan& p) {
   throw std::logic_error("unknown integrator");
 }
 
+void steps_plan(const model::BridgeSpec& b, const model::Model& ops, const integrate::SolverSettings& s,
+                const motion::GroundMotion& mo, Plan& p) {
+  p.dt = s.dt_s;
+  p.end_s = mo.analysis_end_s();
+  try {
+    p.nsub = integrate::substeps_needed(ops, s.dt_s);
+  } catch (const InputError& e) {
+    throw run::with_origin(b, e);
+  }
+  p.h = s.dt_s / p.nsub;
+  p.nsteps = integrate::step_count(p.end_s, p.h);
+  p.values = mo.accel_m_s2;
+  p.record_dt = mo.dt_s;
+  p.factor = b.motion_scale;
+  integrator_plan(s, p);
+}
+
 namespace {
 
 std::string integrator_title(const integrate::SolverSettings& s) {
@@ -507,19 +524,7 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
 
   Plan p = kind == model::ModelKind::kClassicalImpact ? plan_impact_model(c, kc, cl, cr)
                                                       : plan_gap_models(c);
-  p.dt = s.dt_s;
-  p.end_s = mo.analysis_end_s();
-  try {
-    p.nsub = integrate::substeps_needed(ops, s.dt_s);
-  } catch (const InputError& e) {
-    throw run::with_origin(b, e);
-  }
-  p.h = s.dt_s / p.nsub;
-  p.nsteps = integrate::step_count(p.end_s, p.h);
-  p.values = mo.accel_m_s2;
-  p.record_dt = mo.dt_s;
-  p.factor = b.motion_scale;
-  integrator_plan(s, p);
+  steps_plan(b, ops, s, mo, p);
 
   parameters_header(c, p, kc, xi_l, xi_r, cl, cr);
   add(p.header, "{}", "");

@@ -103,6 +103,10 @@ std::vector<double> equilibrium_accel(const model::Model& m, double ag0);
 void sign_note(std::vector<std::string>& h);
 /// The integrator's command and its note.
 void integrator_plan(const integrate::SolverSettings& s, Plan& p);
+/// The plan's steps (dt, the sub-steps `ops`, the model OpenSees runs, needs, their count),
+/// record and integrator.
+void steps_plan(const model::BridgeSpec& b, const model::Model& ops, const integrate::SolverSettings& s,
+                const motion::GroundMotion& mo, Plan& p);
 /// A pier's material: Elastic, or yielding ElasticPP (E, epsyP = u_y) or Steel01 (F_y, E0,
 /// b; no isotropic hardening), each bridgepound's law exactly (a zeroLength's strain is its
 /// deformation).

@@ -13,13 +13,9 @@ using nlohmann::json;
 
 json frames_bridge_json(const model::BridgeSpec& b) {
   json j = json::object();
-  auto from = [&](const std::string& key, const char* otherwise = "default") -> std::string {
-    const auto it = b.origins.find(key);
-    if (it == b.origins.end()) return otherwise;
-    return it->second.line > 0 ? fmt::format("{}:{}", it->second.file, it->second.line) : it->second.file;
-  };
+  auto from = [&](const std::string& key, const char* otherwise = "default") { return origin_text(b, key, otherwise); };
   auto put = [&](const std::string& key, json value, const char* unit, std::string origin) {
-    j[key] = {{"value", std::move(value)}, {"unit", unit}, {"from", std::move(origin)}};
+    put_echo(j, key, std::move(value), unit, std::move(origin));
   };
   for (std::size_t i = 0; i < b.frames.size(); ++i) {
     const model::FrameSpec& f = b.frames[i];

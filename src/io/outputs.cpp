@@ -296,16 +296,24 @@ const char* format_name(motion::Format f) {
 
 }  // namespace
 
+std::string detail::origin_text(const model::BridgeSpec& b, const std::string& key, const char* otherwise) {
+  const auto it = b.origins.find(key);
+  if (it == b.origins.end()) return otherwise;
+  return it->second.line > 0 ? fmt::format("{}:{}", it->second.file, it->second.line) : it->second.file;
+}
+
+void detail::put_echo(nlohmann::json& j, const std::string& key, nlohmann::json value, const char* unit,
+                      std::string origin) {
+  j[key] = {{"value", std::move(value)}, {"unit", unit}, {"from", std::move(origin)}};
+}
+
 nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSettings* settings) {
   using nlohmann::json;
+  using detail::origin_text, detail::put_echo;
   json j = json::object();
-  auto from = [&](const std::string& key, const char* otherwise = "default") -> std::string {
-    const auto it = b.origins.find(key);
-    if (it == b.origins.end()) return otherwise;
-    return it->second.line > 0 ? fmt::format("{}:{}", it->second.file, it->second.line) : it->second.file;
-  };
+  auto from = [&](const std::string& key, const char* otherwise = "default") { return origin_text(b, key, otherwise); };
   auto put = [&](const std::string& key, json value, const char* unit, std::string origin) {
-    j[key] = {{"value", std::move(value)}, {"unit", unit}, {"from", std::move(origin)}};
+    put_echo(j, key, std::move(value), unit, std::move(origin));
   };
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   put("title", b.title, "", from("title", b.title.empty() ? "not given" : "the file"));

@@ -3,9 +3,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 #include "bridgepound/run/response.hpp"
 
 namespace bridgepound::io::detail {
+
+/// Where a key of the bridge was written ("FILE:LINE", the option), or `otherwise`.
+std::string origin_text(const model::BridgeSpec& b, const std::string& key, const char* otherwise);
+/// j[key] = {value, unit, from}: one key of the bridge as read (bridge_json).
+void put_echo(nlohmann::json& j, const std::string& key, nlohmann::json value, const char* unit, std::string origin);
 
 /// An abutment's peaks as summary.json writes them (its seat included).
 nlohmann::json abutment_json(const run::AbutmentResponse& s, model::ModelKind kind);
