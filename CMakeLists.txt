@@ -39,6 +39,7 @@ endif()
 # and on every machine (the kernels' AVX builds included).
 add_library(bridgepound_integrate OBJECT
   src/integrate/simulate.cpp
+  src/integrate/drive.cpp
   src/integrate/assembly.cpp
   src/integrate/general_step.cpp
   src/integrate/recurrence_build.cpp
@@ -75,6 +76,7 @@ add_library(bridgepound
   src/fragility/fragility.cpp
   src/model/bridge_spec.cpp
   src/model/model.cpp
+  src/model/element_model.cpp
   src/model/frames_model.cpp
   src/io/bridge_file.cpp
   src/io/bridge_schema.cpp
@@ -133,7 +135,7 @@ target_link_libraries(bridgepound
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp
-               app/spectrum_command.cpp app/fragility_command.cpp
+               app/spectrum_command.cpp app/fragility_command.cpp app/hysteresis_command.cpp
                app/signals.cpp app/run_summary.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)
 target_link_libraries(bridgepound_cli PRIVATE bridgepound bridgepound_warnings CLI11::CLI11 fmt::fmt)

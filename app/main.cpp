@@ -28,6 +28,7 @@
 #include "export_command.hpp"
 #include "console_units.hpp"
 #include "fragility_command.hpp"
+#include "hysteresis_command.hpp"
 #include "signals.hpp"
 #include "spectrum_command.hpp"
 #include "subcommand.hpp"
@@ -512,6 +513,7 @@ int main(int argc, char** argv) {
   commands.emplace_back([export_cmd] { return static_cast<bool>(export_cmd); }, [export_cmd] { return export_cmd(); });
   commands.emplace_back([contacts_cmd] { return static_cast<bool>(contacts_cmd); }, [contacts_cmd] { return contacts_cmd(); });
   commands.push_back(bp::cli::add_fragility_command(app));
+  commands.push_back(bp::cli::add_hysteresis_command(app));
 
   try {
     app.parse(argc, argv);

@@ -793,3 +793,43 @@ TEST_F(Cli, MotionSpectraOfASuiteGiveTheirMedian) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, HysteresisPushesAnElementThroughCyclesAndRefusesWhatItCannotRead) {
+  input("frames.toml", bptest::slurp(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml"));
+  auto r = run({"hysteresis", "frames.toml", "--element", "hinge_restrainer", "--amplitudes", "1 in, 3 in", "--unit",
+                "in", "--out", "h"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("hinge_restrainer of frames.toml: 401 path points"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "h" / "hysteresis.json"));
+  // Yielding from 0.5 + 2.108 in to 3 in at 234 kip: F_y (3 in - 2.608 in) dissipated.
+  const double fy = 234.0 * 4448.2216152605, k = 111.0 * 4448.2216152605 / 0.0254;
+  EXPECT_NEAR(j["dissipated_J"].get<double>(), fy * (3.0 * 0.0254 - 0.5 * 0.0254 - fy / k), 1e-6);
+  EXPECT_NEAR(j["max_force_N"].get<double>(), fy, 1e-6);
+  const std::string csv = bptest::slurp(work_ / "h" / "hysteresis.csv");
+  EXPECT_EQ(csv.rfind("u_m,force_N,path_index,event\n", 0), 0u);
+  EXPECT_NE(csv.find(",yield\n"), std::string::npos);
+  input("path.txt", "0\n1 in, 2 in  # a comment\n0.01\n-25 mm\n");
+  r = run({"hysteresis", "frames.toml", "--element", "abutment_left", "--path", "path.txt", "--out", "p"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("5 path points"), std::string::npos) << r.out;
+  input("bad.txt", "0\n1 in\n2 kip\n");
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"hysteresis", "frames.toml", "--element", "nope", "--amplitudes", "1 in", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "1", "--path", "path.txt", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--path", "bad.txt", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--path", "path.txt", "--points", "9", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "-1 in", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "1", "--unit", "kip", "--out", "x"}}) {
+    r = run(bad);
+    EXPECT_EQ(r.status, 2) << bad[3] << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+  }
+  EXPECT_NE(run({"hysteresis", "frames.toml", "--element", "hinge", "--path", "bad.txt", "--out", "x"}).err.find("bad.txt:3"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(work_ / "x"));
+}
+
+}  // namespace

@@ -164,6 +164,16 @@ bool yields(const Model& m);
 /// InputError naming the bridge file and key when something is missing.
 Model build_model(const BridgeSpec& bridge, ModelKind kind);
 
+/// One element of the bridge as a model of one dof (mass 1 kg, at rest) whose displacement
+/// is the element's deformation u, for integrate::drive (`bridgepound hysteresis`): "pier"
+/// (the one deck's) or a frame's name (its pier, any law), "abutment_left" and
+/// "abutment_right" (the backfill behind its gap, as model 1 has it: u its closure), a
+/// hinge's name (its pounding spring behind its gap), NAME_restrainer (u the hinge's
+/// opening), "bearing_left", "bearing_right". InputError (key --element) for another name,
+/// with the names this bridge has (element_names).
+Model element_model(const BridgeSpec& bridge, const std::string& name);
+std::vector<std::string> element_names(const BridgeSpec& bridge);
+
 /// InputError (key "frames") where the bridge has several frames: `what` (a command, an
 /// option) analyses only the source study's bridge so far; `run` analyses any.
 void refuse_frames(const BridgeSpec& bridge, const std::string& what);

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,10 @@
 #include "state_system.hpp"
 #include "steps.hpp"
 
+namespace bridgepound::integrate {
+struct DrivenPath;
+}
+
 namespace bridgepound::integrate::detail {
 
 class Engine {
@@ -40,6 +45,8 @@ class Engine {
   Engine(const model::Model& m, const motion::GroundMotion& motion, const SolverSettings& s);
 
   RunResult run();
+  /// The elements pushed through a deformation path of dof 0 (drive.cpp; integrate::drive).
+  void drive(std::span<const double> path, DrivenPath& res);
   /// The shortest period and the shortest damping time over every contact state.
   std::pair<double, double> time_scales() const;
   /// The shortest period and damping time of one contact state.
@@ -151,6 +158,8 @@ class Engine {
   double form_g(const SwitchForm& f) const {
     return f.g_slot >= 0 ? f.g_m + f.g_scale * offsets_[static_cast<std::size_t>(f.g_slot)] : f.g_m;
   }
+  /// The force of the links of state `mask` on dof 0, resisting its displacement (drive.cpp).
+  double driven_force(std::uint32_t mask, const Kinematics& k) const;
   static double pair_u(int a, int b, const Vec& y) {
     return (a != kGround ? y(a) : 0.0) - (b != kGround ? y(b) : 0.0);
   }

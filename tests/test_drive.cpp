@@ -1,0 +1,176 @@
+// An element pushed through a deformation path (integrate::drive, `bridgepound
+// hysteresis`): each law's branches against their closed forms, the loop's dissipated
+// energy against the area it encloses, and the elements of a bridge file by name.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "bridgepound/core/error.hpp"
+#include "bridgepound/integrate/drive.hpp"
+#include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/model/model.hpp"
+
+namespace {
+
+namespace bp = bridgepound;
+using bp::integrate::DrivenPath;
+using bp::integrate::EventKind;
+using bp::model::kGround;
+
+bp::model::Model one_dof() {
+  bp::model::Model m;
+  m.masses = {{"u", 1.0}};
+  m.initial_x_m = {0.0}, m.initial_v_m_s = {0.0};
+  return m;
+}
+
+/// 0 -> +A -> -A -> 0 for each amplitude, n points a quarter.
+std::vector<double> cycles(const std::vector<double>& amps, int n) {
+  std::vector<double> u{0.0};
+  for (const double a : amps)
+    for (const double to : {a, 0.0, -a, 0.0}) {
+      const double from = u.back();
+      for (int j = 1; j <= n; ++j) u.push_back(from + (to - from) * j / n);
+    }
+  return u;
+}
+
+std::vector<bp::integrate::DrivenPoint> events_of(const DrivenPath& p) {
+  std::vector<bp::integrate::DrivenPoint> e;
+  for (const auto& q : p.points)
+    if (q.event) e.push_back(q);
+  return e;
+}
+
+TEST(Drive, ElasticPerfectlyPlasticSpringYieldsAndUnloadsWhereItsLawSays) {
+  const double k = 2.0e7, fy = 3.0e5, uy = fy / k, a = 4.0 * uy;
+  auto m = one_dof();
+  m.plastic_springs.push_back({0, k, fy, 0.0, bp::model::Side::kRight, -1});
+  // 7 points a quarter: the yield points fall between path points.
+  const DrivenPath p = bp::integrate::drive(m, cycles({a, a}, 7));
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 9u);
+  // Yield at u_y; unload at +A; yield again at A - 2 u_y; unload at -A; yield at
+  // -A + 2 u_y on the way back to 0 (an elastic range of 2 u_y), and so on.
+  const double at[] = {uy, a, a - 2.0 * uy, -a, -a + 2.0 * uy, a, a - 2.0 * uy, -a, -a + 2.0 * uy};
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    EXPECT_EQ(ev[i].kind, i % 2 == 0 ? EventKind::kYield : EventKind::kUnload) << i;
+    EXPECT_NEAR(ev[i].u_m, at[i], 1e-15) << i;
+    EXPECT_NEAR(std::abs(ev[i].force_N), fy, 1e-9 * fy) << i;
+  }
+  // Every path point's force from the law: elastic k (u - x_p) within +-F_y.
+  for (const auto& q : p.points) EXPECT_LE(std::abs(q.force_N), fy * (1.0 + 1e-12));
+  // Two full cycles back to u = 0, yielding there: the plastic offset moved by A - u_y, then
+  // 2 A - 2 u_y three times, then A - 2 u_y, and the stored energy is F_y^2 / 2k.
+  const double loop = 4.0 * fy * (a - uy);  // one steady cycle's area
+  const double first = loop - fy * uy;       // the virgin first cycle's, to where the path ends
+  const double f_end = p.points.back().force_N;
+  EXPECT_NEAR(p.stored_J, 0.5 * f_end * f_end / k, 1e-9 * loop);
+  EXPECT_NEAR(p.plastic_J, first + loop, 1e-9 * loop);
+}
+
+TEST(Drive, BilinearPierHardensKinematically) {
+  bp::model::PierSpec pier;
+  pier.stiffness_N_per_m = 1.0e7;
+  pier.law = bp::model::PierLaw::kBilinear;
+  pier.yield_force_N = 2.0e5;
+  pier.post_yield_ratio = 0.05;
+  bp::model::BridgeSpec b;
+  b.set_pier(pier);
+  b.left.gap_m = b.right.gap_m = 1.0;
+  b.left.stiffness_N_per_m = b.right.stiffness_N_per_m = 1e8;
+  const auto m = bp::model::element_model(b, "pier");
+  const double k = 1.0e7, fy = 2.0e5, r = 0.05, uy = fy / k, a = 5.0 * uy;
+  const DrivenPath p = bp::integrate::drive(m, cycles({a}, 9));
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 5u);
+  EXPECT_NEAR(ev[0].u_m, uy, 1e-15);
+  EXPECT_NEAR(ev[1].force_N, fy + r * k * (a - uy), 1e-9 * fy);  // on the hardening branch at +A
+  EXPECT_NEAR(ev[2].u_m, a - 2.0 * uy, 1e-15);                   // an elastic range of 2 u_y
+  EXPECT_NEAR(ev[2].force_N, fy + r * k * (a - uy) - 2.0 * fy, 1e-9 * fy);
+  EXPECT_NEAR(ev[3].force_N, -(fy + r * k * (a - uy)), 1e-9 * fy);  // symmetric at -A
+  EXPECT_NEAR(ev[4].u_m, -a + 2.0 * uy, 1e-15);
+  // The (1 - r) part's loop, less its virgin first yield (over A - u_y): dissipated.
+  const double fp = (1.0 - r) * fy;
+  EXPECT_NEAR(p.plastic_J, 4.0 * fp * (a - uy) - fp * uy, 1e-9 * fy * a);
+}
+
+TEST(Drive, YieldingBackfillKeepsItsSetAndClosesAtTheGrownGap) {
+  const double k = 3.0e8, cap = 6.0e6, gap = 0.025, uy = cap / k, a = gap + 3.0 * uy;
+  auto m = one_dof();
+  m.gaps.push_back({0, kGround, gap, k, 0.0, false, bp::model::Side::kRight, cap});
+  // Out to A, back to 0, then to a smaller amplitude that still passes the first gap but not
+  // the grown one, then far enough to close it again.
+  std::vector<double> path{0.0, a, 0.0, gap + 1.5 * uy, 0.0, a + uy};
+  const DrivenPath p = bp::integrate::drive(m, path);
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 6u);
+  const double set = a - gap - uy;  // the plastic set after the first push
+  EXPECT_EQ(ev[0].kind, EventKind::kClose);
+  EXPECT_NEAR(ev[0].u_m, gap, 1e-15);
+  EXPECT_EQ(ev[1].kind, EventKind::kYield);
+  EXPECT_NEAR(ev[1].u_m, gap + uy, 1e-15);
+  EXPECT_EQ(ev[2].kind, EventKind::kUnload);
+  EXPECT_NEAR(ev[2].u_m, a, 1e-15);
+  EXPECT_EQ(ev[3].kind, EventKind::kOpen);
+  EXPECT_NEAR(ev[3].u_m, gap + set, 1e-15);
+  // gap + 1.5 u_y < gap + set: the grown gap does not close on the way; the last push does.
+  EXPECT_EQ(ev[4].kind, EventKind::kClose);
+  EXPECT_NEAR(ev[4].u_m, gap + set, 1e-15);
+  EXPECT_EQ(ev[5].kind, EventKind::kYield);
+  EXPECT_NEAR(ev[5].u_m, a, 1e-15);
+  EXPECT_NEAR(p.points.back().force_N, cap, 1e-9 * cap);
+  EXPECT_NEAR(p.plastic_J, cap * (set + uy), 1e-9 * cap * a);  // P times the whole set
+  EXPECT_NEAR(p.stored_J, 0.5 * cap * uy, 1e-9 * cap * a);     // at P, still yielding
+}
+
+TEST(Drive, RestrainerTakesUpItsSlackYieldsAndComesBackSlacker) {
+  bp::model::BridgeSpec b = bp::io::load_bridge_file(BRIDGEPOUND_SOURCE_DIR "/examples/two-frame-bridge.toml");
+  const auto& r = *b.hinges.at(0).restrainer;
+  const auto m = bp::model::element_model(b, "hinge_restrainer");
+  const double uy = *r.yield_force_N / r.stiffness_N_per_m, a = r.slack_m + 2.0 * uy;
+  const DrivenPath p = bp::integrate::drive(m, cycles({a, a}, 11));
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 6u);
+  EXPECT_EQ(ev[0].kind, EventKind::kTaut);
+  EXPECT_NEAR(ev[0].u_m, r.slack_m, 1e-15);
+  EXPECT_EQ(ev[1].kind, EventKind::kYield);
+  EXPECT_NEAR(ev[1].u_m, r.slack_m + uy, 1e-15);
+  EXPECT_EQ(ev[2].kind, EventKind::kUnload);
+  EXPECT_NEAR(ev[2].u_m, a, 1e-15);
+  EXPECT_EQ(ev[3].kind, EventKind::kSlack);
+  EXPECT_NEAR(ev[3].u_m, a - uy, 1e-15);
+  // The second cycle: taut again at the grown slack, a - u_y, elastic up to a.
+  EXPECT_EQ(ev[4].kind, EventKind::kTaut);
+  EXPECT_NEAR(ev[4].u_m, a - uy, 1e-15);
+  EXPECT_EQ(ev[5].kind, EventKind::kSlack);
+  EXPECT_NEAR(ev[5].u_m, a - uy, 1e-15);
+  EXPECT_NEAR(p.plastic_J, *r.yield_force_N * uy, 1e-9 * *r.yield_force_N * a);
+  // Compression does nothing to a cable.
+  for (const auto& q : p.points)
+    if (q.u_m < r.slack_m) {
+      EXPECT_EQ(q.force_N, 0.0);
+    }
+}
+
+TEST(Drive, NamesTheElementsABridgeHasAndRefusesWhatItCannotDrive) {
+  const bp::model::BridgeSpec b = bp::io::load_bridge_file(BRIDGEPOUND_SOURCE_DIR "/examples/two-frame-bridge.toml");
+  EXPECT_THROW(bp::model::element_model(b, "pier"), bp::InputError);  // (frames have their own names)
+  try {
+    bp::model::element_model(b, "bearing_left");
+    FAIL() << "no bearings in the example";
+  } catch (const bp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame_1, frame_2, abutment_left, abutment_right, hinge, hinge_restrainer"),
+              std::string::npos)
+        << e.what();
+  }
+  auto two = one_dof();
+  two.masses.push_back({"v", 1.0});
+  two.initial_x_m.push_back(0.0), two.initial_v_m_s.push_back(0.0);
+  EXPECT_THROW(bp::integrate::drive(two, std::vector<double>{0.0, 1.0}), bp::InputError);
+  EXPECT_THROW(bp::integrate::drive(one_dof(), std::vector<double>{0.0}), bp::InputError);
+}
+
+}  // namespace
