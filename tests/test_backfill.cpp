@@ -88,6 +88,58 @@ TEST(Backfill, ItsSetIsKeptAsALargerGap) {
   EXPECT_LT(r.balance_error_rel, 1e-10);
 }
 
+TEST(Backfill, WithoutDamageItRecoversItsSetAndTheDeckMeetsItAtTheOriginalGap) {
+  // backfill_set = "recovered" (ElasticPPGap without damage): the deck leaves the fill where
+  // its force is 0, at g + s, and swinging back past g takes the whole set back; it meets the
+  // fill again at g, faster than it left by the pier's energy between g + s and g.
+  const double g = 0.02, k = 400.0, p = 2.0, kp = 40.0;
+  auto m = deck_into_backfill(kp, g, k, p, 0.5);
+  m.gaps[0].recovers = true;
+  const auto r = run_model(m, 3.0, 0.01);
+  ASSERT_GE(r.events.size(), 5u);
+  ASSERT_EQ(r.events[3].kind, EventKind::kOpen);
+  ASSERT_EQ(r.events[4].kind, EventKind::kClose);
+  const auto kept = run_model(deck_into_backfill(kp, g, k, p, 0.5), 3.0, 0.01);
+  const double set = kept.gap_sets_m.at(0);  // the set of the first push, the same in both
+  ASSERT_GT(set, 0.0);
+  EXPECT_NEAR(r.events[3].t_s, kept.events[3].t_s, 1e-12);
+  const double v_left = -r.events[3].closing_speed_m_s;
+  EXPECT_NEAR(r.events[4].closing_speed_m_s, std::sqrt(v_left * v_left + kp * ((g + set) * (g + set) - g * g)), 1e-9);
+  EXPECT_LT(r.events[4].t_s, kept.events[4].t_s);
+  EXPECT_LT(r.balance_error_rel, 1e-10);
+}
+
+TEST(Backfill, WithoutDamageTheKernelAgreesWithTheGeneralPath) {
+  // Under a sine the deck turns both while the fill recovers (it closes again there) and
+  // after it has recovered its whole set.
+  auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0);
+  m.gaps[0].recovers = true;
+  bp::integrate::SolverSettings s;
+  s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
+  const auto g = sine(3.0, 1.2, 8.0, 0.005);
+  s.recurrence_kernel = false;
+  const auto general = bp::integrate::simulate(m, g, s);
+  s.recurrence_kernel = true;
+  const auto kernel = bp::integrate::simulate(m, g, s);
+  ASSERT_GT(general.energy.plastic_J, 0.0);
+  ASSERT_EQ(kernel.events.size(), general.events.size());
+  int closes = 0;
+  for (std::size_t i = 0; i < general.events.size(); ++i) {
+    EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
+    EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
+    closes += general.events[i].kind == EventKind::kClose;
+  }
+  EXPECT_GT(closes, 3);
+  EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
+  EXPECT_NEAR(kernel.energy.plastic_J, general.energy.plastic_J, 1e-9 * general.energy.plastic_J);
+  EXPECT_LT(kernel.balance_error_rel, 1e-10);
+  EXPECT_LT(general.balance_error_rel, 1e-10);
+  // The kept set's run differs: it is a different law.
+  m.gaps[0].recovers = false;
+  const auto damage = bp::integrate::simulate(m, g, s);
+  EXPECT_NE(damage.events.size(), general.events.size());
+}
+
 TEST(Backfill, TheKernelAndEveryIntegratorAgreeWithTheGeneralPath) {
   // A deck on its pier shaken by a sine into a yielding fill (with a model-3 damper too).
   for (double c : {0.0, 3.0}) {
@@ -189,6 +241,23 @@ TEST(Backfill, ItsKeysAreCheckedAgainstItsLaw) {
   has("backfill = \"caltrans-sdc-2.0\"\nbackwall_width = 12\nbackwall_height = 2\nskew = 70\n", "0 to 66 degrees");
   has("stiffness = 1.5e8\nbackwall_width = 12\n", "abutments.backwall_width");
   EXPECT_EQ(error_of("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = \"1200 kip\"\n"), "");
+  has("stiffness = 1.5e8\nbackfill_set = \"recovered\"\n", "b.toml:11: key 'abutments.backfill_set'");
+  has("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = 1e6\nbackfill_set = \"gone\"\n",
+      "expected \"kept\"");
+  // Per side, and into the model (every model) and the export: without `damage`.
+  const std::string one_side =
+      "stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = 1e6\n[abutments.left]\nbackfill_set = "
+      "\"recovered\"\n";
+  EXPECT_EQ(error_of(one_side), "");
+  const auto b = bp::io::parse_bridge(bridge_text(one_side), "b.toml");
+  EXPECT_TRUE(b.left.backfill_recovers);
+  EXPECT_FALSE(b.right.backfill_recovers);
+  for (auto kind : {bp::model::ModelKind::kGapSpring, bp::model::ModelKind::kClassicalImpact}) {
+    const auto m = bp::model::build_model(b, kind);
+    int recovering = 0;
+    for (const auto& g : m.gaps) recovering += g.recovers && g.side == bp::model::Side::kLeft;
+    EXPECT_EQ(recovering, 1);
+  }
 }
 
 TEST(Backfill, ModelTwosFillWithACapacityNeverReachedIsTheLinearFill) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -171,6 +172,47 @@ TEST(Drive, NamesTheElementsABridgeHasAndRefusesWhatItCannotDrive) {
   two.initial_x_m.push_back(0.0), two.initial_v_m_s.push_back(0.0);
   EXPECT_THROW(bp::integrate::drive(two, std::vector<double>{0.0, 1.0}), bp::InputError);
   EXPECT_THROW(bp::integrate::drive(one_dof(), std::vector<double>{0.0}), bp::InputError);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Drive, ABackfillWithoutDamageRecoversItsSetWhenPulledBack) {
+  const double k = 3.0e8, cap = 6.0e6, gap = 0.025, uy = cap / k, a = gap + 3.0 * uy;
+  auto m = one_dof();
+  m.gaps.push_back({0, kGround, gap, k, 0.0, false, bp::model::Side::kRight, cap});
+  m.gaps.back().recovers = true;
+  const double set = a - gap - uy;  // 0.04 after the first push
+  // Out to A; back to where the force is 0 and on, part of the set recovered, turning at
+  // gap + set / 2; in again (closing at once, at the zero-force point where it turned);
+  // out past the original gap; in again to close at the original gap.
+  const double turn = gap + 0.5 * set;
+  std::vector<double> path{0.0, a, turn, a - 0.5 * set, 0.0, gap + uy};
+  const DrivenPath p = bp::integrate::drive(m, path);
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 7u);
+  EXPECT_EQ(ev[0].kind, EventKind::kClose);
+  EXPECT_NEAR(ev[0].u_m, gap, 1e-15);
+  EXPECT_EQ(ev[1].kind, EventKind::kYield);
+  EXPECT_EQ(ev[2].kind, EventKind::kUnload);
+  EXPECT_NEAR(ev[2].u_m, a, 1e-15);
+  EXPECT_EQ(ev[3].kind, EventKind::kOpen);  // its force at 0: it recovers from here
+  EXPECT_NEAR(ev[3].u_m, gap + set, 1e-15);
+  EXPECT_EQ(ev[4].kind, EventKind::kClose);  // where the path turns, at what is left of the set
+  EXPECT_NEAR(ev[4].u_m, turn, 1e-15);
+  // In to a - set/2 = turn + u_y: elastic from the zero-force point where it turned, at the
+  // capacity there.
+  const auto in = std::find_if(p.points.begin(), p.points.end(), [](const auto& q) { return q.path_index == 3 && !q.event; });
+  ASSERT_NE(in, p.points.end());
+  EXPECT_NEAR(in->u_m, turn + uy, 1e-15);
+  EXPECT_NEAR(in->force_N, cap, 1e-9 * cap);
+  EXPECT_EQ(ev[5].kind, EventKind::kOpen);  // out again: recovering to the original gap and past it
+  EXPECT_EQ(ev[6].kind, EventKind::kClose);  // in again: it closes at the original gap
+  EXPECT_NEAR(ev[6].u_m, gap, 1e-15);
+  EXPECT_NEAR(p.points.back().force_N, cap, 1e-9 * cap);
+  // The work: P over the first push's set; nothing is done while it recovers.
+  EXPECT_NEAR(p.plastic_J, cap * set, 1e-9 * cap * a);
 }
 
 }  // namespace

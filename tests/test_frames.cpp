@@ -359,6 +359,21 @@ TEST(Frames, TheExportWritesEachElementWithItsOpenSeesCounterpart) {
   EXPECT_NE(two.find("element zeroLength"), std::string::npos);
   // Model 3 with the yielding fills: ViscoelasticGap does not yield.
   EXPECT_THROW(bp::opensees::script(b, ModelKind::kEquivalentDamper, bp::run::read_record(b), o), bp::InputError);
+  // A fill that recovers its set: ElasticPPGap without damage, models 1 and 2 (one deck too).
+  const auto r = bp::io::load_bridge_file(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml",
+                                          {{"abutments.right.backfill_set=recovered", "--set"}});
+  const std::string rec = bp::opensees::script(r, ModelKind::kGapSpring, bp::run::read_record(r), o);
+  EXPECT_NE(rec.find("uniaxialMaterial ElasticPPGap 5 371268890.7225299 -5669863.068596554 -0.0254 0.0\n"),
+            std::string::npos);  // (the right one)
+  EXPECT_NE(rec.find("uniaxialMaterial ElasticPPGap 6 371268890.7225299 -5669863.068596554 -0.0254 0.0 damage\n"),
+            std::string::npos);
+  const auto one = bp::io::load_bridge_file(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/yielding-overcrossing.toml",
+                                            {{"abutments.backfill_set=recovered", "--set"}});
+  for (auto kind : {ModelKind::kGapSpring, ModelKind::kClassicalImpact}) {
+    const std::string t = bp::opensees::script(one, kind, bp::run::read_record(one), o);
+    EXPECT_NE(t.find("ElasticPPGap"), std::string::npos);
+    EXPECT_EQ(t.find(" damage\n"), std::string::npos);
+  }
 }
 
 TEST(Frames, TheCalibrationFindsOneRatioForEveryGap) {

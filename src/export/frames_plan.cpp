@@ -85,9 +85,11 @@ struct Builder {
       const bool yields = g.capacity_N > 0.0;
       mat.type = "ElasticPPGap";
       mat.args = {g.stiffness_N_per_m, -(yields ? g.capacity_N : kNeverYield_N), -g.gap_m, 0.0};
-      if (yields) mat.flags = {"damage"};
-      add(mat.note, "{}: E = {} N/m, Fy = {} N{}, gap = {} m", name, num(g.stiffness_N_per_m),
-          num(mat.args[1]), yields ? " (its passive capacity; damage: the gap grows by the set)" : " (never reached)",
+      if (yields && !g.recovers) mat.flags = {"damage"};
+      add(mat.note, "{}: E = {} N/m, Fy = {} N{}, gap = {} m", name, num(g.stiffness_N_per_m), num(mat.args[1]),
+          !yields       ? " (never reached)"
+          : g.recovers ? " (its passive capacity; without damage: the fill recovers its set)"
+                       : " (its passive capacity; damage: the gap grows by the set)",
           num(-g.gap_m));
     }
     // The left end first: a (x_a - x_b closes it) is the left one but for the right

@@ -323,10 +323,11 @@ Plan plan_gap_models(const Context& c) {
           num(g.stiffness_N_per_m), s, num(g.damping_N_s_per_m), s, num(-g.gap_m));
     } else if (g.capacity_N > 0.0) {
       mat.args = {g.stiffness_N_per_m, -g.capacity_N, -g.gap_m, 0.0};
-      mat.flags = {"damage"};
+      if (!g.recovers) mat.flags = {"damage"};
       add(mat.note, "{} abutment: E = k_{} = {} N/m, Fy = -P_{} = {} N (the backfill's passive capacity), gap = -g_{} = "
-          "{} m, eta = 0, damage (the gap grows by the set and keeps it)", sname, s, num(g.stiffness_N_per_m), s,
-          num(-g.capacity_N), s, num(-g.gap_m));
+          "{} m, eta = 0, {}", sname, s, num(g.stiffness_N_per_m), s, num(-g.capacity_N), s, num(-g.gap_m),
+          g.recovers ? "without damage (the fill recovers its set: backfill_set = \"recovered\")"
+                     : "damage (the gap grows by the set and keeps it)");
     } else {
       mat.args = {g.stiffness_N_per_m, -kNeverYield_N, -g.gap_m};
       add(mat.note, "{} abutment: E = k_{} = {} N/m, Fy = {} N (never reached: elastic), gap = -g_{} = {} m", sname, s,
@@ -432,10 +433,12 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
       // The fill in compression: ElasticPPGap from the ground, strain x (into the fill x_R > 0,
       // x_L < 0): Fy = +-P with gap 0, damage.
       const double cap = *a.passive_capacity_N;
-      Material f{++tag, "ElasticPPGap", {a.stiffness_N_per_m, left ? -cap : cap, 0.0, 0.0}, {}, {"damage"}};
-      add(f.note, "{} fill in compression: E = k_{} = {} N/m, Fy = {} N (its passive capacity), gap 0, eta 0, damage (the "
-          "set is kept); the soil spring above is its tension branch only", left ? "left" : "right", left ? "L" : "R",
-          num(a.stiffness_N_per_m), num(left ? -cap : cap));
+      Material f{++tag, "ElasticPPGap", {a.stiffness_N_per_m, left ? -cap : cap, 0.0, 0.0}, {}, {}};
+      if (!a.backfill_recovers) f.flags = {"damage"};
+      add(f.note, "{} fill in compression: E = k_{} = {} N/m, Fy = {} N (its passive capacity), gap 0, eta 0, {}; the "
+          "soil spring above is its tension branch only", left ? "left" : "right", left ? "L" : "R",
+          num(a.stiffness_N_per_m), num(left ? -cap : cap),
+          a.backfill_recovers ? "without damage (the set is recovered)" : "damage (the set is kept)");
       p.materials.push_back(f);
       Element fe{++etag, kGroundNode, node, {tag}, {}};
       add(fe.note, "{} fill: ground (iNode {}) to the abutment mass (jNode {}); deformation = x_{}", left ? "left" : "right",

@@ -198,7 +198,7 @@ void Engine::recurrence_switches(std::uint32_t mask, const StateSystem& sys, Rec
   f.nsw = static_cast<int>(low_.switches.size());
   f.has_rates = false;
   for (int i = 0; i < f.nsw; ++i) {
-    const SwitchForm& sf = low_.switches[i].form[bit(mask, i)];  // (`form` is the lambda above)
+    const SwitchForm& sf = Engine::form(mask, i);  // (`form` alone is the lambda above)
     FastSwitch& fs = f.sw[i];
     fs = FastSwitch{};  // (formed anew where the loads move)
     fs.clear = kPositionTol;

@@ -23,12 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
-constexpr std::array<std::string_view, 23> kSideKeys = {
+constexpr std::array<std::string_view, 24> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
     "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness",
     "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew", "seat_width",
     "bearing_stiffness", "bearing_shear_modulus", "bearing_area", "bearing_rubber_thickness", "bearing_count",
-    "bearing_friction", "bearing_normal_force"};
+    "bearing_friction", "bearing_normal_force", "backfill_set"};
 using SideKeys = std::bitset<kSideKeys.size()>;
 constexpr std::size_t side_key(std::string_view k) {
   for (std::size_t i = 0; i < kSideKeys.size(); ++i)
@@ -99,6 +99,16 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
              "expected \"linear\" (the default), \"elastoplastic\" (passive_capacity), \"caltrans-sdc-2.0\" or "
              "\"caltrans-sdc-1.7\" (backwall_width, backwall_height)");
     given.set(side_key("backfill"));
+  }
+  if (const toml::node* n = t.get("backfill_set")) {
+    const std::string v = r.string(*n, prefix + "backfill_set");
+    if (v == "kept") a.backfill_recovers = false;
+    else if (v == "recovered") a.backfill_recovers = true;
+    else
+      r.fail(n, prefix + "backfill_set",
+             "expected \"kept\" (the default: the gap stays as the fill's set grew it, OpenSees' ElasticPPGap with "
+             "damage) or \"recovered\" (the fill follows the deck back towards the original gap, without damage)");
+    given.set(side_key("backfill_set"));
   }
   auto skew_range = [&](const toml::node* n, const std::string& key, double v) {
     if (!(v >= 0.0 && v <= 66.0)) r.fail(n, key, "expected a skew angle of 0 to 66 degrees (SDC 2.0's range)");
@@ -281,6 +291,7 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
                           "dimensions have no effect on the \"{}\" one",
                           law));
     if (a.backfill == model::BackfillLaw::kLinear) {
+      idle("backfill_set", "a yielding backfill (\"elastoplastic\" or a Caltrans one): the linear backfill takes no set");
       if (given[side_key("passive_capacity")])
         idle("passive_capacity", "backfill = \"elastoplastic\" with a passive capacity: the linear backfill (the "
                                  "default) has none");

@@ -348,8 +348,10 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
                  : std::string();
     put(p + "stiffness", a.stiffness_N_per_m, "N/m", caltrans ? derived : from(p + "stiffness"));
     put(p + "backfill", model::backfill_law_name(a.backfill), "", from(p + "backfill"));
-    if (a.backfill != model::BackfillLaw::kLinear)
+    if (a.backfill != model::BackfillLaw::kLinear) {
       put(p + "passive_capacity", opt(a.passive_capacity_N), "N", caltrans ? derived : from(p + "passive_capacity"));
+      put(p + "backfill_set", a.backfill_recovers ? "recovered" : "kept", "", from(p + "backfill_set"));
+    }
     if (caltrans) {
       put(p + "backwall_width", opt(a.backwall_width_m), "m", from(p + "backwall_width"));
       put(p + "backwall_height", opt(a.backwall_height_m), "m", from(p + "backwall_height"));

@@ -120,9 +120,11 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     m.gaps.push_back({0, kGround, bridge.right.gap_m, bridge.right.stiffness_N_per_m,
                       damper ? equivalent_damping(bridge, bridge.right) : 0.0, clamp, Side::kRight,
                       capacity(bridge.right)});
+    m.gaps.back().recovers = bridge.right.backfill_recovers;
     m.gaps.push_back({kGround, 0, bridge.left.gap_m, bridge.left.stiffness_N_per_m,
                       damper ? equivalent_damping(bridge, bridge.left) : 0.0, clamp, Side::kLeft,
                       capacity(bridge.left)});
+    m.gaps.back().recovers = bridge.left.backfill_recovers;
     if (clamp && (m.gaps[0].capacity_N > 0.0 || m.gaps[1].capacity_N > 0.0))
       throw InputError({bridge.file, 0, "abutments.equivalent_damper", "compression-only",
                         "\"plain\" with a yielding backfill (the compression-only damper on a yielding fill is not "
@@ -151,8 +153,14 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
   m.ground_springs.push_back({0, bridge.left.tension_stiffness_N_per_m, pl > 0.0 ? 0.0 : bridge.left.stiffness_N_per_m});
   add_pier(bridge.pier(), 1, m, -1);
   m.ground_springs.push_back({2, pr > 0.0 ? 0.0 : bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
-  if (pr > 0.0) m.gaps.push_back({2, kGround, 0.0, bridge.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr});
-  if (pl > 0.0) m.gaps.push_back({kGround, 0, 0.0, bridge.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl});
+  if (pr > 0.0) {
+    m.gaps.push_back({2, kGround, 0.0, bridge.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr});
+    m.gaps.back().recovers = bridge.right.backfill_recovers;
+  }
+  if (pl > 0.0) {
+    m.gaps.push_back({kGround, 0, 0.0, bridge.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl});
+    m.gaps.back().recovers = bridge.left.backfill_recovers;
+  }
   if (bridge.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({0, bridge.left.damping_N_s_per_m});
   if (c_pier > 0.0) m.ground_dashpots.push_back({1, c_pier});
   if (bridge.right.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({2, bridge.right.damping_N_s_per_m});

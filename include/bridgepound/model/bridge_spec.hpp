@@ -81,6 +81,10 @@ struct AbutmentSpec {
   /// Caltrans laws, which derive stiffness_N_per_m too); the backwall's width, height and
   /// skew (degrees) as given.
   BackfillLaw backfill = BackfillLaw::kLinear;
+  /// A yielding backfill's set where it is pulled back (abutments.backfill_set): kept (false,
+  /// the default: the gap stays grown, OpenSees' ElasticPPGap with `damage`) or recovered
+  /// (true: the fill follows back towards the original gap, ElasticPPGap without it).
+  bool backfill_recovers = false;
   std::optional<double> passive_capacity_N;
   std::optional<double> backwall_width_m, backwall_height_m;
   std::optional<double> skew_deg;

@@ -72,6 +72,10 @@ struct GapSpring {
   /// its slack, yielding at its capacity with its slack growing): its events are taut and
   /// slack, not close and open.
   bool cable = false;
+  /// With a capacity: the fill recovers its set where it is pulled back (OpenSees'
+  /// ElasticPPGap without `damage`): with its force at 0 and a set s > 0, the zero-force point
+  /// follows u back towards the original gap until u' turns or s is 0.
+  bool recovers = false;
 };
 
 /// Two masses that collide by Newton's law: separation d = gap - (x_a - x_b) >= 0; at

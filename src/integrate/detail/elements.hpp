@@ -94,8 +94,13 @@ using CrossingRule = void (*)(Engine& engine, int bit, std::uint32_t& mask, Kine
 
 struct SwitchDef {
   SwitchForm form[2];  ///< by the bit's value: [0] clear, [1] set
+  /// Where the bit's function depends on its element's other bits too (a branch whose exits
+  /// differ from its neighbour's: a backfill recovering its set): by the element's state
+  /// (LoweredElement::state), 2^bits forms, used instead of `form`.
+  std::vector<SwitchForm> by_state;
   CrossingRule cross = nullptr;
   int element = -1;    ///< its LoweredElement
+  int first_bit = 0, bits = 1;  ///< its element's (Lowering::finish)
 };
 
 /// The state an element starts in: its bits (relative to its first), from the initial

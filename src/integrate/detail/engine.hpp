@@ -144,7 +144,11 @@ class Engine {
 
  private:
   bool bit(std::uint32_t mask, int i) const { return (mask >> i) & 1u; }
-  const SwitchForm& form(std::uint32_t mask, int i) const { return low_.switches[i].form[bit(mask, i)]; }
+  const SwitchForm& form(std::uint32_t mask, int i) const {
+    const SwitchDef& d = low_.switches[i];
+    if (d.by_state.empty()) return d.form[bit(mask, i)];
+    return d.by_state[(mask >> d.first_bit) & ((1u << d.bits) - 1u)];
+  }
   /// The links of every element in state `mask`, in element order: f(link).
   template <class F>
   void for_each_link(std::uint32_t mask, F&& f) const {

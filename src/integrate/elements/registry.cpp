@@ -33,6 +33,7 @@ void Lowering::finish() {
     el.first_bit = static_cast<int>(switches.size());
     for (SwitchDef d : el.own) {
       d.element = e;
+      d.first_bit = el.first_bit, d.bits = el.bits;
       switches.push_back(d);
     }
   }

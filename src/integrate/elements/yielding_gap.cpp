@@ -9,6 +9,13 @@
 // u - gap - s; yielding, bit 0's is u' (still pushing into the fill), where it turns the
 // spring unloads, s = u - gap - P/k; open, bit 1's is gap + s - u. Every crossing is an
 // event (yield, unload, open, close) on the gap's side; a closing is counted as one.
+//
+// A fill that recovers its set (GapSpring::recovers: ElasticPPGap without `damage`): where
+// its force returns to 0 with a set s > 0 it does not open but recovers, its zero-force
+// point following u back towards the original gap (s = u - gap, nothing acting), until
+// u' turns (it closes there, s kept) or s reaches 0 (it is open: bits 1 and 0 both set
+// while it recovers, bit 1 alone while open). Its functions depend on both bits
+// (SwitchDef::by_state): recovering, bit 0's is -u' (still opening) and bit 1's u - gap.
 
 #include <fmt/format.h>
 
@@ -44,10 +51,54 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   out.events.push_back(ev);
 }
 
+/// A recovering fill's crossings: from closed (0) to yielding (1) or, its force at 0, to
+/// recovering (3) or open (2); yielding to closed where u' turns; recovering to closed
+/// where u' turns (s = u - gap kept) or to open where s reaches 0; open to closed.
+void cross_recovering(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t, RunResult& out) {
+  const LoweredElement& el = engine.element(engine.switch_def(bit).element);
+  const model::GapSpring& g = engine.model().gaps[static_cast<std::size_t>(el.index)];
+  const int state = el.state(mask);
+  const double u = k.x_at(g.a) - k.x_at(g.b);
+  Event ev;
+  ev.t_s = t;
+  ev.side = g.side;
+  ev.closing_speed_m_s = k.v_at(g.a) - k.v_at(g.b);
+  engine.event_ends(ev, g, g.a, g.b, k);
+  int to = state;
+  bool event = true;
+  if (state == 0 && bit == el.first_bit) {
+    ev.kind = EventKind::kYield, to = 1;
+  } else if (state == 0) {
+    ev.kind = EventKind::kOpen;
+    to = engine.offset(el.slot) > Engine::kPositionTol ? 3 : 2;
+    if (to == 2) engine.set_offset(el.slot, 0.0);
+  } else if (state == 1) {
+    ev.kind = EventKind::kUnload, to = 0;
+    const double now = u - g.gap_m - g.capacity_N / g.stiffness_N_per_m;
+    if (g.label >= 0) out.plastic_work_J[static_cast<std::size_t>(g.label)] += g.capacity_N * std::abs(now - engine.offset(el.slot));
+    engine.set_offset(el.slot, now);
+  } else if (state == 3 && bit == el.first_bit) {
+    ev.kind = EventKind::kClose, to = 0;
+    engine.set_offset(el.slot, std::max(0.0, u - g.gap_m));
+  } else if (state == 3) {
+    to = 2, event = false;  // (fully recovered: open behind the original gap)
+    engine.set_offset(el.slot, 0.0);
+  } else {
+    ev.kind = EventKind::kClose, to = 0;
+  }
+  if (event && ev.kind == EventKind::kClose && !Engine::engaged(g.label, out))
+    (g.side == model::Side::kLeft ? out.closures_left : out.closures_right) += 1;
+  mask = (mask & ~(3u << el.first_bit)) | (static_cast<std::uint32_t>(to) << el.first_bit);
+  engine.system(mask);
+  if (event) out.events.push_back(ev);
+}
+
 double offset_now(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k) {
   const LoweredElement& el = engine.element(element);
   const model::GapSpring& g = engine.model().gaps[static_cast<std::size_t>(el.index)];
-  if (el.state(mask) & 1) return k.x_at(g.a) - k.x_at(g.b) - g.gap_m - g.capacity_N / g.stiffness_N_per_m;  // yielding
+  const double u = k.x_at(g.a) - k.x_at(g.b);
+  if (el.state(mask) == 1) return u - g.gap_m - g.capacity_N / g.stiffness_N_per_m;  // yielding
+  if (el.state(mask) == 3) return std::max(0.0, u - g.gap_m);                       // recovering
   return engine.offset(el.slot);
 }
 
@@ -97,6 +148,15 @@ void lower_yielding_gap(const model::GapSpring& e, int index, Lowering& out) {
   apart = engaged;
   apart.shape = SwitchShape::kSeparation;
   o.cross = cross;
+  if (!e.recovers) return;
+  // By state (bit 0, bit 1): closed, yielding, open, recovering.
+  y.cross = o.cross = cross_recovering;
+  SwitchForm opening = loading;  // -u' >= 0
+  opening.sign = -1.0;
+  SwitchForm set_left = engaged;  // u - gap >= 0
+  set_left.has_g = true, set_left.g_m = e.gap_m, set_left.g_slot = -1, set_left.g_scale = 0.0;
+  y.by_state = {margin, loading, margin, opening};
+  o.by_state = {engaged, engaged, apart, set_left};
 }
 
 }  // namespace bridgepound::integrate::detail
