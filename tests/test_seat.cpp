@@ -67,3 +67,34 @@ TEST(Seat, TheMarginIsTheSeatLessTheDecksLargestDisplacementAwayFromIt) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Seat, AHingesAashtoMinimumFromBothFramesLengthsAndTheirPiersMeanHeight) {
+  // examples/two-frame-bridge.toml: frames of 240 and 160 ft on bents of 24 and 18 ft, so
+  // L = 400 ft = 121.92 m and H = 21 ft = 6.4008 m; at a skew of 20 degrees.
+  const std::string text = bptest::slurp(std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-frame-bridge.toml");
+  const std::string at = "seat_width = \"24 in\"";
+  const auto b = bridgepound::io::parse_bridge(bptest::replace_once(text, at, "seat_width = \"aashto-minimum\"\nskew = 20"),
+                                               "f.toml");
+  const auto& h = b.hinges.at(0);
+  ASSERT_TRUE(h.seat_width_m);
+  EXPECT_TRUE(h.seat_width_minimum);
+  EXPECT_NEAR(*h.seat_width_m, (305.0 + 2.5 * 121.92 + 10.0 * 6.4008) * 1.05 * 1e-3, 1e-15);
+  // A skew without the minimum, and the minimum without a frame's length, are errors.
+  auto error = [&](const std::string& t) {
+    try {
+      bridgepound::io::parse_bridge(t, "f.toml");
+    } catch (const bridgepound::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(bptest::replace_once(text, at, at + "\nskew = 20")).find("key 'hinges[1].skew'"), std::string::npos);
+  EXPECT_NE(error(bptest::replace_once(bptest::replace_once(text, at, "seat_width = \"aashto-minimum\""),
+                                       "length = \"160 ft\"", ""))
+                .find("frames[1] and frames[2]'s length and pier.height too"),
+            std::string::npos);
+}
+
+}  // namespace

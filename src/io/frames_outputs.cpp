@@ -54,7 +54,12 @@ json frames_bridge_json(const model::BridgeSpec& b) {
       put(p + "restrainer.slack", h.restrainer->slack_m, "m", from(p + "restrainer"));
       put(p + "restrainer.yield_force", opt(h.restrainer->yield_force_N), "N", from(p + "restrainer"));
     }
-    if (h.seat_width_m) put(p + "seat_width", *h.seat_width_m, "m", from(p + "seat_width"));
+    if (h.seat_width_m)
+      put(p + "seat_width", *h.seat_width_m, "m",
+          h.seat_width_minimum ? "the AASHTO minimum with L the two frames' lengths, H their piers' mean height and the "
+                                 "hinge's skew"
+                               : from(p + "seat_width"));
+    if (h.skew_deg) put(p + "skew", *h.skew_deg, "degrees", from(p + "skew"));
     if (h.bearing) put(p + "bearing_stiffness", h.bearing->stiffness_N_per_m, "N/m", from(p + "bearing_stiffness", "n G A / h_rt from the bearing_* keys"));
   }
   return j;

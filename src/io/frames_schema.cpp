@@ -115,7 +115,7 @@ void read_restrainer(const Reader& r, const toml::table& t, const std::string& p
 void read_hinge(const Reader& r, const toml::table& t, int i, model::BridgeSpec& b, std::set<std::string>& names) {
   const std::string pre = fmt::format("hinges[{}].", i + 1);
   check_keys(r, t, pre, {"name", "gap", "stiffness", "restitution", "equivalent_damping", "equivalent_damping_ratio",
-                         "model", "restrainer", "seat_width"},
+                         "model", "restrainer", "seat_width", "skew"},
              {kBearingKeys[0], kBearingKeys[1], kBearingKeys[2], kBearingKeys[3], kBearingKeys[4], kBearingKeys[5],
               kBearingKeys[6]});
   model::HingeSpec h;
@@ -147,8 +147,28 @@ void read_hinge(const Reader& r, const toml::table& t, int i, model::BridgeSpec&
     }
   }
   if (const toml::table* rt = table_at(r, t, "restrainer", pre + "restrainer")) read_restrainer(r, *rt, pre + "restrainer.", h);
-  h.seat_width_m = number_at(r, t, pre, "seat_width", units::kLength, limits::kGap_m, 0.0, true,
-                             "expected a seat width > 0");
+  const toml::node* seat = t.get("seat_width");
+  if (seat && seat->is_string() && r.string(*seat, pre + "seat_width") == "aashto-minimum") {
+    // A hinge within a span: L the two frames' lengths, H their piers' mean height.
+    const model::FrameSpec& f1 = b.frames.at(static_cast<std::size_t>(i));
+    const model::FrameSpec& f2 = b.frames.at(static_cast<std::size_t>(i + 1));
+    if (!f1.length_m || !f2.length_m || !f1.pier.height_m || !f2.pier.height_m)
+      r.fail(seat, pre + "seat_width",
+             fmt::format("frames[{0}] and frames[{1}]'s length and pier.height too: a hinge's AASHTO minimum seat width "
+                         "is (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm with L the two frames' lengths and H their "
+                         "piers' mean height",
+                         i + 1, i + 2));
+    h.skew_deg = number_at(r, t, pre, "skew", units::kDimensionless, 66.0, 0.0, false, "expected a skew of 0 to 66 degrees");
+    const double L = *f1.length_m + *f2.length_m, H = 0.5 * (*f1.pier.height_m + *f2.pier.height_m);
+    const double sk = h.skew_deg.value_or(0.0);
+    h.seat_width_m = (305.0 + 2.5 * L + 10.0 * H) * (1.0 + 0.000125 * sk * sk) * 1e-3;
+    h.seat_width_minimum = true;
+  } else {
+    h.seat_width_m = number_at(r, t, pre, "seat_width", units::kLength, limits::kGap_m, 0.0, true,
+                               "expected a seat width > 0, or \"aashto-minimum\"");
+    if (t.get("skew"))
+      r.fail(t.get("skew"), pre + "skew", "seat_width = \"aashto-minimum\": only the AASHTO minimum reads a hinge's skew");
+  }
   h.bearing = read_bearing(r, {[&](std::string_view k) { return t.get(k); }, [&](std::string_view k) { return pre + std::string(k); }},
                            false);
   b.hinges.push_back(std::move(h));

@@ -97,7 +97,7 @@ HingeResponse hinge(const Analysis& a, std::size_t i, const std::vector<FrameRes
     }
     o.restrainer = c;
   }
-  o.seat = seat(h.seat_width_m, false, o.max_opening_m);
+  o.seat = seat(h.seat_width_m, h.seat_width_minimum, o.max_opening_m);
   return o;
 }
 

@@ -175,6 +175,12 @@ struct HingeSpec {
   std::optional<int> model;  ///< 1, 2, 3: this hinge's treatment whatever --model says
   std::optional<RestrainerSpec> restrainer;
   std::optional<double> seat_width_m;  ///< the unseating check on the hinge's opening
+  /// seat_width = "aashto-minimum": N = (305 + 2.5 L + 10 H)(1 + 0.000125 S^2) mm with, for a
+  /// hinge within a span (AASHTO LRFD 4.7.4.4, as recalled), L the sum of the deck's lengths to
+  /// either side (the two frames' lengths), H the mean height of the two frames' piers and S
+  /// the hinge's skew.
+  bool seat_width_minimum = false;
+  std::optional<double> skew_deg;
   std::optional<BearingSpec> bearing;  ///< a frame's bearings on the other's seat (they do not slide)
 };
 
