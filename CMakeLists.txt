@@ -54,6 +54,7 @@ add_library(bridgepound_integrate OBJECT
   src/integrate/elements/cable.cpp
   src/integrate/elements/elastoplastic_spring.cpp
   src/integrate/elements/yielding_gap.cpp
+  src/integrate/elements/hyperbolic_gap.cpp
 )
 # (-fno-semantic-interposition: the engine's functions are not replaced at run time, so the
 # compiler may inline and specialise them within a file although they are not file-local.)
@@ -77,6 +78,7 @@ add_library(bridgepound
   src/model/bridge_spec.cpp
   src/model/model.cpp
   src/model/element_model.cpp
+  src/model/hyperbolic_fit.cpp
   src/model/frames_model.cpp
   src/io/bridge_file.cpp
   src/io/bridge_schema.cpp

@@ -3,11 +3,13 @@
 // the kernels and off, with every integrator, and its set kept as a larger gap.
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
 #include "bridgepound/contact/analysis.hpp"
 #include "bridgepound/core/error.hpp"
+#include "bridgepound/export/opensees.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/response.hpp"
 #include "bridgepound/run/run.hpp"
@@ -140,6 +142,46 @@ TEST(Backfill, WithoutDamageTheKernelAgreesWithTheGeneralPath) {
   EXPECT_NE(damage.events.size(), general.events.size());
 }
 
+TEST(Backfill, AHyperbolicFillBalancesAndTheKernelAgreesWithTheGeneralPath) {
+  // A deck on its pier shaken by a sine into a hyperbolic fill (K 400 N/m, F_ult 4 N, R_f 0.7,
+  // K_ur 600 N/m), with and without a model-3 damper: every event of the general path on the
+  // kernels, the ledger's balance, and the plastic work W(d_max) - F(d_max)^2 / 2 K_ur.
+  for (double c : {0.0, 3.0}) {
+    auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0, c);
+    const auto fit = bp::model::hyperbolic_fit(400.0, 0.7, 4.0);
+    m.gaps[0].envelope_m = fit.d_m, m.gaps[0].envelope_N = fit.force_N, m.gaps[0].unload_stiffness_N_per_m = 600.0;
+    bp::integrate::SolverSettings s;
+    s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
+    const auto g = sine(3.0, 1.2, 8.0, 0.005);
+    s.recurrence_kernel = false;
+    const auto general = bp::integrate::simulate(m, g, s);
+    s.recurrence_kernel = true;
+    const auto kernel = bp::integrate::simulate(m, g, s);
+    int unloads = 0, returns = 0;
+    for (const auto& e : general.events) unloads += e.kind == EventKind::kUnload, returns += e.kind == EventKind::kYield;
+    EXPECT_GT(unloads, 3);
+    EXPECT_GT(returns, 1);
+    ASSERT_EQ(kernel.events.size(), general.events.size());
+    for (std::size_t i = 0; i < general.events.size(); ++i) {
+      EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
+      EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
+    }
+    EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
+    const double d = general.x_max_m.at(0) - 0.01;
+    const double f = bp::model::envelope_force(m.gaps[0], d);
+    EXPECT_NEAR(general.energy.plastic_J, bp::model::envelope_work(m.gaps[0], d) - 0.5 * f * f / 600.0,
+                1e-9 * general.energy.plastic_J);
+    EXPECT_NEAR(kernel.energy.plastic_J, general.energy.plastic_J, 1e-9 * general.energy.plastic_J);
+    EXPECT_NEAR(kernel.gap_sets_m[0], general.gap_sets_m[0], 1e-11);
+    EXPECT_LT(kernel.balance_error_rel, 1e-10);
+    EXPECT_LT(general.balance_error_rel, 1e-10);
+    std::printf("[ MEASURED ] hyperbolic fill under a sine (c = %g): %zu events, set %.6f m, plastic work %.6g J, "
+                "balance %.2e (general) %.2e (kernel)\n",
+                c, general.events.size(), general.gap_sets_m[0], general.energy.plastic_J, general.balance_error_rel,
+                kernel.balance_error_rel);
+  }
+}
+
 TEST(Backfill, TheKernelAndEveryIntegratorAgreeWithTheGeneralPath) {
   // A deck on its pier shaken by a sine into a yielding fill (with a model-3 damper too).
   for (double c : {0.0, 3.0}) {
@@ -244,6 +286,33 @@ TEST(Backfill, ItsKeysAreCheckedAgainstItsLaw) {
   has("stiffness = 1.5e8\nbackfill_set = \"recovered\"\n", "b.toml:11: key 'abutments.backfill_set'");
   has("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = 1e6\nbackfill_set = \"gone\"\n",
       "expected \"kept\"");
+  // The hyperbolic backfill: passive_capacity is its F_ult; R_f (default 0.7) and K_ur only its.
+  has("stiffness = 1.5e8\nbackfill = \"hyperbolic\"\n", "missing: the hyperbolic backfill's passive capacity");
+  has("stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = 1e6\nfailure_ratio = 0.7\n",
+      "key 'abutments.failure_ratio'");
+  has("stiffness = 1.5e8\nbackfill = \"hyperbolic\"\npassive_capacity = 1e6\nfailure_ratio = 1.2\n", "in (0, 1)");
+  has("stiffness = 1.5e8\nbackfill = \"hyperbolic\"\npassive_capacity = 1e6\nbackfill_set = \"recovered\"\n",
+      "keeps its set");
+  has("backfill = \"hyperbolic\"\npassive_capacity = 1e6\n", "initial stiffness K_max");
+  {
+    const auto h = bp::io::parse_bridge(
+        bridge_text("stiffness = 1.5e8\nbackfill = \"hyperbolic\"\npassive_capacity = 1e6\nunload_stiffness = 2e8\n"),
+        "b.toml");
+    EXPECT_EQ(*h.left.failure_ratio, 0.7);
+    for (auto kind : {bp::model::ModelKind::kGapSpring, bp::model::ModelKind::kClassicalImpact,
+                      bp::model::ModelKind::kEquivalentDamper}) {
+      auto hb = h;
+      hb.left.equivalent_damping_N_s_per_m = hb.right.equivalent_damping_N_s_per_m = 1e5;
+      const auto m = bp::model::build_model(hb, kind);
+      int hyperbolic = 0;
+      for (const auto& g : m.gaps)
+        if (g.hyperbolic()) {
+          ++hyperbolic;
+          EXPECT_EQ(g.unload_stiffness_N_per_m, 2e8);
+        }
+      EXPECT_EQ(hyperbolic, 2);
+    }
+  }
   // Per side, and into the model (every model) and the export: without `damage`.
   const std::string one_side =
       "stiffness = 1.5e8\nbackfill = \"elastoplastic\"\npassive_capacity = 1e6\n[abutments.left]\nbackfill_set = "
@@ -339,6 +408,38 @@ TEST(Backfill, TheYieldingExampleBalancesAndSplitsItsPlasticWork) {
                 bp::model::model_name(kind), p.pier_yield->ductility, p.pier_yield->plastic_work_J,
                 *p.left.backfill_plastic_work_J, *p.right.backfill_plastic_work_J, a.result.balance_error_rel);
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Backfill, TheHyperbolicFillIsExportedAsHyperbolicGapMaterialAndSaysItIsAFit) {
+  const auto b = bp::io::parse_bridge(
+      bridge_text("stiffness = 1.5e8\nbackfill = \"hyperbolic\"\npassive_capacity = 1e6\nunload_stiffness = 2e8\n"),
+      "b.toml");
+  bp::opensees::Options o;
+  o.generator = "test";
+  const std::string one = bp::opensees::script(b, bp::model::ModelKind::kGapSpring, bp::run::read_record(b), o);
+  EXPECT_NE(one.find("uniaxialMaterial HyperbolicGapMaterial 3 150000000.0 200000000.0 0.7 -1000000.0 -0.025\n"),
+            std::string::npos)
+      << one;
+  EXPECT_NE(one.find("its 14-segment fit, within"), std::string::npos);
+  EXPECT_EQ(one.find("None in the model itself"), std::string::npos);
+  // Model 2: the fills behind the abutment masses, gap 0, the right one from its node to the
+  // ground (strain -x_R < 0 into the fill).
+  const std::string two = bp::opensees::script(b, bp::model::ModelKind::kClassicalImpact, bp::run::read_record(b), o);
+  std::size_t n = 0;
+  for (std::size_t at = two.find("uniaxialMaterial HyperbolicGapMaterial"); at != std::string::npos;
+       at = two.find("uniaxialMaterial HyperbolicGapMaterial", at + 1))
+    ++n;
+  EXPECT_EQ(n, 2u);
+  EXPECT_NE(two.find("deformation = -x_R (< 0 into the fill)"), std::string::npos);
+  // Model 3 with it: refused, as with any yielding fill (ViscoelasticGap does not yield).
+  auto three = b;
+  three.left.equivalent_damping_N_s_per_m = three.right.equivalent_damping_N_s_per_m = 1e5;
+  EXPECT_THROW(bp::opensees::script(three, bp::model::ModelKind::kEquivalentDamper, bp::run::read_record(three), o),
+               bp::InputError);
 }
 
 }  // namespace

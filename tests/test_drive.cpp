@@ -216,3 +216,76 @@ TEST(Drive, ABackfillWithoutDamageRecoversItsSetWhenPulledBack) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The hyperbolic fill of OpenSees' recommended values for a 1.68 m backwall, 10 m wide.
+bp::model::GapSpring hyperbolic_fill(double gap) {
+  const double kmax = 20.3e6 * 10.0, fult = 326e3 * 10.0, rf = 0.7;
+  bp::model::GapSpring g{0, kGround, gap, kmax, 0.0, false, bp::model::Side::kRight, fult};
+  const auto fit = bp::model::hyperbolic_fit(kmax, rf, fult);
+  g.envelope_m = fit.d_m, g.envelope_N = fit.force_N;
+  g.unload_stiffness_N_per_m = kmax;
+  return g;
+}
+
+TEST(Drive, TheHyperbolicFitInterpolatesTheHyperbolaWithinAHalfPercentOfFult) {
+  const double kmax = 20.3e6, fult = 326e3, rf = 0.7;
+  const auto fit = bp::model::hyperbolic_fit(kmax, rf, fult);
+  ASSERT_EQ(static_cast<int>(fit.d_m.size()), bp::model::kHyperbolicSegments + 1);
+  for (std::size_t i = 0; i + 1 < fit.d_m.size(); ++i)
+    EXPECT_NEAR(fit.force_N[i], fit.d_m[i] / (1.0 / kmax + rf * fit.d_m[i] / fult), 1e-9 * fult) << i;
+  EXPECT_NEAR(fit.force_N[fit.d_m.size() - 2], 0.95 * fult / rf, 1e-9 * fult);  // where it ends
+  EXPECT_LT(fit.max_error_N, 0.0055 * fult);
+  EXPECT_GT(fit.max_error_N, 0.001 * fult);  // (a fit, not the hyperbola: the docs say how far)
+  std::printf("[ MEASURED ] hyperbolic fit (K %.4g N/m, F_ult %.4g N, R_f %.2f): %d segments to d = %.4f m, within %.3g N (%.4f F_ult)\n",
+              kmax, fult, rf, bp::model::kHyperbolicSegments, fit.end_m, fit.max_error_N, fit.max_error_N / fult);
+}
+
+TEST(Drive, AHyperbolicFillLoadsOnItsEnvelopeUnloadsAtKurAndComesBackWhereItLeft) {
+  const double gap = 0.0254;
+  auto m = one_dof();
+  m.gaps.push_back(hyperbolic_fill(gap));
+  const auto& g = m.gaps[0];
+  const double d1 = 0.03, kur = g.unload_stiffness_N_per_m;
+  const double f1 = bp::model::envelope_force(g, d1), set = d1 - f1 / kur;
+  // In to d1, out to half the way back to the set, in to d1 + 0.02, out past the set, in past
+  // d1 + 0.02 again.
+  std::vector<double> path;
+  auto leg = [&](double to, int n) {
+    const double from = path.empty() ? 0.0 : path.back();
+    for (int j = path.empty() ? 0 : 1; j <= n; ++j) path.push_back(from + (to - from) * j / n);
+  };
+  leg(gap + d1, 37), leg(gap + 0.5 * (d1 + set), 7), leg(gap + d1 + 0.02, 23), leg(gap, 11), leg(gap + d1 + 0.04, 29);
+  const DrivenPath p = bp::integrate::drive(m, path);
+  const auto ev = events_of(p);
+  ASSERT_EQ(ev.size(), 7u);
+  EXPECT_EQ(ev[0].kind, EventKind::kClose);
+  EXPECT_NEAR(ev[0].u_m, gap, 1e-15);
+  EXPECT_EQ(ev[1].kind, EventKind::kUnload);
+  EXPECT_NEAR(ev[1].u_m, gap + d1, 1e-15);
+  EXPECT_EQ(ev[2].kind, EventKind::kYield);  // back on the envelope where it left it
+  EXPECT_NEAR(ev[2].u_m, gap + d1, 1e-15);
+  EXPECT_NEAR(ev[2].force_N, f1, 1e-9 * f1);
+  const double d2 = d1 + 0.02, f2 = bp::model::envelope_force(g, d2), set2 = d2 - f2 / kur;
+  EXPECT_EQ(ev[3].kind, EventKind::kUnload);
+  EXPECT_EQ(ev[4].kind, EventKind::kOpen);  // at the set: the gap has grown by it
+  EXPECT_NEAR(ev[4].u_m, gap + set2, 1e-15);
+  EXPECT_EQ(ev[5].kind, EventKind::kClose);
+  EXPECT_NEAR(ev[5].u_m, gap + set2, 1e-15);
+  EXPECT_EQ(ev[6].kind, EventKind::kYield);
+  EXPECT_NEAR(ev[6].u_m, gap + d2, 1e-15);
+  // Every path point's force: the envelope's on it, K_ur's line off it, never tension.
+  for (const auto& q : p.points) {
+    const double d = q.u_m - gap;
+    EXPECT_GE(q.force_N, 0.0);
+    EXPECT_LE(q.force_N, bp::model::envelope_force(g, d) * (1.0 + 1e-12) + 1e-6);
+  }
+  const double d3 = d1 + 0.04, f3 = bp::model::envelope_force(g, d3);
+  EXPECT_NEAR(p.points.back().force_N, f3, 1e-9 * f3);
+  // Its plastic work: the envelope's area to the largest closure less what K_ur gives back.
+  EXPECT_NEAR(p.plastic_J, bp::model::envelope_work(g, d3) - 0.5 * f3 * f3 / kur, 1e-9 * f3 * d3);
+  EXPECT_NEAR(p.stored_J, 0.5 * f3 * f3 / kur, 1e-9 * f3 * d3);
+}
+
+}  // namespace

@@ -76,7 +76,9 @@ struct Builder {
       return;
     }
     Material mat{0, "", {}, {}};
-    if (g.damping_N_s_per_m > 0.0) {
+    if (g.hyperbolic()) {
+      mat = hyperbolic_material(g, 0, name);
+    } else if (g.damping_N_s_per_m > 0.0) {
       mat.type = "ViscoelasticGap";
       mat.args = {g.stiffness_N_per_m, g.damping_N_s_per_m, -g.gap_m};
       add(mat.note, "{}: K = {} N/m, C = {} N s/m, gap = {} m (spring and dashpot while closed)", name,
@@ -211,6 +213,7 @@ Plan frames_plan(const model::BridgeSpec& b, model::ModelKind kind, const motion
   }
   if (m.damper == model::DamperVariant::kCompressionOnly && kind == model::ModelKind::kEquivalentDamper)
     add(h, "- The compression-only damper is exported plain (ViscoelasticGap), which may pull.");
+  hyperbolic_note(m, h);
   add(h, "- Gap closings, yields and unloadings are found by Newton's iterations at the step's end, not");
   add(h, "  located inside the step as bridgepound does; steps are split into sub-steps as bridgepound's are.");
   if (s.integrator == model::IntegratorKind::kExact)

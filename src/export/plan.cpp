@@ -145,6 +145,26 @@ model::Model opensees_model(const model::Model& m, const model::BridgeSpec& b, d
 
 }  // namespace
 
+Material hyperbolic_material(const model::GapSpring& g, int tag, const std::string& what) {
+  Material mat{tag, "HyperbolicGapMaterial",
+               {g.stiffness_N_per_m, g.unload_stiffness_N_per_m, g.failure_ratio, -g.capacity_N, -g.gap_m}, {}};
+  add(mat.note, "{}: hyperbolic backfill, Kmax = {} N/m, Kur = {} N/m, Rf = {}, Fult = {} N, gap = {} m (its set is kept)",
+      what, num(g.stiffness_N_per_m), num(g.unload_stiffness_N_per_m), num(g.failure_ratio), num(-g.capacity_N),
+      num(-g.gap_m));
+  return mat;
+}
+
+void hyperbolic_note(const model::Model& m, std::vector<std::string>& header) {
+  for (const auto& g : m.gaps)
+    if (g.hyperbolic()) {
+      const auto fit = model::hyperbolic_fit(g.stiffness_N_per_m, g.failure_ratio, g.capacity_N);
+      add(header, "- The hyperbolic backfill is HyperbolicGapMaterial's smooth hyperbola here; bridgepound's envelope is");
+      add(header, "  its {}-segment fit, within {} N ({:.2g} of Fult) up to a closure of {} m (APPROXIMATE by that much).",
+          model::kHyperbolicSegments, num(fit.max_error_N), fit.max_error_N / g.capacity_N, num(fit.end_m));
+      return;
+    }
+}
+
 Material pier_material(const model::PierSpec& b, int tag) {
   const double kp = b.stiffness_N_per_m;
   if (!b.yield_force_N) return {tag, "Elastic", {kp}, {fmt::format("pier spring k_p = {} N/m", num(kp))}};
@@ -321,6 +341,8 @@ Plan plan_gap_models(const Context& c) {
       mat.args = {g.stiffness_N_per_m, g.damping_N_s_per_m, -g.gap_m};
       add(mat.note, "{} abutment: K = k_{} = {} N/m, C = c_eq,{} = {} N s/m, gap = -g_{} = {} m", sname, s,
           num(g.stiffness_N_per_m), s, num(g.damping_N_s_per_m), s, num(-g.gap_m));
+    } else if (g.hyperbolic()) {
+      mat = hyperbolic_material(g, tag, std::string(sname) + " abutment");
     } else if (g.capacity_N > 0.0) {
       mat.args = {g.stiffness_N_per_m, -g.capacity_N, -g.gap_m, 0.0};
       if (!g.recovers) mat.flags = {"damage"};
@@ -429,7 +451,17 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
       e.mats.push_back(tag);
     }
     p.elements.push_back(e);
-    if (a.backfill != model::BackfillLaw::kLinear) {
+    if (a.backfill == model::BackfillLaw::kHyperbolic) {
+      // Compression only: strain x_L from the ground on the left, -x_R to it on the right.
+      const model::GapSpring* fill = nullptr;
+      for (const auto& g : m.gaps)
+        if (g.side == side && g.hyperbolic()) fill = &g;
+      p.materials.push_back(hyperbolic_material(*fill, ++tag, std::string(left ? "left" : "right") + " fill, gap 0"));
+      Element fe{++etag, left ? kGroundNode : node, left ? node : kGroundNode, {tag}, {}};
+      add(fe.note, "{} fill: iNode {} to jNode {}; deformation = {}x_{} (< 0 into the fill)", left ? "left" : "right",
+          fe.i, fe.j, left ? "" : "-", left ? "L" : "R");
+      p.elements.push_back(fe);
+    } else if (a.backfill != model::BackfillLaw::kLinear) {
       // The fill in compression: ElasticPPGap from the ground, strain x (into the fill x_R > 0,
       // x_L < 0): Fy = +-P with gap 0, damage.
       const double cap = *a.passive_capacity_N;
@@ -540,7 +572,8 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
     add(p.header, "  would pull) cannot be expressed: no OpenSees material gives max(0, k (u - g) + c u') behind a");
     add(p.header, "  gap. The closest, used here, is the plain damper (ViscoelasticGap), which may pull.");
   }
-  if (kind == model::ModelKind::kGapSpring)
+  hyperbolic_note(m, p.header);
+  if (kind == model::ModelKind::kGapSpring && (m.gaps.empty() || !m.gaps[0].hyperbolic()))
     add(p.header, "- None in the model itself: ElasticPPGap with a yield force never reached is a linear spring behind a gap.");
   if (kind == model::ModelKind::kEquivalentDamper && m.damper == model::DamperVariant::kPlain)
     add(p.header, "- None in the model itself: ViscoelasticGap is the plain damper (spring + dashpot while closed).");

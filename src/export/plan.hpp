@@ -112,6 +112,12 @@ void steps_plan(const model::BridgeSpec& b, const model::Model& ops, const integ
 /// deformation).
 Material pier_material(const model::PierSpec& pier, int tag);
 
+/// A hyperbolic fill's material: HyperbolicGapMaterial K_max K_ur R_f -F_ult -gap (compression
+/// only: strain -d closes it), the smooth hyperbola bridgepound's envelope is a fit of; and
+/// the header's line on that difference, where the model has such a fill.
+Material hyperbolic_material(const model::GapSpring& g, int tag, const std::string& what);
+void hyperbolic_note(const model::Model& m, std::vector<std::string>& header);
+
 /// Bearings' material (frames_plan.cpp): Elastic k, or sliding ElasticPP (E = k, epsyP =
 /// mu N / k), their law exactly.
 Material bearing_material(const model::BearingSpec& b, int tag, const std::string& what);

@@ -106,7 +106,10 @@ void Engine::drive(std::span<const double> path, DrivenPath& res) {
     }
     advance(u1, index, false, EventKind::kClose);
   }
-  res.stored_J = strain(mask, k.x) - stored0;
+  out.energy.strain_J = strain(mask, k.x);
+  for (std::size_t e = 0; e < low_.elements.size(); ++e)  // (what the elements' ends make of it)
+    if (low_.elements[e].end) low_.elements[e].end(*this, static_cast<int>(e), mask, k, out);
+  res.stored_J = out.energy.strain_J - stored0;
   res.plastic_J = res.work_J - res.stored_J;
 }
 

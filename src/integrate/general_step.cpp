@@ -217,6 +217,8 @@ void Engine::finish(std::uint32_t mask, const Kinematics& k, RunResult& out) {
     if (el.label >= 0) out.plastic_work_J[static_cast<std::size_t>(el.label)] += el.plastic_force_N * std::abs(o - kept);
     (el.rank == 0 ? out.gap_sets_m : out.plastic_offsets_m)[static_cast<std::size_t>(el.index)] = o;
   }
+  for (std::size_t e = 0; e < low_.elements.size(); ++e)
+    if (low_.elements[e].end) low_.elements[e].end(*this, static_cast<int>(e), mask, k, out);
   if (track_all_) {
     for (int i = 0; i < n_; ++i) {
       const bool deck = i == m_.deck;

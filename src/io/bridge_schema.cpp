@@ -23,12 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// An abutment side's keys; bit i of a SideKeys set is kSideKeys[i].
-constexpr std::array<std::string_view, 24> kSideKeys = {
+constexpr std::array<std::string_view, 26> kSideKeys = {
     "gap", "stiffness", "tension_stiffness", "mass", "damping", "restitution",
     "equivalent_damping", "equivalent_damping_ratio", "impact_stiffness", "hertz_stiffness",
     "backfill", "passive_capacity", "backwall_width", "backwall_height", "skew", "seat_width",
     "bearing_stiffness", "bearing_shear_modulus", "bearing_area", "bearing_rubber_thickness", "bearing_count",
-    "bearing_friction", "bearing_normal_force", "backfill_set"};
+    "bearing_friction", "bearing_normal_force", "backfill_set", "failure_ratio", "unload_stiffness"};
 using SideKeys = std::bitset<kSideKeys.size()>;
 constexpr std::size_t side_key(std::string_view k) {
   for (std::size_t i = 0; i < kSideKeys.size(); ++i)
@@ -94,10 +94,12 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     else if (v == "elastoplastic") a.backfill = model::BackfillLaw::kElastoplastic;
     else if (v == "caltrans-sdc-2.0") a.backfill = model::BackfillLaw::kCaltransSdc20;
     else if (v == "caltrans-sdc-1.7") a.backfill = model::BackfillLaw::kCaltransSdc17;
+    else if (v == "hyperbolic") a.backfill = model::BackfillLaw::kHyperbolic;
     else
       r.fail(n, prefix + "backfill",
              "expected \"linear\" (the default), \"elastoplastic\" (passive_capacity), \"caltrans-sdc-2.0\" or "
-             "\"caltrans-sdc-1.7\" (backwall_width, backwall_height)");
+             "\"caltrans-sdc-1.7\" (backwall_width, backwall_height), or \"hyperbolic\" (passive_capacity as F_ult, "
+             "failure_ratio, unload_stiffness)");
     given.set(side_key("backfill"));
   }
   if (const toml::node* n = t.get("backfill_set")) {
@@ -114,6 +116,11 @@ void read_side(const Reader& r, const toml::table& t, const std::string& prefix,
     if (!(v >= 0.0 && v <= 66.0)) r.fail(n, key, "expected a skew angle of 0 to 66 degrees (SDC 2.0's range)");
   };
   if (auto v = num("passive_capacity", units::kForce, positive, kForce_N)) a.passive_capacity_N = *v;
+  auto ratio_range = [&](const toml::node* n, const std::string& key, double v) {
+    if (!(v > 0.0 && v < 1.0)) r.fail(n, key, "expected a failure ratio R_f in (0, 1): F_ult / R_f is the asymptote");
+  };
+  if (auto v = num("failure_ratio", units::kDimensionless, ratio_range, 1.0)) a.failure_ratio = *v;
+  if (auto v = num("unload_stiffness", units::kStiffness, positive, kStiffness_N_per_m)) a.unload_stiffness_N_per_m = *v;
   if (auto v = num("backwall_width", units::kLength, positive, kGap_m)) a.backwall_width_m = *v;
   if (auto v = num("backwall_height", units::kLength, positive, kGap_m)) a.backwall_height_m = *v;
   if (auto v = num("skew", units::kDimensionless, skew_range, 66.0)) a.skew_deg = *v;
@@ -283,6 +290,18 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
   auto idle = [&](std::string_view k, const std::string& why) {
     if (given[side_key(k)]) r.fail(node(k), written_key(st, prefix, k), why);
   };
+  if (a.backfill != model::BackfillLaw::kHyperbolic) {
+    for (const char* k : {"failure_ratio", "unload_stiffness"})
+      if (given[side_key(k)])
+        idle(k, fmt::format("backfill = \"hyperbolic\": the \"{}\" backfill has no {}", law,
+                            std::string_view(k) == "failure_ratio" ? "failure ratio" : "unloading stiffness"));
+  } else {
+    if (given[side_key("backfill_set")] && a.backfill_recovers)
+      idle("backfill_set", "\"kept\": the hyperbolic backfill (HyperbolicGapMaterial) keeps its set");
+    if (!a.failure_ratio) a.failure_ratio = 0.7;  // (OpenSees' recommended value)
+    if (!(a.stiffness_N_per_m > 0.0))
+      missing(r, prefix + "stiffness", "the hyperbolic backfill's initial stiffness K_max > 0 (N/m)");
+  }
   if (!caltrans) {
     // (each message made only when it is needed: a sweep reads a bridge per case)
     for (const char* k : {"backwall_width", "backwall_height", "skew"})
@@ -296,7 +315,10 @@ void derive_backfill(const Reader& r, const toml::table& ab, const toml::table* 
         idle("passive_capacity", "backfill = \"elastoplastic\" with a passive capacity: the linear backfill (the "
                                  "default) has none");
     } else if (!given[side_key("passive_capacity")]) {
-      missing(r, prefix + "passive_capacity", "the elastoplastic backfill's passive capacity (N)");
+      missing(r, prefix + "passive_capacity", fmt::format("the {} backfill's passive capacity (N){}", law,
+                                                          a.backfill == model::BackfillLaw::kHyperbolic
+                                                              ? ", its F_ult (HyperbolicGapMaterial's)"
+                                                              : ""));
     }
     return;
   }

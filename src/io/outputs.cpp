@@ -352,6 +352,15 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
       put(p + "passive_capacity", opt(a.passive_capacity_N), "N", caltrans ? derived : from(p + "passive_capacity"));
       put(p + "backfill_set", a.backfill_recovers ? "recovered" : "kept", "", from(p + "backfill_set"));
     }
+    if (a.backfill == model::BackfillLaw::kHyperbolic) {
+      put(p + "failure_ratio", *a.failure_ratio, "", from(p + "failure_ratio", "default (OpenSees' recommended)"));
+      put(p + "unload_stiffness", a.unload_stiffness_N_per_m.value_or(a.stiffness_N_per_m), "N/m",
+          from(p + "unload_stiffness", "default: the stiffness, K_max"));
+      const auto fit = model::hyperbolic_fit(a.stiffness_N_per_m, *a.failure_ratio, *a.passive_capacity_N);
+      put(p + "hyperbolic_fit_error", fit.max_error_N, "N",
+          fmt::format("the {}-segment fit's largest distance from the hyperbola up to {} m (95 % of F_ult / R_f)",
+                      model::kHyperbolicSegments, fit.end_m));
+    }
     if (caltrans) {
       put(p + "backwall_width", opt(a.backwall_width_m), "m", from(p + "backwall_width"));
       put(p + "backwall_height", opt(a.backwall_height_m), "m", from(p + "backwall_height"));

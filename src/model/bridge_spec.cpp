@@ -38,6 +38,7 @@ const char* backfill_law_name(BackfillLaw law) {
     case BackfillLaw::kElastoplastic: return "elastoplastic";
     case BackfillLaw::kCaltransSdc20: return "caltrans-sdc-2.0";
     case BackfillLaw::kCaltransSdc17: return "caltrans-sdc-1.7";
+    case BackfillLaw::kHyperbolic: return "hyperbolic";
   }
   return "?";
 }

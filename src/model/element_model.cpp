@@ -30,7 +30,7 @@ Model element_model(const BridgeSpec& b, const std::string& name) {
   auto pier = [&](const PierSpec& p) { detail::add_pier(p, 0, m, -1); };
   auto fill = [&](const AbutmentSpec& a, Side side) {
     m.gaps.push_back({0, kGround, a.gap_m, a.stiffness_N_per_m, 0.0, false, side, detail::capacity(a)});
-    m.gaps.back().recovers = a.backfill_recovers;
+    detail::fill_law(m.gaps.back(), a);
   };
   auto bearing = [&](const BearingSpec& s, Side side) {
     if (s.slip_force_N) m.plastic_springs.push_back({0, s.stiffness_N_per_m, *s.slip_force_N, 0.0, side, -1});

@@ -43,10 +43,10 @@ void add_abutments(const BridgeSpec& b, ModelKind kind, int first, int last, Mod
     const double cl = damper ? abutment_damper(b, b.left, "left") : 0.0;
     m.gaps.push_back({last, kGround, b.right.gap_m, b.right.stiffness_N_per_m, cr, damper && clamp, Side::kRight,
                       capacity(b.right), right});
-    m.gaps.back().recovers = b.right.backfill_recovers;
+    fill_law(m.gaps.back(), b.right);
     m.gaps.push_back({kGround, first, b.left.gap_m, b.left.stiffness_N_per_m, cl, damper && clamp, Side::kLeft,
                       capacity(b.left), left});
-    m.gaps.back().recovers = b.left.backfill_recovers;
+    fill_law(m.gaps.back(), b.left);
     if (damper && clamp && (capacity(b.left) > 0.0 || capacity(b.right) > 0.0))
       fail(b, "abutments.equivalent_damper",
            "\"plain\" with a yielding backfill (the compression-only damper on a yielding fill is not built)");
@@ -61,11 +61,11 @@ void add_abutments(const BridgeSpec& b, ModelKind kind, int first, int last, Mod
   m.ground_springs.push_back({ar, pr > 0.0 ? 0.0 : b.right.stiffness_N_per_m, b.right.tension_stiffness_N_per_m});
   if (pr > 0.0) {
     m.gaps.push_back({ar, kGround, 0.0, b.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr, right});
-    m.gaps.back().recovers = b.right.backfill_recovers;
+    fill_law(m.gaps.back(), b.right);
   }
   if (pl > 0.0) {
     m.gaps.push_back({kGround, al, 0.0, b.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl, left});
-    m.gaps.back().recovers = b.left.backfill_recovers;
+    fill_law(m.gaps.back(), b.left);
   }
   if (b.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({al, b.left.damping_N_s_per_m});
   if (b.right.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({ar, b.right.damping_N_s_per_m});

@@ -63,6 +63,15 @@ double capacity(const AbutmentSpec& a) {
   return a.backfill == BackfillLaw::kLinear ? 0.0 : a.passive_capacity_N.value_or(0.0);
 }
 
+void fill_law(GapSpring& g, const AbutmentSpec& a) {
+  g.recovers = a.backfill_recovers;
+  if (a.backfill != BackfillLaw::kHyperbolic) return;
+  const HyperbolicFit fit = hyperbolic_fit(a.stiffness_N_per_m, a.failure_ratio.value_or(0.7), *a.passive_capacity_N);
+  g.envelope_m = fit.d_m, g.envelope_N = fit.force_N;
+  g.unload_stiffness_N_per_m = a.unload_stiffness_N_per_m.value_or(a.stiffness_N_per_m);
+  g.failure_ratio = a.failure_ratio.value_or(0.7);
+}
+
 void add_pier(const PierSpec& p, int d, Model& m, int label) {
   const double k = p.stiffness_N_per_m;
   if (!p.yield_force_N) {
@@ -91,6 +100,7 @@ void add_bearings(const BridgeSpec& b, int left_dof, int right_dof, Model& m) {
 using detail::add_bearings;
 using detail::add_pier;
 using detail::capacity;
+using detail::fill_law;
 using detail::require;
 
 Model build_model(const BridgeSpec& bridge, ModelKind kind) {
@@ -120,11 +130,11 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
     m.gaps.push_back({0, kGround, bridge.right.gap_m, bridge.right.stiffness_N_per_m,
                       damper ? equivalent_damping(bridge, bridge.right) : 0.0, clamp, Side::kRight,
                       capacity(bridge.right)});
-    m.gaps.back().recovers = bridge.right.backfill_recovers;
+    fill_law(m.gaps.back(), bridge.right);
     m.gaps.push_back({kGround, 0, bridge.left.gap_m, bridge.left.stiffness_N_per_m,
                       damper ? equivalent_damping(bridge, bridge.left) : 0.0, clamp, Side::kLeft,
                       capacity(bridge.left)});
-    m.gaps.back().recovers = bridge.left.backfill_recovers;
+    fill_law(m.gaps.back(), bridge.left);
     if (clamp && (m.gaps[0].capacity_N > 0.0 || m.gaps[1].capacity_N > 0.0))
       throw InputError({bridge.file, 0, "abutments.equivalent_damper", "compression-only",
                         "\"plain\" with a yielding backfill (the compression-only damper on a yielding fill is not "
@@ -155,11 +165,11 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind) {
   m.ground_springs.push_back({2, pr > 0.0 ? 0.0 : bridge.right.stiffness_N_per_m, bridge.right.tension_stiffness_N_per_m});
   if (pr > 0.0) {
     m.gaps.push_back({2, kGround, 0.0, bridge.right.stiffness_N_per_m, 0.0, false, Side::kRight, pr});
-    m.gaps.back().recovers = bridge.right.backfill_recovers;
+    fill_law(m.gaps.back(), bridge.right);
   }
   if (pl > 0.0) {
     m.gaps.push_back({kGround, 0, 0.0, bridge.left.stiffness_N_per_m, 0.0, false, Side::kLeft, pl});
-    m.gaps.back().recovers = bridge.left.backfill_recovers;
+    fill_law(m.gaps.back(), bridge.left);
   }
   if (bridge.left.damping_N_s_per_m > 0.0) m.ground_dashpots.push_back({0, bridge.left.damping_N_s_per_m});
   if (c_pier > 0.0) m.ground_dashpots.push_back({1, c_pier});

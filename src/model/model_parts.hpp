@@ -12,6 +12,10 @@ void require(const BridgeSpec& bridge, bool present, const char* side, const cha
 /// An abutment's passive capacity, N: 0 for a linear backfill.
 double capacity(const AbutmentSpec& a);
 
+/// An abutment's backfill law on the gap spring of its fill: whether it recovers its set,
+/// and a hyperbolic one's fitted envelope and unloading stiffness.
+void fill_law(GapSpring& g, const AbutmentSpec& a);
+
 /// The pier on dof d: a ground spring k_p; yielding, bilinear with kinematic hardening as
 /// the sum of a spring b k_p and an elastic-perfectly-plastic spring (1 - b) k_p yielding at
 /// (1 - b) F_y (both ends at u_y = F_y / k_p: the bilinear law exactly), labelled `label`.

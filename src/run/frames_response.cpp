@@ -131,7 +131,8 @@ void abutment(const Analysis& a, model::Side side, AbutmentResponse& s, int& eng
     const double p = m.gaps[static_cast<std::size_t>(g)].capacity_N;
     s.backfill_set_m = r.gap_sets_m.at(static_cast<std::size_t>(g));
     s.backfill_plastic_work_J = r.plastic_work_J.at(static_cast<std::size_t>(label));
-    s.spring_N = std::min(s.spring_N, p);
+    const model::GapSpring& gs = m.gaps[static_cast<std::size_t>(g)];
+    s.spring_N = gs.hyperbolic() ? model::envelope_force(gs, s.spring_N / gs.stiffness_N_per_m) : std::min(s.spring_N, p);
   }
 }
 

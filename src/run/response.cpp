@@ -21,9 +21,16 @@ void backfill(const model::Model& m, const integrate::RunResult& r, Response& ou
     if (!(g.capacity_N > 0.0)) continue;
     AbutmentResponse& s = g.side == model::Side::kLeft ? out.left : out.right;
     s.backfill_set_m = r.gap_sets_m.at(i);
-    s.backfill_plastic_work_J = g.capacity_N * r.gap_sets_m[i];
+    if (g.hyperbolic()) {
+      // Its largest closure is on its envelope; its plastic work W(d) - F(d)^2 / 2 K_ur there.
+      const double d = s.spring_N / g.stiffness_N_per_m;  // (k times the largest closure)
+      s.spring_N = model::envelope_force(g, d);
+      s.backfill_plastic_work_J = model::envelope_work(g, d) - 0.5 * s.spring_N * s.spring_N / g.unload_stiffness_N_per_m;
+    } else {
+      s.backfill_plastic_work_J = g.capacity_N * r.gap_sets_m[i];
+      s.spring_N = std::min(s.spring_N, g.capacity_N);
+    }
     if (out.pier_yield) out.pier_yield->plastic_work_J -= *s.backfill_plastic_work_J;
-    s.spring_N = std::min(s.spring_N, g.capacity_N);
   }
 }
 

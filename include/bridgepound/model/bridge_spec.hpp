@@ -45,8 +45,9 @@ enum class BackfillLaw {
   kElastoplastic,  ///< linear up to passive_capacity, then yielding; the gap grows by the set
   kCaltransSdc20,  ///< the same, K and P from the backwall by Caltrans SDC 2.0 (2019) §6.3.1.2
   kCaltransSdc17,  ///< ... by the SDC 1.7 form (K_i = 50 kip/in/ft, 5.0 ksf)
+  kHyperbolic,     ///< OpenSees' HyperbolicGapMaterial (Duncan-Mokwa), as a piecewise-linear fit
 };
-/// "linear", "elastoplastic", "caltrans-sdc-2.0", "caltrans-sdc-1.7".
+/// "linear", "elastoplastic", "caltrans-sdc-2.0", "caltrans-sdc-1.7", "hyperbolic".
 const char* backfill_law_name(BackfillLaw law);
 /// The Caltrans laws, which derive the stiffness and capacity from the backwall.
 inline bool is_caltrans(BackfillLaw law) {
@@ -85,6 +86,10 @@ struct AbutmentSpec {
   /// the default: the gap stays grown, OpenSees' ElasticPPGap with `damage`) or recovered
   /// (true: the fill follows back towards the original gap, ElasticPPGap without it).
   bool backfill_recovers = false;
+  /// The hyperbolic backfill's failure ratio R_f and its unloading stiffness K_ur (none:
+  /// the stiffness, K_max): F = d / (1/K_max + R_f d / F_ult), F_ult = passive_capacity.
+  std::optional<double> failure_ratio;
+  std::optional<double> unload_stiffness_N_per_m;
   std::optional<double> passive_capacity_N;
   std::optional<double> backwall_width_m, backwall_height_m;
   std::optional<double> skew_deg;

@@ -76,6 +76,15 @@ struct GapSpring {
   /// ElasticPPGap without `damage`): with its force at 0 and a set s > 0, the zero-force point
   /// follows u back towards the original gap until u' turns or s is 0.
   bool recovers = false;
+  /// A hyperbolic backfill (OpenSees' HyperbolicGapMaterial; capacity_N its F_ult) as a
+  /// piecewise-linear fit of its envelope: breakpoints of the closure d = u - gap and the
+  /// force, from (0, 0), the last segment continuing at its slope (HyperbolicFit). Off the
+  /// envelope it unloads and reloads along unload_stiffness, no tension, its set kept; back
+  /// on the envelope where it left it. Empty: not hyperbolic.
+  std::vector<double> envelope_m{}, envelope_N{};
+  double unload_stiffness_N_per_m = 0.0;
+  double failure_ratio = 0.0;  ///< R_f of the hyperbola fitted (the export's)
+  bool hyperbolic() const { return !envelope_m.empty(); }
 };
 
 /// Two masses that collide by Newton's law: separation d = gap - (x_a - x_b) >= 0; at
@@ -158,6 +167,23 @@ struct Model {
 
   int dof() const { return static_cast<int>(masses.size()); }
 };
+
+/// The hyperbolic envelope F(d) = d / (1/K_max + R_f d / F_ult) (d >= 0 the closure beyond
+/// the gap) as N segments interpolating it at breakpoints spaced so that each chord's error
+/// is about the same (equal steps of 1/sqrt(1/K) - 1/sqrt(1/K + R_f d / F_ult)), up to
+/// where F reaches 95 % of its asymptote F_ult / R_f, then a last segment at the
+/// hyperbola's slope there. max_error_N: the fit's largest distance from the hyperbola up
+/// to that end (sampled finely).
+struct HyperbolicFit {
+  std::vector<double> d_m, force_N;
+  double end_m = 0.0;
+  double max_error_N = 0.0;
+};
+inline constexpr int kHyperbolicSegments = 14;  ///< with the last one: a fill's 16 states
+HyperbolicFit hyperbolic_fit(double k_max_N_per_m, double failure_ratio, double f_ult_N);
+/// The fit's envelope at closure d >= 0 (GapSpring::envelope_*), and its area from 0 to d.
+double envelope_force(const GapSpring& g, double d_m);
+double envelope_work(const GapSpring& g, double d_m);
 
 /// Whether the model has an element that yields (a plastic spring, a gap with a capacity):
 /// its plastic work is reported.

@@ -111,6 +111,10 @@ using StartRule = std::uint32_t (*)(const Engine& engine, int element, const Kin
 /// yielding). Engine::finish reports it.
 using OffsetNow = double (*)(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k);
 
+/// An element's part of the run's end (LoweredElement::end): it may add to out's plastic
+/// work and move energy between out.energy's strain and plastic parts.
+using EndRule = void (*)(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k, RunResult& out);
+
 /// The start rule of an element of one bit that acts (a gap closed, a cable taut) where
 /// the switching function of its set bit is > 0 at the start (elements/gap_spring.cpp).
 std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics& k);
@@ -122,8 +126,9 @@ struct LoweredElement {
   int bits = 0;
   std::vector<SwitchDef> own;             ///< its bits' definitions (Lowering::finish orders them)
   int rank = 0;                           ///< its type's place in the order of switch bits
-  std::vector<Link> links[4];             ///< by (mask >> first_bit) & (2^bits - 1)
-  std::vector<Constraint> constraints[4];
+  static constexpr int kMaxStates = 16;   ///< 4 bits (a hyperbolic fill's)
+  std::vector<Link> links[kMaxStates];    ///< by (mask >> first_bit) & (2^bits - 1)
+  std::vector<Constraint> constraints[kMaxStates];
   StartRule start = nullptr;              ///< (none: starts with every bit clear)
   /// The model element it stands for: its index in the model's vector of that type, and
   /// the side it reports events on.
@@ -136,6 +141,9 @@ struct LoweredElement {
   /// work along it (its work F |d offset|, booked per label: RunResult::plastic_work_J).
   OffsetNow offset_now = nullptr;
   double plastic_force_N = 0.0;
+  /// What the element adds to the run's results at its end, after the offsets (a hyperbolic
+  /// fill's plastic work, and its ledger's strain energy made the recoverable one), or none.
+  EndRule end = nullptr;
   int label = -1;  ///< the model element's (model::Model::labels), or -1
   int state(std::uint32_t mask) const { return static_cast<int>((mask >> first_bit) & ((1u << bits) - 1u)); }
 };
@@ -176,5 +184,6 @@ void lower_spring_dashpot(const model::SpringDashpot& e, int index, Lowering& ou
 void lower_cable(const model::Cable& e, int index, Lowering& out);
 void lower_elastoplastic_spring(const model::ElastoPlasticSpring& e, int index, Lowering& out);
 void lower_yielding_gap(const model::GapSpring& e, int index, Lowering& out);
+void lower_hyperbolic_gap(const model::GapSpring& e, int index, Lowering& out);
 
 }  // namespace bridgepound::integrate::detail

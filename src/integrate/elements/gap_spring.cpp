@@ -47,6 +47,7 @@ std::uint32_t start_engaged(const Engine& engine, int element, const Kinematics&
 }
 
 void lower_gap_spring(const model::GapSpring& e, int index, Lowering& out) {
+  if (e.hyperbolic()) return lower_hyperbolic_gap(e, index, out);     // (elements/hyperbolic_gap.cpp)
   if (e.capacity_N > 0.0) return lower_yielding_gap(e, index, out);  // (elements/yielding_gap.cpp)
   LoweredElement& el = out.add(0, 1, index, e.side);
   Link l;
