@@ -194,7 +194,7 @@ Subcommand add_hysteresis_command(CLI::App& app) {
   c->add_option("BRIDGE", a->bridge, "Bridge file (TOML)")->required();
   c->add_option("--element", a->element,
                 "The element: pier (or a frame's name: its pier), abutment_left, abutment_right (the backfill behind its "
-                "gap), a hinge's name (its pounding spring), HINGE_restrainer, bearing_left, bearing_right")
+                "gap), a hinge's name (its pounding spring), HINGE_restrainer, HINGE_bearing, bearing_left, bearing_right")
       ->required();
   c->add_option("--path", a->path, "File of deformations u, one per line or separated by commas (# comments)");
   c->add_option("--amplitudes", a->amplitudes,

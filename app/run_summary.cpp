@@ -129,6 +129,7 @@ void print_frames(const run::Analysis& a, const ConsoleUnits& u) {
     if (h.restrainer)
       fmt::print("    restrainer: taut {} times, peak force {}, slack grown by {} (plastic work {})\n", h.restrainer->taut,
                  u.force(h.restrainer->force_N), u.length(h.restrainer->set_m), u.energy(h.restrainer->plastic_work_J));
+    if (h.bearing) print_bearing("    ", "its", *h.bearing, u);
     if (h.seat)
       fmt::print("    seat: {} ({}), opened {}: margin {}{}\n", u.length(h.seat->width_m),
                  h.seat->minimum ? "the AASHTO minimum" : "given", u.length(h.seat->displacement_m),

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bridgepound/export/opensees.hpp"
@@ -157,9 +158,28 @@ TEST(Bearings, AtAHingeTheyJoinTheFrames) {
   EXPECT_EQ(m.ground_springs.size(), 4u);  // two bents, two seats' bearings
   const auto a = bp::run::analyze(b, ModelKind::kGapSpring, false);
   EXPECT_LT(a.result.balance_error_rel, 1e-10);
-  EXPECT_NE(error_of(replace_once(kTwoFrames, "bearing_stiffness = 2.0e7", "bearing_stiffness = 2.0e7\nbearing_friction = 0.1\n"
-                                                                            "bearing_normal_force = 1e6")).find("no friction at a hinge"),
-            std::string::npos);
+  // Sliding at mu N: an elastic-perfectly-plastic spring between the frames, reported.
+  const auto sliding = parse(replace_once(kTwoFrames, "bearing_stiffness = 2.0e7",
+                                          "bearing_stiffness = 2.0e7\nbearing_friction = 0.1\nbearing_normal_force = 1e6"));
+  const auto ms = bp::model::build_model(sliding, ModelKind::kGapSpring);
+  EXPECT_TRUE(ms.springs.empty());
+  ASSERT_EQ(ms.plastic_springs.size(), 1u);
+  EXPECT_EQ(ms.plastic_springs[0].other, ms.plastic_springs[0].dof + 1);
+  EXPECT_EQ(ms.plastic_springs[0].yield_force_N, 1e5);
+  const auto as = bp::run::analyze(sliding, ModelKind::kGapSpring, false);
+  EXPECT_LT(as.result.balance_error_rel, 1e-10);
+  const auto fr = bp::run::frames_response(as);
+  ASSERT_TRUE(fr.hinges[0].bearing);
+  const auto& hb = *fr.hinges[0].bearing;
+  EXPECT_EQ(hb.slip_force_N.value_or(0.0), 1e5);
+  EXPECT_TRUE(hb.slid);
+  EXPECT_EQ(hb.force_N, 1e5);
+  const auto label = std::find(ms.labels.begin(), ms.labels.end(), "hinge_1_bearing");
+  ASSERT_NE(label, ms.labels.end());
+  EXPECT_GT(hb.plastic_work_J, 0.0);
+  EXPECT_EQ(hb.plastic_work_J, as.result.plastic_work_J.at(static_cast<std::size_t>(label - ms.labels.begin())));
+  // It is the whole plastic work here (the bents are elastic): the ledger's.
+  EXPECT_NEAR(hb.plastic_work_J, as.result.energy.plastic_J, 1e-9 * as.result.energy.plastic_J);
 }
 
 TEST(Bearings, TheExportWritesThem) {

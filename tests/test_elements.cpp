@@ -195,6 +195,42 @@ TEST(ElastoPlasticSpring, YieldDriftAndUnloadingOfARectangularPulseToTheClosedFo
   }
 }
 
+TEST(ElastoPlasticSpring, BetweenTwoFreeMassesItIsTheOscillatorOfTheirReducedMass) {
+  // A hinge's sliding bearings: the spring between masses m1 (moving at v0) and m2 (at rest),
+  // nothing to the ground. The stretch u = x1 - x2 is an elastic-perfectly-plastic
+  // oscillator of mu = m1 m2 / (m1 + m2): it yields at u_y after asin(w u_y / v0) / w, at
+  // v_y = sqrt(v0^2 - w^2 u_y^2), slides mu v_y^2 / 2 F_y (stopping after mu v_y / F_y, where
+  // it unloads); the centre of mass moves on at m1 v0 / (m1 + m2).
+  const double m1 = 8e5, m2 = 2e5, k = 5e7, fy = 2e5, v0 = 0.3;
+  bp::model::Model m;
+  m.masses = {{"deck", m1}, {"frame", m2}};
+  m.deck = 0;
+  m.plastic_springs = {{0, k, fy, 0.0, bp::model::Side::kRight}};
+  m.plastic_springs[0].other = 1;
+  m.initial_x_m = {0.0, 0.0};
+  m.initial_v_m_s = {v0, 0.0};
+  bp::integrate::SolverSettings s;
+  s.integrator = IntegratorKind::kExact, s.dt_s = 0.01, s.record_history = true, s.track_extremes = true;
+  const auto r = bp::integrate::simulate(m, quiet(2.0, 0.01), s);
+  const double mu = m1 * m2 / (m1 + m2), w = std::sqrt(k / mu), uy = fy / k;
+  const double ty = std::asin(w * uy / v0) / w, vy = std::sqrt(v0 * v0 - w * w * uy * uy);
+  const double tu = ty + mu * vy / fy, drift = mu * vy * vy / (2.0 * fy);
+  ASSERT_GE(r.events.size(), 2u);
+  EXPECT_EQ(r.events[0].kind, EventKind::kYield);
+  EXPECT_EQ(r.events[1].kind, EventKind::kUnload);
+  EXPECT_NEAR(r.events[0].t_s, ty, 1e-12);
+  EXPECT_NEAR(r.events[1].t_s, tu, 1e-12);
+  EXPECT_NEAR(r.events[0].closing_speed_m_s, vy, 1e-12);  // (the relative velocity)
+  EXPECT_NEAR(r.plastic_offsets_m.at(0), drift, 1e-12);
+  EXPECT_NEAR(r.energy.plastic_J, fy * drift, 1e-10 * fy * drift);
+  const auto& h = r.history;
+  const std::size_t last = h.t_s.size() - 1;
+  EXPECT_NEAR((m1 * h.v_m_s[2 * last] + m2 * h.v_m_s[2 * last + 1]) / (m1 + m2), m1 * v0 / (m1 + m2), 1e-12);
+  EXPECT_LT(r.balance_error_rel, 1e-10);
+  BP_MEASURED("EPP between two masses: yield at %.15f s (%.15f), unload at %.15f s (%.15f), slide %.12e m (%.12e)",
+              r.events[0].t_s, ty, r.events[1].t_s, tu, r.plastic_offsets_m.at(0), drift);
+}
+
 TEST(ElastoPlasticSpring, BelowHalfItsYieldForceAPulseLeavesItElastic) {
   const double m = 8e5, k = 4.93e7, A = 2.0, p = m * A;
   const auto r = run(epp_oscillator(m, k, 2.5 * p), constant_record(-A, 2.0, 0.01), 0.01);

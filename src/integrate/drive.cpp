@@ -73,19 +73,9 @@ void Engine::drive(std::span<const double> path, DrivenPath& res) {
       if (++crossings > kMaxCrossings)
         throw NumericalError(fmt::format("the element's state does not settle on the path's segment {}", i), 0.0);
     };
-    // Where the path turns, a function of the rate (a yielding spring still loading) may
-    // now be below its tolerance: its rule acts at the turning point.
-    for (bool again = true; again;) {
-      again = false;
-      for (int b = 0; b < nbits; ++b)
-        if (switch_value(mask, b, k, 0.0) < -tolerance(mask, b)) {
-          guard();
-          cross(b, index);
-          again = true;
-          break;
-        }
-    }
-    // The first crossing on the rest of the segment, where each function is linear in u.
+    // The first crossing on the rest of the segment, where each function is linear in u (a
+    // rate's constant: where the path turns, one below its tolerance already, a yielding
+    // spring's that now unloads, crosses at the segment's start).
     for (;;) {
       const double from = k.x(0);
       Kinematics end = k;

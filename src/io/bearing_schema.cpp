@@ -9,7 +9,7 @@
 
 namespace bridgepound::io::detail {
 
-std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKeys& at, bool sliding) {
+std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKeys& at) {
   constexpr units::Dimension kPressure{1, -1, -2}, kArea{0, 2, 0};
   auto value = [&](const char* k, units::Dimension d, double most, bool positive) -> std::optional<double> {
     const toml::node* n = at.node(k);
@@ -51,9 +51,6 @@ std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKey
     b.stiffness_N_per_m = static_cast<double>(count.value_or(1)) * *g * *a / *h;
   }
   if (mu || normal) {
-    if (!sliding)
-      r.fail(at.node(mu ? "bearing_friction" : "bearing_normal_force"), at.key(mu ? "bearing_friction" : "bearing_normal_force"),
-             "no friction at a hinge: a sliding bearing between two frames is not built (its elastic shear is)");
     if (!mu || !normal)
       throw InputError({r.file(), 0, at.key(mu ? "bearing_normal_force" : "bearing_friction"), "",
                         "missing: sliding at mu N needs both bearing_friction (mu) and bearing_normal_force (N, the dead "

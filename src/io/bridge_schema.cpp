@@ -406,8 +406,7 @@ void read_abutments(const Reader& r, const toml::table& root, model::BridgeSpec&
                                 const toml::node* n = st ? st->get(k) : nullptr;
                                 return n ? n : ab->get(k);
                               },
-                              [&](std::string_view k) { return written_key(st, prefix, k); }},
-                             true);
+                              [&](std::string_view k) { return written_key(st, prefix, k); }});
     if (a.seat_width_minimum) {
       // L and H: the deck's and the pier's, or those of the frame on this seat.
       const toml::node* n = st && st->get("seat_width") ? st->get("seat_width") : ab->get("seat_width");

@@ -28,9 +28,8 @@ struct BearingKeys {
   std::function<const toml::node*(std::string_view)> node;
   std::function<std::string(std::string_view)> key;
 };
-/// The bearing_* keys (bearing_schema.cpp): none given, none; `sliding` false (a hinge's)
-/// refuses a friction.
-std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKeys& at, bool sliding);
+/// The bearing_* keys (bearing_schema.cpp): none given, none.
+std::optional<model::BearingSpec> read_bearing(const Reader& r, const BearingKeys& at);
 inline constexpr std::string_view kBearingKeys[] = {"bearing_stiffness", "bearing_shear_modulus", "bearing_area",
                                                     "bearing_rubber_thickness", "bearing_count", "bearing_friction",
                                                     "bearing_normal_force"};

@@ -60,7 +60,11 @@ json frames_bridge_json(const model::BridgeSpec& b) {
                                  "hinge's skew"
                                : from(p + "seat_width"));
     if (h.skew_deg) put(p + "skew", *h.skew_deg, "degrees", from(p + "skew"));
-    if (h.bearing) put(p + "bearing_stiffness", h.bearing->stiffness_N_per_m, "N/m", from(p + "bearing_stiffness", "n G A / h_rt from the bearing_* keys"));
+    if (h.bearing) {
+      put(p + "bearing_stiffness", h.bearing->stiffness_N_per_m, "N/m", from(p + "bearing_stiffness", "n G A / h_rt from the bearing_* keys"));
+      if (h.bearing->slip_force_N)
+        put(p + "bearing_slip_force", *h.bearing->slip_force_N, "N", "mu N from bearing_friction and bearing_normal_force");
+    }
   }
   return j;
 }
@@ -112,6 +116,7 @@ json hinge_json(const run::HingeResponse& h) {
     o["restrainer"] = {{"slack_m", r.slack_m}, {"force_N", r.force_N}, {"taut", r.taut},
                        {"set_m", r.set_m}, {"plastic_work_J", r.plastic_work_J}};
   }
+  if (h.bearing) o["bearing"] = bearing_json(*h.bearing);
   if (h.seat) o["seat"] = seat_json(*h.seat, "opening_m");
   return o;
 }

@@ -169,8 +169,7 @@ void read_hinge(const Reader& r, const toml::table& t, int i, model::BridgeSpec&
     if (t.get("skew"))
       r.fail(t.get("skew"), pre + "skew", "seat_width = \"aashto-minimum\": only the AASHTO minimum reads a hinge's skew");
   }
-  h.bearing = read_bearing(r, {[&](std::string_view k) { return t.get(k); }, [&](std::string_view k) { return pre + std::string(k); }},
-                           false);
+  h.bearing = read_bearing(r, {[&](std::string_view k) { return t.get(k); }, [&](std::string_view k) { return pre + std::string(k); }});
   b.hinges.push_back(std::move(h));
 }
 

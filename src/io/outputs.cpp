@@ -425,6 +425,13 @@ nlohmann::json bridge_json(const model::BridgeSpec& b, const integrate::SolverSe
   return j;
 }
 
+nlohmann::json detail::bearing_json(const run::BearingResponse& g) {
+  nlohmann::json o = {{"stiffness_N_per_m", g.stiffness_N_per_m}, {"force_N", g.force_N}};
+  if (g.slip_force_N)
+    o.update({{"slip_force_N", *g.slip_force_N}, {"slid", g.slid}, {"slip_m", g.slip_m}, {"plastic_work_J", g.plastic_work_J}});
+  return o;
+}
+
 nlohmann::json detail::abutment_json(const run::AbutmentResponse& s, model::ModelKind kind) {
   using nlohmann::json;
   const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
@@ -438,13 +445,7 @@ nlohmann::json detail::abutment_json(const run::AbutmentResponse& s, model::Mode
                  {"deck_displacement_away_m", s.seat->displacement_m},
                  {"margin_m", s.seat->margin_m},
                  {"unseated", s.seat->unseated}};
-  if (s.bearing) {
-    const run::BearingResponse& g = *s.bearing;
-    o["bearing"] = {{"stiffness_N_per_m", g.stiffness_N_per_m}, {"force_N", g.force_N}};
-    if (g.slip_force_N)
-      o["bearing"].update({{"slip_force_N", *g.slip_force_N}, {"slid", g.slid}, {"slip_m", g.slip_m},
-                           {"plastic_work_J", g.plastic_work_J}});
-  }
+  if (s.bearing) o["bearing"] = bearing_json(*s.bearing);
   if (kind == model::ModelKind::kClassicalImpact) {
     o["spring_tension_N"] = s.spring_tension_N;
     o["displacement_into_fill_m"] = opt(s.displacement_into_fill_m);

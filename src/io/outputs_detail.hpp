@@ -16,6 +16,8 @@ void put_echo(nlohmann::json& j, const std::string& key, nlohmann::json value, c
 
 /// An abutment's peaks as summary.json writes them (its seat included).
 nlohmann::json abutment_json(const run::AbutmentResponse& s, model::ModelKind kind);
+/// A seat's or a hinge's bearings (run::BearingResponse).
+nlohmann::json bearing_json(const run::BearingResponse& g);
 
 /// The frames' and hinges' keys of a bridge of frames as read ({value, unit, from} each).
 nlohmann::json frames_bridge_json(const model::BridgeSpec& b);

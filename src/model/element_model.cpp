@@ -17,6 +17,7 @@ std::vector<std::string> element_names(const BridgeSpec& b) {
   for (const HingeSpec& h : b.hinges) {
     names.push_back(h.name);
     if (h.restrainer) names.push_back(h.name + "_restrainer");
+    if (h.bearing) names.push_back(h.name + "_bearing");
   }
   if (b.left.bearing) names.push_back("bearing_left");
   if (b.right.bearing) names.push_back("bearing_right");
@@ -49,6 +50,7 @@ Model element_model(const BridgeSpec& b, const std::string& name) {
         throw InputError({b.file, 0, "hinges.stiffness", "", "the hinge's (pounding) stiffness, N/m: its gap spring"});
       m.gaps.push_back({0, kGround, h.gap_m, h.stiffness_N_per_m, 0.0, false, Side::kRight, 0.0});
     }
+    if (h.bearing && h.name + "_bearing" == name) bearing(*h.bearing, Side::kRight);
     if (h.restrainer && h.name + "_restrainer" == name) {
       const RestrainerSpec& r = *h.restrainer;
       m.gaps.push_back({0, kGround, r.slack_m, r.stiffness_N_per_m, 0.0, false, Side::kRight,

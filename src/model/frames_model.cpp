@@ -104,7 +104,17 @@ void add_hinge(const BridgeSpec& b, ModelKind kind, const HingeSpec& h, std::siz
     m.gaps.push_back({a + 1, a, r.slack_m, r.stiffness_N_per_m, 0.0, false, Side::kRight, r.yield_force_N.value_or(0.0),
                       add_label(m, h.name + "_restrainer"), true});
   }
-  if (h.bearing) m.springs.push_back({a, a + 1, h.bearing->stiffness_N_per_m, 0.0});  // (elastic: they do not slide)
+  if (h.bearing) {
+    // A frame's bearings on the other's seat: a spring between them, or sliding at mu N an
+    // elastic-perfectly-plastic spring between them.
+    const BearingSpec& s = *h.bearing;
+    if (s.slip_force_N) {
+      m.plastic_springs.push_back({a, s.stiffness_N_per_m, *s.slip_force_N, 0.0, Side::kRight, add_label(m, h.name + "_bearing")});
+      m.plastic_springs.back().other = a + 1;
+    } else {
+      m.springs.push_back({a, a + 1, s.stiffness_N_per_m, 0.0});
+    }
+  }
   m.tracked_pairs.push_back({a, a + 1});
 }
 

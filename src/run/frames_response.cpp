@@ -97,6 +97,7 @@ HingeResponse hinge(const Analysis& a, std::size_t i, const std::vector<FrameRes
     }
     o.restrainer = c;
   }
+  if (h.bearing) o.bearing = bearing_response(a, *h.bearing, h.name + "_bearing", std::max(o.max_closure_m, o.max_opening_m));
   o.seat = seat(h.seat_width_m, h.seat_width_minimum, o.max_opening_m);
   return o;
 }

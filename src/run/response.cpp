@@ -39,13 +39,18 @@ void backfill(const model::Model& m, const integrate::RunResult& r, Response& ou
 std::optional<BearingResponse> bearing_response(const Analysis& a, model::Side side, double peak_abs_x_m) {
   const model::AbutmentSpec& spec = side == model::Side::kLeft ? a.bridge.left : a.bridge.right;
   if (!spec.bearing) return std::nullopt;
+  return bearing_response(a, *spec.bearing, side == model::Side::kLeft ? "bearing_left" : "bearing_right", peak_abs_x_m);
+}
+
+BearingResponse bearing_response(const Analysis& a, const model::BearingSpec& spec, const std::string& name,
+                                 double peak_abs_u_m) {
   const auto& labels = a.model.labels;
-  const auto it = std::find(labels.begin(), labels.end(), side == model::Side::kLeft ? "bearing_left" : "bearing_right");
+  const auto it = std::find(labels.begin(), labels.end(), name);
   const auto label = static_cast<std::size_t>(it - labels.begin());
   BearingResponse o;
-  o.stiffness_N_per_m = spec.bearing->stiffness_N_per_m;
-  o.slip_force_N = spec.bearing->slip_force_N;
-  o.force_N = o.stiffness_N_per_m * peak_abs_x_m;
+  o.stiffness_N_per_m = spec.stiffness_N_per_m;
+  o.slip_force_N = spec.slip_force_N;
+  o.force_N = o.stiffness_N_per_m * peak_abs_u_m;
   if (o.slip_force_N) {
     o.slid = a.result.engagements.at(label) > 0;
     if (o.slid) o.force_N = *o.slip_force_N;

@@ -186,7 +186,7 @@ struct HingeSpec {
   /// the hinge's skew.
   bool seat_width_minimum = false;
   std::optional<double> skew_deg;
-  std::optional<BearingSpec> bearing;  ///< a frame's bearings on the other's seat (they do not slide)
+  std::optional<BearingSpec> bearing;  ///< a frame's bearings on the other's seat (elastic, or sliding at mu N)
 };
 
 /// Everything a bridge file says. `file` is kept so later errors can name it.

@@ -122,7 +122,8 @@ struct Cable {
   int label = -1;            ///< its name in Model::labels, or -1
 };
 
-/// An elastic-perfectly-plastic spring from a mass to the ground: force k (x - x_p) while
+/// An elastic-perfectly-plastic spring from a mass to the ground (or to another mass,
+/// `other`: x is then x_dof - x_other): force k (x - x_p) while
 /// |k (x - x_p)| < F_y; F_y (with the sign of the loading) while it yields, the plastic
 /// offset x_p moving with x; it unloads elastically where the velocity turns. Yield and
 /// unloading are events; the plastic work F_y |dx_p| is Energy::plastic_J.
@@ -133,6 +134,9 @@ struct ElastoPlasticSpring {
   double initial_offset_m = 0.0;  ///< x_p at t = 0
   Side side = Side::kRight;       ///< the side its events report
   int label = -1;                 ///< its name in Model::labels, or -1
+  /// Its other end: the ground, or a mass (a hinge's sliding bearings between two frames),
+  /// x then the relative displacement x_dof - x_other.
+  int other = kGround;
 };
 
 /// Two dofs whose relative displacement x_a - x_b the run's extremes track (a hinge's
@@ -199,7 +203,7 @@ Model build_model(const BridgeSpec& bridge, ModelKind kind);
 /// (the one deck's) or a frame's name (its pier, any law), "abutment_left" and
 /// "abutment_right" (the backfill behind its gap, as model 1 has it: u its closure), a
 /// hinge's name (its pounding spring behind its gap), NAME_restrainer (u the hinge's
-/// opening), "bearing_left", "bearing_right". InputError (key --element) for another name,
+/// opening), NAME_bearing (u the hinge's closure), "bearing_left", "bearing_right". InputError (key --element) for another name,
 /// with the names this bridge has (element_names).
 Model element_model(const BridgeSpec& bridge, const std::string& name);
 std::vector<std::string> element_names(const BridgeSpec& bridge);

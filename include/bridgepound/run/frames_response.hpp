@@ -46,6 +46,8 @@ struct HingeResponse {
   double spring_N = 0.0, damper_N = 0.0;  ///< models 1 and 3
   double period_ratio = 0.0;  ///< T_short / T_long of its two frames (Caltrans: >= 0.7)
   std::optional<RestrainerResponse> restrainer;
+  /// A frame's bearings on the other's seat (elastic, or sliding at mu N), u = x_i - x_{i+1}.
+  std::optional<BearingResponse> bearing;
   /// The opening against the seat's width (HingeSpec::seat_width_m).
   std::optional<SeatCheck> seat;
 };

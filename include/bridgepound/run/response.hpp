@@ -102,5 +102,9 @@ Response response(const Analysis& a);
 /// The bearings on `side`'s seat, the deck (or end frame) on them at most `peak_abs_x_m`
 /// from the seat; none where the side has none.
 std::optional<BearingResponse> bearing_response(const Analysis& a, model::Side side, double peak_abs_x_m);
+/// The same for the bearings `spec` whose sliding element is labelled `name` (a hinge's:
+/// NAME_bearing), u their deformation.
+BearingResponse bearing_response(const Analysis& a, const model::BearingSpec& spec, const std::string& name,
+                                 double peak_abs_u_m);
 
 }  // namespace bridgepound::run

@@ -1,5 +1,6 @@
-// An elastic-perfectly-plastic spring from a mass to the ground (a yielding column, the
-// backfill's capacity): with the plastic offset x_p (a moving offset of the run), the
+// An elastic-perfectly-plastic spring from a mass to the ground (a yielding column, a
+// sliding bearing on a seat) or between two masses (a hinge's sliding bearing; x is then
+// x_dof - x_other): with the plastic offset x_p (a moving offset of the run), the
 // force is k (x - x_p) while |k (x - x_p)| < F_y. Its two bits are the yielding states:
 // bit 0 yielding in +x, bit 1 in -x (never both). Elastic, each bit's function is the
 // margin to yield in metres, F_y/k -+ (x - x_p); yielding, the force is the constant +-F_y
@@ -27,7 +28,7 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   const bool yielding = !((mask >> bit) & 1u);
   const double xy = s.yield_force_N / s.stiffness_N_per_m;
   if (!yielding) {
-    const double now = k.x(s.dof) - (positive ? xy : -xy);
+    const double now = k.x_at(s.dof) - k.x_at(s.other) - (positive ? xy : -xy);
     if (s.label >= 0) out.plastic_work_J[static_cast<std::size_t>(s.label)] += s.yield_force_N * std::abs(now - engine.offset(el.slot));
     engine.set_offset(el.slot, now);
   }
@@ -37,8 +38,8 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
   ev.t_s = t;
   ev.side = s.side;
   ev.kind = yielding ? EventKind::kYield : EventKind::kUnload;
-  ev.closing_speed_m_s = k.v(s.dof);
-  engine.event_ends(ev, s, s.dof, model::kGround, k);
+  ev.closing_speed_m_s = k.v_at(s.dof) - k.v_at(s.other);
+  engine.event_ends(ev, s, s.dof, s.other, k);
   out.events.push_back(ev);
   if (yielding) (void)Engine::engaged(s.label, out);
 }
@@ -46,10 +47,10 @@ void cross(Engine& engine, int bit, std::uint32_t& mask, Kinematics& k, double t
 double offset_now(const Engine& engine, int element, std::uint32_t mask, const Kinematics& k) {
   const LoweredElement& el = engine.element(element);
   const model::ElastoPlasticSpring& s = engine.model().plastic_springs[static_cast<std::size_t>(el.index)];
-  const double xy = s.yield_force_N / s.stiffness_N_per_m;
+  const double xy = s.yield_force_N / s.stiffness_N_per_m, x = k.x_at(s.dof) - k.x_at(s.other);
   switch (el.state(mask)) {
-    case 1: return k.x(s.dof) - xy;  // yielding in +x
-    case 2: return k.x(s.dof) + xy;  // ... in -x
+    case 1: return x - xy;  // yielding in +x
+    case 2: return x + xy;  // ... in -x
     default: return engine.offset(el.slot);
   }
 }
@@ -57,7 +58,7 @@ double offset_now(const Engine& engine, int element, std::uint32_t mask, const K
 std::uint32_t start(const Engine& engine, int element, const Kinematics& k) {
   const LoweredElement& el = engine.element(element);
   const model::ElastoPlasticSpring& s = engine.model().plastic_springs[static_cast<std::size_t>(el.index)];
-  const double force = s.stiffness_N_per_m * (k.x(s.dof) - engine.offset(el.slot));
+  const double force = s.stiffness_N_per_m * (k.x_at(s.dof) - k.x_at(s.other) - engine.offset(el.slot));
   if (std::abs(force) > s.yield_force_N * (1.0 + 1e-12))
     throw InputError({"", 0, "initial", fmt::format("{} N", force),
                       fmt::format("an elastic-plastic spring's initial force within its yield force, {} N",
@@ -75,26 +76,26 @@ void lower_elastoplastic_spring(const model::ElastoPlasticSpring& e, int index, 
   el.offset_now = offset_now, el.plastic_force_N = e.yield_force_N, el.label = e.label;
   const double xy = e.yield_force_N / e.stiffness_N_per_m;
   Link elastic;  // k (x - x_p)
-  elastic.a = e.dof, elastic.k_N_per_m = e.stiffness_N_per_m;
+  elastic.a = e.dof, elastic.b = e.other, elastic.k_N_per_m = e.stiffness_N_per_m;
   elastic.has_offset = true, elastic.offset_slot = el.slot, elastic.offset_scale = -1.0;
   el.links[0] = {elastic};
   for (int sign : {1, -1}) {  // yielding in +x (state 1) and -x (state 2): the force +-F_y
     Link y;
-    y.a = e.dof, y.force_N = sign * e.yield_force_N, y.stored_J = 0.5 * e.yield_force_N * xy;
+    y.a = e.dof, y.b = e.other, y.force_N = sign * e.yield_force_N, y.stored_J = 0.5 * e.yield_force_N * xy;
     el.links[sign > 0 ? 1 : 2] = {y};
   }
   el.start = start;
   for (int b = 0; b < 2; ++b) {
     SwitchDef& d = el.own[static_cast<std::size_t>(b)];
     SwitchForm& margin = d.form[0];
-    margin.a = e.dof, margin.has_g = true, margin.g_slot = el.slot, margin.g_scale = 1.0;
+    margin.a = e.dof, margin.b = e.other, margin.has_g = true, margin.g_slot = el.slot, margin.g_scale = 1.0;
     if (b == 0) {
       margin.shape = SwitchShape::kSeparation, margin.g_m = xy;  // (x_p + F_y/k) - x >= 0
     } else {
       margin.shape = SwitchShape::kStretch, margin.g_m = -xy;  // x - (x_p - F_y/k) >= 0
     }
     SwitchForm& loading = d.form[1];  // still moving into yield: +-x' >= 0
-    loading.shape = SwitchShape::kRate, loading.a = e.dof, loading.sign = b == 0 ? 1.0 : -1.0;
+    loading.shape = SwitchShape::kRate, loading.a = e.dof, loading.b = e.other, loading.sign = b == 0 ? 1.0 : -1.0;
     d.cross = cross;
   }
 }
