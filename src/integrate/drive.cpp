@@ -47,11 +47,10 @@ void Engine::drive(std::span<const double> path, DrivenPath& res) {
   const int nbits = static_cast<int>(low_.switches.size());
   double u_prev = path[0], f_prev = driven_force(mask, k);
   res.points.push_back({u_prev, f_prev, 0, false, EventKind::kClose});
-  auto advance = [&](double u, int index, bool event, EventKind kind) {
+  auto advance = [&](double u) {  // to u in the state as it is: the work on the way
     k.x(0) = u;
     const double f = driven_force(mask, k);
     res.work_J += 0.5 * (f + f_prev) * (u - u_prev);  // (the force is linear in u between points)
-    res.points.push_back({u, f, index, event, kind});
     u_prev = u, f_prev = f;
   };
   auto cross = [&](int bit, int index) {
@@ -90,11 +89,11 @@ void Engine::drive(std::span<const double> path, DrivenPath& res) {
       }
       if (first < 0) break;
       guard();
-      advance(from + at * (u1 - from), index, false, EventKind::kClose);
-      res.points.pop_back();  // (the crossing's own point is the event's, below)
-      cross(first, index);
+      advance(from + at * (u1 - from));
+      cross(first, index);  // (its point is the event's)
     }
-    advance(u1, index, false, EventKind::kClose);
+    advance(u1);
+    res.points.push_back({u1, f_prev, index, false, EventKind::kClose});
   }
   out.energy.strain_J = strain(mask, k.x);
   for (std::size_t e = 0; e < low_.elements.size(); ++e)  // (what the elements' ends make of it)
