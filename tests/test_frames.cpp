@@ -304,6 +304,10 @@ TEST(Frames, TheFileSaysWhatIsWrong) {
   has(error_of(replace_once(kTwoFrames, "restitution = 0.7", "restitution = 0.7\n[hinges.restrainer]\nstiffness = 1e7")),
       "hinges[1].restrainer.slack");
   has(error_of(std::string(kTwoFrames) + "[initial]\ndeck_velocity = 0.1\n"), "starts at rest");
+  // Names that would make another element's: each element's name is its own.
+  has(error_of(replace_once(kTwoFrames, "name = \"east\"", "name = \"abut_left\"")), "frames[2].name");
+  has(error_of(replace_once(kTwoFrames, "name = \"east\"", "name = \"bearing_right\"")), "\"bearing_right\" is taken");
+  has(error_of(replace_once(kTwoFrames, "[[hinges]]", "[[hinges]]\nname = \"west_pier\"")), "hinges[1].name");
   std::string seven = kTwoFrames;
   for (int i = 0; i < 5; ++i) seven = replace_once(seven, "[[hinges]]", "[[frames]]\nmass = 1e5\n[frames.pier]\nstiffness = 1e7\n[[hinges]]");
   has(error_of(seven), "at most 6 entries");

@@ -195,6 +195,29 @@ void read_frames(const Reader& r, const toml::table& root, model::BridgeSpec& b)
            fmt::format("one [[hinges]] entry between each two frames: {} for {} frames, {} given", frames.size() - 1,
                        frames.size(), hinges.size()));
   for (std::size_t i = 0; i < hinges.size(); ++i) read_hinge(r, *hinges[i], static_cast<int>(i), b, names);
+  // The names of the elements the frames and hinges make (events.csv's element column, the
+  // masses' history.csv columns, `hysteresis --element`) are each one element's.
+  std::set<std::string> taken = {"abutment_left", "abutment_right", "bearing_left", "bearing_right", "abut_left",
+                                 "abut_right", "pier"};
+  auto claim = [&](const std::string& name, const toml::table& t, const std::string& key) {
+    if (!taken.insert(name).second)
+      r.fail(t.get("name") ? t.get("name") : &t, key,
+             fmt::format("a name that makes no other element's name: \"{}\" is taken (abutment_left, abutment_right, "
+                         "bearing_left, bearing_right, abut_left, abut_right, pier, each frame's NAME and NAME_pier, "
+                         "each hinge's NAME, NAME_restrainer and NAME_bearing)",
+                         name));
+  };
+  for (std::size_t i = 0; i < b.frames.size() && frames.size() > 1; ++i) {
+    const std::string key = fmt::format("frames[{}].name", i + 1);
+    claim(b.frames[i].name, *frames[i], key);
+    claim(b.frames[i].name + "_pier", *frames[i], key);
+  }
+  for (std::size_t i = 0; i < b.hinges.size(); ++i) {
+    const std::string key = fmt::format("hinges[{}].name", i + 1);
+    claim(b.hinges[i].name, *hinges[i], key);
+    if (b.hinges[i].restrainer) claim(b.hinges[i].name + "_restrainer", *hinges[i], key);
+    if (b.hinges[i].bearing) claim(b.hinges[i].name + "_bearing", *hinges[i], key);
+  }
   if (b.frames.size() == 1) {  // the source study's bridge: [deck] and [pier]
     const model::FrameSpec f = b.frames.front();
     b.frames.clear();

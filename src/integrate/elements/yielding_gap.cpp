@@ -71,7 +71,7 @@ void cross_recovering(Engine& engine, int bit, std::uint32_t& mask, Kinematics& 
   } else if (state == 0) {
     ev.kind = EventKind::kOpen;
     to = engine.offset(el.slot) > Engine::kPositionTol ? 3 : 2;
-    if (to == 2) engine.set_offset(el.slot, 0.0);
+    if (to == 2 && engine.offset(el.slot) != 0.0) engine.set_offset(el.slot, 0.0);  // (a set within rounding)
   } else if (state == 1) {
     ev.kind = EventKind::kUnload, to = 0;
     const double now = u - g.gap_m - g.capacity_N / g.stiffness_N_per_m;
