@@ -96,6 +96,9 @@ std::vector<double> cycles(const std::string& list, double unit_m, int per_leg) 
   }
   if (amps.empty() || amps.size() > 1000)
     throw InputError({"command line", 0, "--amplitudes", list, "1 to 1000 amplitudes separated by commas"});
+  if (amps.size() * 4 * static_cast<std::size_t>(per_leg) + 1 > kMaxPathPoints)
+    throw InputError({"command line", 0, "--amplitudes", list,
+                      fmt::format("at most {} path points: fewer amplitudes or --points", kMaxPathPoints)});
   std::vector<double> u{0.0};
   for (const double a : amps)
     for (const double to : {a, 0.0, -a, 0.0}) {
@@ -110,6 +113,7 @@ struct Args {
   int per_leg = 50;
   bool force = false;
   std::vector<std::string> sets;
+  const CLI::Option* points = nullptr;  ///< (given or not)
 };
 
 int cmd_hysteresis(const Args& a) {
@@ -122,7 +126,7 @@ int cmd_hysteresis(const Args& a) {
   if (a.path.empty() == a.amplitudes.empty())
     throw InputError({"command line", 0, a.path.empty() ? "--path" : "--amplitudes", "",
                       "exactly one of --path FILE and --amplitudes LIST"});
-  if (!a.path.empty() && a.per_leg != 50)
+  if (!a.path.empty() && a.points->count() > 0)
     throw InputError({"command line", 0, "--points", std::to_string(a.per_leg),
                       "--points only with --amplitudes (a --path file gives its own points)"});
   if (a.per_leg < 1 || a.per_leg > 10000)
@@ -199,7 +203,7 @@ Subcommand add_hysteresis_command(CLI::App& app) {
   c->add_option("--path", a->path, "File of deformations u, one per line or separated by commas (# comments)");
   c->add_option("--amplitudes", a->amplitudes,
                 "Cycles 0 -> +A -> -A -> 0 at each amplitude in turn, e.g. \"0.5 in, 1 in, 2 in\"");
-  c->add_option("--points", a->per_leg, "Points per quarter cycle with --amplitudes (default 50)");
+  a->points = c->add_option("--points", a->per_leg, "Points per quarter cycle with --amplitudes (default 50)");
   c->add_option("--unit", a->unit, "Length unit of bare numbers in --path and --amplitudes, and of the figure (default m)");
   c->add_option("--set", a->sets, "Override any bridge-file key: KEY=VALUE (repeatable)")->type_name("KEY=VALUE");
   c->add_option("--out", a->out, "Results folder (default: a new folder named after the bridge file)");

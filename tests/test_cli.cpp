@@ -815,12 +815,17 @@ TEST_F(Cli, HysteresisPushesAnElementThroughCyclesAndRefusesWhatItCannotRead) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("5 path points"), std::string::npos) << r.out;
   input("bad.txt", "0\n1 in\n2 kip\n");
+  std::string thirty = "1";  // (30 cycles of 4 x 10,000 points: past 10^6)
+  for (int i = 1; i < 30; ++i) thirty += ", 1";
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"hysteresis", "frames.toml", "--element", "nope", "--amplitudes", "1 in", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "1", "--path", "path.txt", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--path", "bad.txt", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--path", "path.txt", "--points", "9", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--path", "path.txt", "--points", "50", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "1, 2, 3", "--points", "100000", "--out", "x"},
+        {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", thirty, "--points", "10000", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "-1 in", "--out", "x"},
         {"hysteresis", "frames.toml", "--element", "hinge", "--amplitudes", "1", "--unit", "kip", "--out", "x"}}) {
     r = run(bad);

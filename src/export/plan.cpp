@@ -573,7 +573,8 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
     add(p.header, "  gap. The closest, used here, is the plain damper (ViscoelasticGap), which may pull.");
   }
   hyperbolic_note(m, p.header);
-  if (kind == model::ModelKind::kGapSpring && (m.gaps.empty() || !m.gaps[0].hyperbolic()))
+  if (kind == model::ModelKind::kGapSpring &&
+      std::none_of(m.gaps.begin(), m.gaps.end(), [](const model::GapSpring& g) { return g.hyperbolic(); }))
     add(p.header, "- None in the model itself: ElasticPPGap with a yield force never reached is a linear spring behind a gap.");
   if (kind == model::ModelKind::kEquivalentDamper && m.damper == model::DamperVariant::kPlain)
     add(p.header, "- None in the model itself: ViscoelasticGap is the plain damper (spring + dashpot while closed).");
