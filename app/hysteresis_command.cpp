@@ -50,6 +50,18 @@ std::string trim(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
+/// Each non-empty item of a comma-separated list, trimmed, to f.
+template <class F>
+void each_item(const std::string& list, F&& f) {
+  for (std::size_t from = 0; from <= list.size();) {
+    std::size_t comma = list.find(',', from);
+    if (comma == std::string::npos) comma = list.size();
+    const std::string item = trim(list.substr(from, comma - from));
+    from = comma + 1;
+    if (!item.empty()) f(item);
+  }
+}
+
 /// The path file: deformations one per line or separated by commas, # comments.
 std::vector<double> read_path(const std::string& file, double unit_m) {
   const std::string text = core::read_input_file(file, limits::kStudyFileBytes, "--path", "the deformation path");
@@ -61,19 +73,13 @@ std::vector<double> read_path(const std::string& file, double unit_m) {
     std::string l = text.substr(pos, end - pos);
     pos = end + 1;
     if (const auto hash = l.find('#'); hash != std::string::npos) l.resize(hash);
-    std::size_t from = 0;
-    while (from <= l.size()) {
-      std::size_t comma = l.find(',', from);
-      if (comma == std::string::npos) comma = l.size();
-      const std::string item = trim(l.substr(from, comma - from));
-      from = comma + 1;
-      if (item.empty()) continue;
+    each_item(l, [&](const std::string& item) {
       if (u.size() >= kMaxPathPoints)
         throw InputError({file, line, "--path", item, fmt::format("at most {} points", kMaxPathPoints)});
       u.push_back(length_of(item, unit_m, file, line, "--path"));
       if (!(std::abs(u.back()) <= limits::kGap_m))
         throw InputError({file, line, "--path", item, fmt::format("a deformation within +-{} m", limits::kGap_m)});
-    }
+    });
   }
   if (u.size() < 2) throw InputError({file, 0, "--path", fmt::format("{} points", u.size()), "at least 2 points"});
   return u;
@@ -82,18 +88,12 @@ std::vector<double> read_path(const std::string& file, double unit_m) {
 /// Cycles 0 -> +A -> -A -> 0 at each amplitude in turn, `per_leg` points each quarter.
 std::vector<double> cycles(const std::string& list, double unit_m, int per_leg) {
   std::vector<double> amps;
-  std::size_t from = 0;
-  while (from <= list.size()) {
-    std::size_t comma = list.find(',', from);
-    if (comma == std::string::npos) comma = list.size();
-    const std::string item = trim(list.substr(from, comma - from));
-    from = comma + 1;
-    if (item.empty()) continue;
+  each_item(list, [&](const std::string& item) {
     const double a = length_of(item, unit_m, "command line", 0, "--amplitudes");
     if (!(a > 0.0 && a <= limits::kGap_m))
       throw InputError({"command line", 0, "--amplitudes", item, fmt::format("an amplitude > 0, at most {} m", limits::kGap_m)});
     amps.push_back(a);
-  }
+  });
   if (amps.empty() || amps.size() > 1000)
     throw InputError({"command line", 0, "--amplitudes", list, "1 to 1000 amplitudes separated by commas"});
   if (amps.size() * 4 * static_cast<std::size_t>(per_leg) + 1 > kMaxPathPoints)

@@ -75,6 +75,32 @@ TEST(Backfill, AFreeDeckYieldsItsFillAndLeavesAtTheClosedFormTimes) {
               r.gap_sets_m[0], s);
 }
 
+struct GeneralAndKernel {
+  bp::integrate::RunResult general, kernel;
+};
+
+/// The model under a 3 m/s2, 1.2 Hz sine for 8 s, exact at dt 0.005, tracking extremes: on
+/// the general path alone and with the recurrence kernels.
+GeneralAndKernel sine_runs(const bp::model::Model& m) {
+  bp::integrate::SolverSettings s;
+  s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
+  const auto g = sine(3.0, 1.2, 8.0, 0.005);
+  s.recurrence_kernel = false;
+  GeneralAndKernel r{bp::integrate::simulate(m, g, s), {}};
+  s.recurrence_kernel = true;
+  r.kernel = bp::integrate::simulate(m, g, s);
+  return r;
+}
+
+/// Every event of the general path on the kernels, of its kind and at its time to 1e-9 s.
+void expect_same_events(const bp::integrate::RunResult& general, const bp::integrate::RunResult& kernel) {
+  ASSERT_EQ(kernel.events.size(), general.events.size());
+  for (std::size_t i = 0; i < general.events.size(); ++i) {
+    EXPECT_EQ(kernel.events[i].kind, general.events[i].kind) << i;
+    EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9) << i;
+  }
+}
+
 TEST(Backfill, ItsSetIsKeptAsALargerGap) {
   // On an undamped pier the deck leaves the fill at g + s and swings back: it meets the fill
   // again where it left it only if the gap is now g + s, and then (the pier's energy
@@ -116,21 +142,11 @@ TEST(Backfill, WithoutDamageTheKernelAgreesWithTheGeneralPath) {
   // after it has recovered its whole set.
   auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0);
   m.gaps[0].recovers = true;
-  bp::integrate::SolverSettings s;
-  s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
-  const auto g = sine(3.0, 1.2, 8.0, 0.005);
-  s.recurrence_kernel = false;
-  const auto general = bp::integrate::simulate(m, g, s);
-  s.recurrence_kernel = true;
-  const auto kernel = bp::integrate::simulate(m, g, s);
+  const auto [general, kernel] = sine_runs(m);
   ASSERT_GT(general.energy.plastic_J, 0.0);
-  ASSERT_EQ(kernel.events.size(), general.events.size());
+  ASSERT_NO_FATAL_FAILURE(expect_same_events(general, kernel));
   int closes = 0;
-  for (std::size_t i = 0; i < general.events.size(); ++i) {
-    EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
-    EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
-    closes += general.events[i].kind == EventKind::kClose;
-  }
+  for (const auto& e : general.events) closes += e.kind == EventKind::kClose;
   EXPECT_GT(closes, 3);
   EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
   EXPECT_NEAR(kernel.energy.plastic_J, general.energy.plastic_J, 1e-9 * general.energy.plastic_J);
@@ -138,8 +154,7 @@ TEST(Backfill, WithoutDamageTheKernelAgreesWithTheGeneralPath) {
   EXPECT_LT(general.balance_error_rel, 1e-10);
   // The kept set's run differs: it is a different law.
   m.gaps[0].recovers = false;
-  const auto damage = bp::integrate::simulate(m, g, s);
-  EXPECT_NE(damage.events.size(), general.events.size());
+  EXPECT_NE(sine_runs(m).kernel.events.size(), general.events.size());
 }
 
 TEST(Backfill, AHyperbolicFillBalancesAndTheKernelAgreesWithTheGeneralPath) {
@@ -150,22 +165,12 @@ TEST(Backfill, AHyperbolicFillBalancesAndTheKernelAgreesWithTheGeneralPath) {
     auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0, c);
     const auto fit = bp::model::hyperbolic_fit(400.0, 0.7, 4.0);
     m.gaps[0].envelope_m = fit.d_m, m.gaps[0].envelope_N = fit.force_N, m.gaps[0].unload_stiffness_N_per_m = 600.0;
-    bp::integrate::SolverSettings s;
-    s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
-    const auto g = sine(3.0, 1.2, 8.0, 0.005);
-    s.recurrence_kernel = false;
-    const auto general = bp::integrate::simulate(m, g, s);
-    s.recurrence_kernel = true;
-    const auto kernel = bp::integrate::simulate(m, g, s);
+    const auto [general, kernel] = sine_runs(m);
     int unloads = 0, returns = 0;
     for (const auto& e : general.events) unloads += e.kind == EventKind::kUnload, returns += e.kind == EventKind::kYield;
     EXPECT_GT(unloads, 3);
     EXPECT_GT(returns, 1);
-    ASSERT_EQ(kernel.events.size(), general.events.size());
-    for (std::size_t i = 0; i < general.events.size(); ++i) {
-      EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
-      EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
-    }
+    ASSERT_NO_FATAL_FAILURE(expect_same_events(general, kernel));
     EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
     const double d = general.x_max_m.at(0) - 0.01;
     const double f = bp::model::envelope_force(m.gaps[0], d);
@@ -186,31 +191,21 @@ TEST(Backfill, TheKernelAndEveryIntegratorAgreeWithTheGeneralPath) {
   // A deck on its pier shaken by a sine into a yielding fill (with a model-3 damper too).
   for (double c : {0.0, 3.0}) {
     auto m = deck_into_backfill(40.0, 0.01, 400.0, 1.0, 0.0, c);
-    bp::integrate::SolverSettings s;
-    s.integrator = IntegratorKind::kExact, s.dt_s = 0.005, s.record_history = true, s.track_extremes = true;
-    const auto g = sine(3.0, 1.2, 8.0, 0.005);
-    s.recurrence_kernel = false;
-    const auto general = bp::integrate::simulate(m, g, s);
-    s.recurrence_kernel = true;
-    const auto kernel = bp::integrate::simulate(m, g, s);
+    const auto [general, kernel] = sine_runs(m);
     ASSERT_GT(general.energy.plastic_J, 0.0);
-    ASSERT_EQ(kernel.events.size(), general.events.size());
-    for (std::size_t i = 0; i < general.events.size(); ++i) {
-      EXPECT_EQ(kernel.events[i].kind, general.events[i].kind);
-      EXPECT_NEAR(kernel.events[i].t_s, general.events[i].t_s, 1e-9);
-    }
+    ASSERT_NO_FATAL_FAILURE(expect_same_events(general, kernel));
     EXPECT_GT(kernel.kernel_steps, kernel.steps / 2);
     EXPECT_NEAR(kernel.gap_sets_m[0], general.gap_sets_m[0], 1e-11);
     EXPECT_NEAR(kernel.energy.plastic_J, general.energy.plastic_J, 1e-9 * general.energy.plastic_J);
     EXPECT_LT(kernel.balance_error_rel, 1e-10);
     EXPECT_LT(general.balance_error_rel, 1e-10);
     for (auto integ : {IntegratorKind::kWilsonTheta, IntegratorKind::kNewmark}) {
-      s.integrator = integ, s.dt_s = 0.0005;
-      const auto r = bp::integrate::simulate(m, g, s);
+      bp::integrate::SolverSettings s;
+      s.integrator = integ, s.dt_s = 0.0005, s.record_history = true, s.track_extremes = true;
+      const auto r = bp::integrate::simulate(m, sine(3.0, 1.2, 8.0, 0.005), s);
       EXPECT_NEAR(r.gap_sets_m[0], general.gap_sets_m[0], 2e-3 * general.gap_sets_m[0]) << bp::model::integrator_name(integ);
       EXPECT_LT(r.balance_error_rel, 1e-4);
     }
-    s.integrator = IntegratorKind::kExact;
   }
 }
 
