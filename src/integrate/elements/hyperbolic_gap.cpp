@@ -41,19 +41,12 @@ struct Fill {
     while (j + 1 < segments() && d >= g.envelope_m[static_cast<std::size_t>(j + 1)]) ++j;
     return j;
   }
-  double slope(int j) const {
-    const auto i = static_cast<std::size_t>(j);
-    return (g.envelope_N[i + 1] - g.envelope_N[i]) / (g.envelope_m[i + 1] - g.envelope_m[i]);
-  }
   /// The envelope's strain energy in the ledger on segment j at d (see the file's head).
+  /// (Its link's: the segments before it are the link's stored_J.)
   double envelope_strain(int j, double d) const {
-    double e = 0.0;
-    for (int i = 0; i < j; ++i) {
-      const double h = g.envelope_m[static_cast<std::size_t>(i + 1)] - g.envelope_m[static_cast<std::size_t>(i)];
-      e += 0.5 * slope(i) * h * h;
-    }
+    const Link& l = el.links[kEnvelope + j].front();
     const double h = d - g.envelope_m[static_cast<std::size_t>(j)];
-    return e + 0.5 * slope(j) * h * h;
+    return l.stored_J + 0.5 * l.k_N_per_m * h * h;
   }
   double line_strain(double f) const { return 0.5 * f * f / g.unload_stiffness_N_per_m; }
 };
@@ -160,18 +153,16 @@ void lower_hyperbolic_gap(const model::GapSpring& e, int index, Lowering& out) {
   line.k_N_per_m = e.unload_stiffness_N_per_m;
   line.has_offset = true, line.offset_m = -e.gap_m, line.offset_slot = el.slot, line.offset_scale = -1.0;
   el.links[kLine] = {line};
+  double stored = 0.0;  // the segments before each: K_i h_i^2 / 2 summed
   for (int j = 0; j < segments; ++j) {  // F_j + K_j (d - d_j)
     const auto i = static_cast<std::size_t>(j);
     Link seg = base;
-    seg.k_N_per_m = (e.envelope_N[i + 1] - e.envelope_N[i]) / (e.envelope_m[i + 1] - e.envelope_m[i]);
+    const double h = e.envelope_m[i + 1] - e.envelope_m[i];
+    seg.k_N_per_m = (e.envelope_N[i + 1] - e.envelope_N[i]) / h;
     seg.has_offset = true, seg.offset_m = -(e.gap_m + e.envelope_m[i]);
     seg.force_N = e.envelope_N[i];
-    double stored = 0.0;  // the segments before it (Fill::envelope_strain)
-    for (std::size_t p = 0; p < i; ++p) {
-      const double h = e.envelope_m[p + 1] - e.envelope_m[p];
-      stored += 0.5 * (e.envelope_N[p + 1] - e.envelope_N[p]) / h * h * h;
-    }
     seg.stored_J = stored;
+    stored += 0.5 * seg.k_N_per_m * h * h;
     el.links[kEnvelope + j] = {seg};
   }
   const SwitchForm none = never();
