@@ -74,6 +74,7 @@ add_library(bridgepound
   src/motion/readers.cpp
   src/motion/builtin.cpp
   src/motion/spectrum.cpp
+  src/motion/suite.cpp
   src/fragility/fragility.cpp
   src/model/bridge_spec.cpp
   src/model/model.cpp
@@ -94,8 +95,10 @@ add_library(bridgepound
   src/run/frames_response.cpp
   src/calibrate/calibrate.cpp
   src/report/plot.cpp
+  src/report/statistics_figure.cpp
   src/study/study.cpp
   src/study/study_file.cpp
+  src/study/statistics.cpp
   src/study/journal.cpp
   src/report/paper.cpp
   src/report/paper_study.cpp

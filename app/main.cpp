@@ -38,6 +38,7 @@
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
+#include "bridgepound/motion/suite.hpp"
 #include "bridgepound/report/paper.hpp"
 #include "bridgepound/report/verify.hpp"
 #include "bridgepound/run/response.hpp"
@@ -337,10 +338,15 @@ int cmd_motion(const std::vector<std::string>& sources, const std::string& forma
   req.units = *u;
   if (spectrum) {
     std::vector<bp::motion::GroundMotion> records;
-    for (const auto& source : bp::cli::expand_sources(sources)) {
-      req.source = source;
-      records.push_back(bp::motion::read_motion(req));
-    }
+    for (const auto& source : sources)
+      for (const auto& r : bp::motion::expand_suite(source, "command line", 0, "SOURCE", bp::limits::kSuiteRecords)) {
+        req.source = r.source;
+        auto m = bp::motion::read_motion(req);
+        records.push_back(r.scale == 1.0 ? std::move(m) : bp::motion::prepare(std::move(m), r.scale, 0.0));
+        if (records.size() > bp::limits::kSuiteRecords)
+          throw bp::InputError({"command line", 0, "SOURCE", source,
+                                fmt::format("a suite of at most {} records", bp::limits::kSuiteRecords)});
+      }
     return bp::cli::write_spectrum(records, damping, out, force);
   }
   if (!out.empty() || force)
@@ -450,8 +456,9 @@ bp::cli::Subcommand add_motion(CLI::App& app) {
   auto* motion = app.add_subcommand("motion", "What a ground-motion record holds (dt, points, PGA, duration); "
                                               "without an argument, the list of built-in records");
   motion->add_option("SOURCE", a->sources,
-                     "A record file or builtin:NAME[?key=value&...]; with --spectrum several, or a folder of *.at2 "
-                     "records (a suite: its median spectrum too)");
+                     "A record file or builtin:NAME[?key=value&...]; with --spectrum several, a folder of *.at2 "
+                     "records, a glob ('records/*.at2') or a .suite file (lines PATH [SCALE]): a suite, its median "
+                     "spectrum too");
   motion->add_option("--format", a->format, "auto | at2 | two-column | single-column");
   motion->add_option("--units", a->units, "Units of files that do not say: g | m/s2 | cm/s2 (gal) | in/s2 | ft/s2");
   motion->add_option("--dt", a->dt, "Time step of a single-column file, s");

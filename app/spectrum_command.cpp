@@ -22,8 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::size_t kMaxSuite = 1000;
-
 bool builtin(const std::string& s) { return s.rfind("builtin:", 0) == 0; }
 
 std::string label(const motion::GroundMotion& r) {
@@ -40,29 +38,6 @@ void draw(report::Figure& f, const fs::path& dir, std::string& note) {
 }
 
 }  // namespace
-
-std::vector<std::string> expand_sources(const std::vector<std::string>& sources) {
-  std::vector<std::string> out;
-  for (const auto& s : sources) {
-    std::error_code ec;
-    if (!builtin(s) && fs::is_directory(s, ec)) {
-      std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(s, ec)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (ext == ".at2" && e.is_regular_file(ec)) found.push_back(e.path().string());
-      }
-      if (found.empty()) throw InputError({"command line", 0, "SOURCE", s, "a folder with *.at2 records in it"});
-      std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
-    } else {
-      out.push_back(s);
-    }
-    if (out.size() > kMaxSuite)
-      throw InputError({"command line", 0, "SOURCE", s, fmt::format("a suite of at most {} records", kMaxSuite)});
-  }
-  return out;
-}
 
 int write_spectrum(const std::vector<motion::GroundMotion>& records, double zeta, const std::string& out, bool force) {
   if (!(zeta >= 0.0 && zeta < 1.0))

@@ -13,7 +13,10 @@
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/io/outputs.hpp"
+#include "bridgepound/report/plot.hpp"
+#include "bridgepound/report/statistics_figure.hpp"
 #include "bridgepound/study/journal.hpp"
+#include "bridgepound/study/statistics.hpp"
 #include "bridgepound/study/study.hpp"
 #include "mpi_sweep.hpp"
 #include "signals.hpp"
@@ -132,11 +135,30 @@ int cmd_sweep(const std::string& version, const std::string& study_file, int job
 #endif
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bp::io::write_text(dir.staging() / "results.csv", csv);
+  // Over a suite: each point's spread across the records, and the peak's figure.
+  std::string statistics_note;
+  if (study.motions.size() > 1) {
+    const auto st = bp::study::statistics(csv);
+    bp::io::write_text(dir.staging() / "statistics.csv", st.csv());
+    statistics_note = fmt::format("\n  across its {} records: median, log-std, 16 and 84 % per point in {}/statistics.csv",
+                                  study.motions.size(), dir.target().string());
+    if (const auto f = bp::report::statistics_figure(
+            st, "peak_abs_displacement_m", "statistics",
+            fmt::format("Peak deck displacement over {} records: median and 16-84 % band", study.motions.size()))) {
+      if (bp::report::gnuplot_available()) {
+        bp::report::plot(*f, dir.staging());
+        statistics_note += " and statistics.png";
+      } else {
+        bp::report::write_plot_files(*f, dir.staging());
+        statistics_note += " (gnuplot was not found: statistics.gp and .dat, no PNG)";
+      }
+    }
+  }
   dir.commit();
   journal.remove();
   const auto n = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
-  fmt::print("sweep {}: {} analyses in {:.2f} s\n  results in {}/results.csv\n", study_file, n, seconds,
-             dir.target().string());
+  fmt::print("sweep {}: {} analyses in {:.2f} s\n  results in {}/results.csv{}\n", study_file, n, seconds,
+             dir.target().string(), statistics_note);
 #ifdef BRIDGEPOUND_WITH_MPI
   if (session)
     fmt::print("  {} MPI rank(s), {} thread(s) on rank 0; {} rows from the other ranks in {} chunks, gathered in "

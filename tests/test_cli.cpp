@@ -759,6 +759,37 @@ TEST_F(Cli, FragilityFitsAStripesFileAndRefusesOneWithoutAFit) {
 
 namespace {
 
+TEST_F(Cli, ASweepOverASuiteWritesItsStatistics) {
+  // Three records scaled to two PGAs: results.csv holds every case, statistics.csv each
+  // point's spread across the three, and statistics.png draws the median with its band.
+  write(work_ / "bridge.toml", bptest::replace_once(kBridge, "builtin:quiet?duration=1&dt=0.01", "builtin:synthetic"));
+  write(work_ / "three.suite", "builtin:synthetic\nbuiltin:synthetic?seed=7\nbuiltin:synthetic?seed=11\n");
+  write(work_ / "s.toml", R"(bridge = "bridge.toml"
+models = [1, 2]
+motions = ["three.suite"]
+duration = 3.0
+[intensity]
+measure = "pga"
+value = ["0.2 g", "0.4 g"]
+)");
+  auto r = run({"sweep", "s.toml", "--out", "out"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("across its 3 records"), std::string::npos) << r.out;
+  EXPECT_EQ(bptest::lines(work_ / "out" / "results.csv"), 1 + 3 * 2 * 2);
+  const std::string st = bptest::slurp(work_ / "out" / "statistics.csv");
+  EXPECT_EQ(st.substr(0, st.find('\n')), "model,pga_g,output,records,median,log_std,p16,p84");
+  EXPECT_NE(st.find("\ngap-spring,0.4,peak_abs_displacement_m,3,"), std::string::npos) << st;
+  EXPECT_TRUE(fs::exists(work_ / "out" / "statistics.gp"));
+  // A suite's own factors and [intensity] cannot both hold.
+  write(work_ / "scaled.suite", "builtin:synthetic 2\n");
+  write(work_ / "bad.toml", "bridge = \"bridge.toml\"\nmodels = [1]\nmotions = [\"scaled.suite\"]\n[intensity]\n"
+                            "measure = \"pga\"\nvalue = \"0.2 g\"\n");
+  r = run({"sweep", "bad.toml", "--out", "bad"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not both"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
 TEST_F(Cli, MotionSpectraOfASuiteGiveTheirMedian) {
   auto r = run({"motion", "builtin:synthetic", "builtin:synthetic?seed=7", "builtin:synthetic?seed=11", "--spectrum",
                 "--out", "suite"});

@@ -77,9 +77,9 @@ void zeta_vs_e(PaperContext& c) {
     if (ecd[i].reached) x3.push_back(es[i]), y3.push_back(100 * ecd[i].zeta_pier);
     for (const auto* z : {&ec[i], &wh[i], &ecd[i]}) unreached += !z->reached, multiple += z->roots > 1;
   }
-  f.series = {{c.el_centro().name, x1, y1, "linespoints", "", ""},
-              {c.whittier().name, x2, y2, "linespoints", "", ""},
-              {c.el_centro().name + ", 5 % pier damping", x3, y3, "linespoints", "2", ""}};
+  f.series = {{c.el_centro().name, x1, y1, "linespoints", "", "", {}},
+              {c.whittier().name, x2, y2, "linespoints", "", "", {}},
+              {c.el_centro().name + ", 5 % pier damping", x3, y3, "linespoints", "2", "", {}}};
   auto falls = [](const std::vector<double>& z) {
     int n = 0;
     for (std::size_t i = 1; i < z.size(); ++i) n += z[i] < z[i - 1];
@@ -117,8 +117,8 @@ void zeta_vs_stiffness(PaperContext& c) {
     if (!z[i].reached) continue;
     kk.push_back(ks[i]), zp.push_back(100 * z[i].zeta_pier), za.push_back(100 * z[i].zeta_abutment);
   }
-  f.series = {{"deck and pier basis (the paper's)", kk, zp, "linespoints", "", ""},
-              {"deck and abutment basis", kk, za, "linespoints", "2", ""}};
+  f.series = {{"deck and pier basis (the paper's)", kk, zp, "linespoints", "", "", {}},
+              {"deck and abutment basis", kk, za, "linespoints", "2", "", {}}};
   c.figure(f, "The equivalent damping ratio against abutment stiffness",
            fmt::format("On the paper's basis the ratio runs from {:.2f} % to {:.2f} % over k = {:.2g} to {:.2g} N/m "
                        "under this one record; unreached calibrations are left out (see the table).",
@@ -152,7 +152,7 @@ Range peak_vs(PaperContext& c, const std::string& name, const std::string& capti
   f.xlabel = xlabel;
   f.ylabel = "maximum deck displacement (mm)";
   f.logx = logx;
-  f.series = {{"model 1 (gap spring)", xs, p1, "linespoints", "", ""}, {"model 2 (impact, e = 0.6)", xs, p2, "linespoints", "", ""}};
+  f.series = {{"model 1 (gap spring)", xs, p1, "linespoints", "", "", {}}, {"model 2 (impact, e = 0.6)", xs, p2, "linespoints", "", "", {}}};
   const auto [lo, hi] = std::minmax_element(p2.begin(), p2.end());
   c.figure(f, caption,
            fmt::format("Model 2's peak ranges from {:.1f} mm (at {} = {:.3g}) to {:.1f} mm (at {:.3g}); model 1 {}.", *lo,

@@ -89,10 +89,10 @@ void several_frames(PaperContext& c) {
   fig.ylabel = "frame displacement (mm)";
   const Case& g = at(ModelKind::kGapSpring, true);
   const Case& i = at(ModelKind::kClassicalImpact, true);
-  fig.series = {{"frame 1, model 1 (gap springs)", g.t, g.x1, "lines", "2", "#1f77b4"},
-                {"frame 1, model 2 (impacts)", i.t, i.x1, "lines", "", "#1f77b4"},
-                {"frame 2, model 1", g.t, g.x2, "lines", "2", "#d62728"},
-                {"frame 2, model 2", i.t, i.x2, "lines", "", "#d62728"}};
+  fig.series = {{"frame 1, model 1 (gap springs)", g.t, g.x1, "lines", "2", "#1f77b4", {}},
+                {"frame 1, model 2 (impacts)", i.t, i.x1, "lines", "", "#1f77b4", {}},
+                {"frame 2, model 1", g.t, g.x2, "lines", "2", "#d62728", {}},
+                {"frame 2, model 2", i.t, i.x2, "lines", "", "#d62728", {}}};
   c.figure(fig, "Each frame's displacement, models 1 and 2, yielding bents",
            fmt::format("Model 2's peak over model 1's: frame 1 {:.3f}, frame 2 {:.3f} with yielding bents; {:.3f} and "
                        "{:.3f} with linear ones.",

@@ -97,9 +97,9 @@ void which_bridge(PaperContext& c) {
   for (const auto& s : sets)
     if (s.reached07 && s.reached04 && s.z07 > 0.0 && s.z04 > 0.0) x.push_back(100 * s.z07), y.push_back(100 * s.z04);
   for (const auto* s : matches) mx.push_back(100 * s->z07), my.push_back(100 * s->z04);
-  f.series = {{"parameter sets (both reached)", x, y, "points", "", "#999999"},
-              {"near the paper's (within a third of each)", mx, my, "points", "", "#d55e00"},
-              {"the paper: 3 % and 6 %", {3.0}, {6.0}, "points", "", "#000000"}};
+  f.series = {{"parameter sets (both reached)", x, y, "points", "", "#999999", {}},
+              {"near the paper's (within a third of each)", mx, my, "points", "", "#d55e00", {}},
+              {"the paper: 3 % and 6 %", {3.0}, {6.0}, "points", "", "#000000", {}}};
   const std::string sentence = fmt::format(
       "Over {} sets of abutment mass (0.05 to 0.5 of the deck's), abutment stiffness (5e7 to 1e9 N/m), gap (5 to 50 "
       "mm) and pier damping (0, 2 %, 5 %), {} calibrate at both e; {} within a third of the paper's 3 % and 6 % "

@@ -72,14 +72,14 @@ Envelopes histories(PaperContext& c, const std::string& name, int number, double
   const auto& t = m1.result.history.t_s;
   const auto d1 = deck_x(m1), d2 = deck_x(m2), de = deck_x(el);
   const std::string c1 = "#7b2cbf", c2 = "#009e73", c3 = "#e69f00";
-  f.series = {{"model 1 (gap spring)", t, d1, "lines", "", c1},
-              {"model 2 (impact, e = 0.6)", t, d2, "lines", "", c2},
-              {"model 1 envelope", t, envelope(d1, 1.0), "lines", "2", c1},
-              {"", t, envelope(d1, -1.0), "lines", "2", c1},
-              {"model 2 envelope (e = 0.6)", t, envelope(d2, 1.0), "lines", "2", c2},
-              {"", t, envelope(d2, -1.0), "lines", "2", c2},
-              {"model 2 envelope, e = 1 (no energy lost: the control)", t, envelope(de, 1.0), "lines", "4", c3},
-              {"", t, envelope(de, -1.0), "lines", "4", c3}};
+  f.series = {{"model 1 (gap spring)", t, d1, "lines", "", c1, {}},
+              {"model 2 (impact, e = 0.6)", t, d2, "lines", "", c2, {}},
+              {"model 1 envelope", t, envelope(d1, 1.0), "lines", "2", c1, {}},
+              {"", t, envelope(d1, -1.0), "lines", "2", c1, {}},
+              {"model 2 envelope (e = 0.6)", t, envelope(d2, 1.0), "lines", "2", c2, {}},
+              {"", t, envelope(d2, -1.0), "lines", "2", c2, {}},
+              {"model 2 envelope, e = 1 (no energy lost: the control)", t, envelope(de, 1.0), "lines", "4", c3, {}},
+              {"", t, envelope(de, -1.0), "lines", "4", c3, {}}};
   Envelopes e{m1.result.deck_peak_abs_x_m, m2.result.deck_peak_abs_x_m, el.result.deck_peak_abs_x_m};
   const std::string sentence = fmt::format(
       "The paper's figure {}: deck displacement envelopes of models 1 and 2 for {} abutment soil (e = 0.6, "
@@ -134,9 +134,9 @@ Sweep stiffness_sweep(PaperContext& c, const std::string& name, int number, cons
   f.xlabel = "abutment stiffness k (N/m)";
   f.ylabel = "maximum deck displacement (mm)";
   f.logx = true;
-  f.series = {{"model 1 (gap spring)", ks, scaled(p1, 1000), "linespoints", "", ""},
-              {"model 2 (impact, e = 0.6)", ks, scaled(p2, 1000), "linespoints", "", ""},
-              {"model 2, e = 1 (the control)", ks, scaled(pe, 1000), "linespoints", "2", ""}};
+  f.series = {{"model 1 (gap spring)", ks, scaled(p1, 1000), "linespoints", "", "", {}},
+              {"model 2 (impact, e = 0.6)", ks, scaled(p2, 1000), "linespoints", "", "", {}},
+              {"model 2, e = 1 (the control)", ks, scaled(pe, 1000), "linespoints", "2", "", {}}};
   Sweep s;
   for (std::size_t i = 0; i < ks.size(); ++i) {
     double& half = i < ks.size() / 2 ? s.soft : s.stiff;
@@ -251,11 +251,11 @@ Comparison assumed_and_calibrated(PaperContext& c, double e, double zeta, int fi
   fe.xlabel = "time t (s)";
   fe.ylabel = "deck energy E_{deck} (J)";
   fe.key = "top left";
-  fe.series = {{fmt::format("model 2 (impact, e = {})", e), h2.t_s, h2.deck_energy_J, "lines", "", "#009e73"},
+  fe.series = {{fmt::format("model 2 (impact, e = {})", e), h2.t_s, h2.deck_energy_J, "lines", "", "#009e73", {}},
                {fmt::format("model 3, the paper's {:g} % (c = {:.3g} N s/m)", 100 * zeta, c_assumed), ha.t_s,
-                ha.deck_energy_J, "lines", "2", "#d55e00"},
+                ha.deck_energy_J, "lines", "2", "#d55e00", {}},
                {fmt::format("model 3, calibrated (c = {:.3g} N s/m)", cal.c_eq_N_s_per_m), hc.t_s, hc.deck_energy_J,
-                "lines", "4", "#0072b2"}};
+                "lines", "4", "#0072b2", {}}};
   const std::string shown = fmt::format(
       "model 2 with e = {} against model 3 with the paper's assumed {:g} % damping on the deck-and-pier basis "
       "(\"evaluated from the assumed damping ratio based on the mass and stiffness properties of the middle mass\"), "

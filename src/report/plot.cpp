@@ -98,6 +98,9 @@ void validate(const Figure& figure) {
           "plot: series \"{}\" of figure \"{}\" has {} x values but {} y values",
           comment_text(s.title), figure.name, s.x.size(), s.y.size()));
     }
+    if (!s.y2.empty() && s.y2.size() != s.x.size())
+      throw std::invalid_argument(fmt::format("plot: the band \"{}\" of figure \"{}\" has {} x values but {} y2 values",
+                                              comment_text(s.title), figure.name, s.x.size(), s.y2.size()));
     check_fragment("style", s.style);
     check_fragment("dash", s.dash);
     check_fragment("color", s.color);
@@ -114,11 +117,15 @@ std::string dat_text(const Figure& figure) {
     out += '\n';
     // A block without a data row would merge with the next one and shift every later
     // index; an empty series keeps its place with one undefined point.
-    if (s.x.empty()) out += "NaN NaN\n";
+    if (s.x.empty()) out += s.y2.empty() ? "NaN NaN\n" : "NaN NaN NaN\n";
     for (std::size_t k = 0; k < s.x.size(); ++k) {
       append_number(out, s.x[k]);
       out += ' ';
       append_number(out, s.y[k]);
+      if (!s.y2.empty()) {
+        out += ' ';
+        append_number(out, s.y2[k]);
+      }
       out += '\n';
     }
   }
@@ -165,8 +172,11 @@ std::string gp_text(const Figure& figure) {
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
     const Series& s = figure.series[i];
     if (i > 0) out += ", \\\n     ";
-    out += fmt::format("{} index {} using 1:2 with {} lw 2", dat, i,
-                       s.style.empty() ? std::string("lines") : s.style);
+    if (!s.y2.empty())
+      out += fmt::format("{} index {} using 1:2:3 with filledcurves fs transparent solid 0.2 noborder", dat, i);
+    else
+      out += fmt::format("{} index {} using 1:2 with {} lw 2", dat, i,
+                         s.style.empty() ? std::string("lines") : s.style);
     if (!s.dash.empty()) out += fmt::format(" dt {}", s.dash);
     if (!s.color.empty()) out += fmt::format(" lc rgb {}", gp_string(s.color));
     out += s.title.empty() ? std::string(" notitle") : fmt::format(" title {}", gp_string(s.title));

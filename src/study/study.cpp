@@ -24,6 +24,8 @@
 #include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/io/bridge_file.hpp"
+#include "bridgepound/motion/spectrum.hpp"
+#include "bridgepound/run/response.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/units/units.hpp"
 #include "../core/parallel.hpp"
@@ -48,6 +50,7 @@ struct Prepared {
   const motion::GroundMotion* record = nullptr;  ///< as read
   const motion::GroundMotion* motion = nullptr;  ///< scaled and cut as the case asks
   integrate::SolverSettings settings;            ///< with the motion sampled on its step grid
+  double intensity_m_s2 = 0.0;                   ///< [intensity]: the record's own, as cut, before scaling
 };
 
 /// 64-bit FNV-1a, continued over more bytes.
@@ -67,6 +70,14 @@ struct PreparedStudy::Impl {
   std::map<std::string, motion::GroundMotion> records;
   std::map<std::tuple<const motion::GroundMotion*, double, double, double>, motion::GroundMotion> motions;
   std::map<std::pair<const motion::GroundMotion*, double>, std::vector<double>> grids;
+  /// [intensity]: each record's own measure, by (record, duration, pad, period).
+  std::map<std::tuple<const motion::GroundMotion*, double, double, double>, double> measures;
+  /// [intensity]: each record's smallest and largest factor, for the warning on factors far from 1.
+  struct Factors {
+    double low = 0.0, high = 0.0;
+    std::string cut;  ///< where the study cuts the record before its peak
+  };
+  std::map<std::string, Factors> factors;
   std::vector<std::string> warnings;
   std::uint64_t digest = 1469598103934665603ull;
   int jobs = 1;
@@ -74,6 +85,9 @@ struct PreparedStudy::Impl {
   /// in parallel), its record and motion, its step grid, its limits and the digest.
   void build_bridges(int jobs_asked);
   void read_motions();
+  /// The case's motion scale: its suite file's factor times the bridge's motion.scale, or
+  /// with [intensity] the target over the record's own measure.
+  void scale_to_intensity(const Case& c, Prepared& pc);
   void sample_grids();
   void check_runs_and_digest();
 };
@@ -152,6 +166,7 @@ void PreparedStudy::Impl::read_motions() {
   const Prepared* previous = nullptr;  // most cases ask for the motion the case before them did
   for (const Case& c : all) {
     Prepared& pc = prepared[c.index];
+    scale_to_intensity(c, pc);
     const auto& mr = pc.bridge.motion;
     if (previous) {
       const auto& pm = previous->bridge.motion;
@@ -183,6 +198,69 @@ void PreparedStudy::Impl::read_motions() {
     }
     pc.motion = &mt->second;
   }
+  // A factor far from 1 makes a record stand for an intensity its shape and duration were
+  // not recorded at (and a record cut short may hold little of its motion): said, not refused.
+  for (const auto& [source, f] : factors)
+    if (f.high > 10.0 || f.low < 0.1)
+      warnings.push_back(fmt::format(
+          "[intensity] scales {} by {:.3g}{}, beyond 0.1 to 10: the scaled record may not be like one recorded at "
+          "that intensity{}",
+          source, f.low, f.high > f.low ? fmt::format(" to {:.3g}", f.high) : std::string(), f.cut));
+}
+
+void PreparedStudy::Impl::scale_to_intensity(const Case& c, Prepared& pc) {
+  const Intensity& in = spec.intensity;
+  if (in.measure == IntensityMeasure::kNone) {
+    pc.bridge.motion_scale *= spec.motion_scales.empty() ? 1.0 : spec.motion_scales[c.motion];
+    return;
+  }
+  if (pc.bridge.motion_scale != 1.0) {
+    const std::string w = fmt::format(
+        "motion.scale = {} in {} has no effect in this study: [intensity] scales each record to its target",
+        pc.bridge.motion_scale, spec.bridge_file);
+    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+  }
+  const auto& mr = pc.bridge.motion;
+  const std::string key = fmt::format("{}\n{}\n{}\n{}", mr.source, static_cast<int>(mr.format),
+                                      static_cast<int>(mr.units), mr.dt_s);
+  auto it = records.find(key);
+  if (it == records.end()) it = records.emplace(key, run::read_record(pc.bridge)).first;
+  double period = 0.0;
+  if (in.measure == IntensityMeasure::kSa) {
+    period = in.period_s > 0.0 ? in.period_s : run::periods(pc.bridge, c.model).deck_on_pier_s;
+    if (!(period > 0.0))
+      throw InputError({spec.file, in.line, "intensity.period", "T1",
+                        "a period given in seconds: this case's deck has no pier stiffness, so no T1"});
+  }
+  const auto mkey = std::make_tuple(&it->second, pc.bridge.motion_duration_s, pc.bridge.motion_pad_s, period);
+  auto mt = measures.find(mkey);
+  if (mt == measures.end()) {
+    double own = 0.0;
+    try {
+      const auto cut = motion::prepare(it->second, 1.0, pc.bridge.motion_duration_s, pc.bridge.motion_pad_s);
+      own = in.measure == IntensityMeasure::kPga ? cut.pga_m_s2()
+                                                 : motion::response_spectrum(cut, in.damping, {period})[0].psa_m_s2;
+    } catch (const InputError& e) {
+      throw run::with_origin(pc.bridge, e);
+    }
+    if (!(own > 0.0))
+      throw InputError({spec.file, in.line, "intensity", it->second.source,
+                        "a record with some motion: this one's measure is 0, so no factor scales it to the target"});
+    mt = measures.emplace(mkey, own).first;
+  }
+  pc.intensity_m_s2 = mt->second;
+  pc.bridge.motion_scale = in.values_m_s2[c.intensity] / mt->second;
+  auto [ft, fresh] = factors.try_emplace(it->second.source, Factors{pc.bridge.motion_scale, pc.bridge.motion_scale, ""});
+  ft->second.low = std::min(ft->second.low, pc.bridge.motion_scale);
+  ft->second.high = std::max(ft->second.high, pc.bridge.motion_scale);
+  const double d = pc.bridge.motion_duration_s;
+  if (d > 0.0 && it->second.pga_time_s() > d)
+    ft->second.cut = fmt::format(" (its PGA is at t = {:.3g} s, after the first {:.3g} s the study runs)",
+                                 it->second.pga_time_s(), d);
+  if (!(pc.bridge.motion_scale <= limits::kScale))
+    throw InputError({spec.file, in.line, "intensity", it->second.source,
+                      fmt::format("a target the record reaches with a factor of at most {:g}; it needs {:g}",
+                                  limits::kScale, pc.bridge.motion_scale)});
 }
 
 void PreparedStudy::Impl::sample_grids() {
@@ -223,6 +301,8 @@ void PreparedStudy::Impl::check_runs_and_digest() {
       throw run::with_origin(pc.bridge, e);
     }
   }
+  // (a suite file's factors too: they are the study's, not the records')
+  m.digest = fnv(m.digest, spec.motion_scales.data(), spec.motion_scales.size() * sizeof(double));
   for (const auto& [key, r] : records) {
     m.digest = fnv(m.digest, key.data(), key.size());
     m.digest = fnv(m.digest, &r.dt_s, sizeof r.dt_s);
@@ -248,6 +328,9 @@ std::string run_study(PreparedStudy& p, const Options& options) {
   const std::vector<Case>& all = p.impl_->all;
   std::vector<Prepared>& prepared = p.impl_->prepared;
   const int jobs = p.impl_->jobs;
+  const bool intensity = s.intensity.measure != IntensityMeasure::kNone;
+  const bool suite_scales =
+      std::any_of(s.motion_scales.begin(), s.motion_scales.end(), [](double f) { return f != 1.0; });
   // Run in parallel; each case writes only its own row.
   std::vector<std::string> rows(all.size());
   std::vector<std::exception_ptr> errors(all.size());
@@ -292,6 +375,11 @@ std::string run_study(PreparedStudy& p, const Options& options) {
         }
         const auto& e = r.energy;
         std::string row = fmt::format("{},{},{}", i, csv_field(pc.record->source), model::model_name(c.model));
+        if (intensity)
+          row += fmt::format(",{},{}", s.intensity.values_m_s2[c.intensity] / units::kStandardGravity_m_s2,
+                             pc.bridge.motion_scale);
+        else if (suite_scales)
+          row += fmt::format(",{}", pc.bridge.motion_scale);
         for (std::size_t p = 0; p < s.vary.size(); ++p) {
           std::string v = s.vary[p].values[c.values[p]];
           if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
@@ -318,6 +406,8 @@ std::string run_study(PreparedStudy& p, const Options& options) {
     if (e) std::rethrow_exception(e);  // the first failing case, whatever the number of jobs
 
   std::string csv = "case,motion,model";
+  if (intensity) csv += s.intensity.measure == IntensityMeasure::kPga ? ",pga_g,scale" : ",sa_g,scale";
+  else if (suite_scales) csv += ",scale";
   for (const auto& p : s.vary) csv += "," + csv_field(p.key);
   csv += ",peak_abs_displacement_m,max_displacement_m,min_displacement_m,peak_time_s,closures_left,"
          "closures_right,impacts_left,impacts_right,input_J,impact_dissipated_J,deck_impact_loss_J,"

@@ -26,6 +26,7 @@
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/core/limits.hpp"
+#include "bridgepound/motion/suite.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
 #include "bridgepound/units/units.hpp"
@@ -185,11 +186,12 @@ namespace {
 /// The study's bridge, models, motions, duration and calibrate keys (and no unknown key).
 void read_basics(const toml::table& root, const std::string& name, const std::string& base_dir, StudySpec& s) {
   for (const auto& [k, v] : root) {
-    static const char* known[] = {"bridge", "models", "motions", "duration", "calibrate", "vary", "together", "set"};
+    static const char* known[] = {"bridge",   "models", "motions", "duration", "calibrate",
+                                  "intensity", "vary",  "together", "set"};
     if (std::find(std::begin(known), std::end(known), k.str()) == std::end(known))
       fail(name, &v, std::string(k.str()), "",
-           "unknown key in a study file; expected one of: bridge, models, motions, duration, calibrate, vary, "
-           "together, set");
+           "unknown key in a study file; expected one of: bridge, models, motions, duration, calibrate, intensity, "
+           "vary, together, set");
   }
   auto resolve = [&](const std::string& p) {
     if (p.rfind("builtin:", 0) == 0 || fs::path(p).is_absolute()) return p;
@@ -217,8 +219,16 @@ void read_basics(const toml::table& root, const std::string& name, const std::st
     const auto* arr = mt->as_array();
     if (!arr || arr->empty()) fail(name, mt, "motions", value_text(*mt), "expected a list of record paths or builtin:NAME");
     for (const auto& m : *arr) {
-      if (!m.as_string()) fail(name, &m, "motions", value_text(m), "expected a path or builtin:NAME (string)");
-      s.motions.push_back(resolve(m.as_string()->get()));
+      if (!m.as_string())
+        fail(name, &m, "motions", value_text(m), "expected a path, a folder, a glob, a .suite file or builtin:NAME");
+      // A folder, a glob or a suite file is its records, each a motion of the study.
+      for (auto& r : motion::expand_suite(resolve(m.as_string()->get()), name, line_of(m), "motions",
+                                          limits::kSuiteRecords)) {
+        s.motions.push_back(std::move(r.source));
+        s.motion_scales.push_back(r.scale);
+      }
+      if (s.motions.size() > limits::kSuiteRecords)
+        fail(name, &m, "motions", value_text(m), fmt::format("at most {} records in all", limits::kSuiteRecords));
     }
   }
   if (const toml::node* d = root.get("duration")) {
@@ -241,6 +251,90 @@ void read_basics(const toml::table& root, const std::string& name, const std::st
     if (s.calibrate && std::find(s.models.begin(), s.models.end(), model::ModelKind::kEquivalentDamper) == s.models.end())
       fail(name, c, "calibrate", "true", "a calibration per case gives model 3's damper: add 3 to models");
   }
+}
+
+/// [intensity]: the measure, its targets (a value, a list or a range, each with a unit of
+/// acceleration), and for Sa the period and damping.
+void read_intensity(const toml::table& root, const std::string& name, StudySpec& s) {
+  const toml::node* in = root.get("intensity");
+  if (!in) return;
+  const auto* t = in->as_table();
+  if (!t) fail(name, in, "intensity", value_text(*in), "expected a table [intensity]");
+  Intensity& it = s.intensity;
+  it.line = line_of(*in);
+  for (const auto& [k, v] : *t)
+    if (k.str() != "measure" && k.str() != "value" && k.str() != "period" && k.str() != "damping")
+      fail(name, &v, "intensity." + std::string(k.str()), value_text(v),
+           "unknown key in [intensity]; expected measure, value, period (sa) and damping (sa)");
+  const toml::node* me = t->get("measure");
+  const std::string measure = me && me->as_string() ? me->as_string()->get() : "";
+  if (measure == "pga") it.measure = IntensityMeasure::kPga;
+  else if (measure == "sa") it.measure = IntensityMeasure::kSa;
+  else fail(name, me ? me : in, "intensity.measure", me ? value_text(*me) : "", "expected \"pga\" or \"sa\"");
+  const toml::node* va = t->get("value");
+  if (!va) fail(name, in, "intensity.value", "", "missing: the target, e.g. value = \"0.4 g\" (or a list, a range)");
+  Parameter p;
+  p.key = "intensity.value";
+  if (const auto* arr = va->as_array()) {
+    if (arr->empty()) fail(name, va, "intensity.value", "[]", "expected at least one value");
+    for (const auto& x : *arr) p.values.push_back(x.as_string() ? x.as_string()->get() : value_text(x));
+  } else if (const auto* range = va->as_table()) {
+    read_range(name, "intensity.value", *range, p);
+    for (auto& v : p.values)
+      if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) v = v.substr(1, v.size() - 2);
+  } else {
+    p.values.push_back(va->as_string() ? va->as_string()->get() : value_text(*va));
+  }
+  for (const auto& v : p.values) {
+    double a = 0.0;
+    // A bare number could be meant in g or in m/s2: the unit is asked for.
+    if (v.find_first_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ/") == std::string::npos ||
+        v.find_first_not_of("0123456789.+-eE ") == std::string::npos)
+      fail(name, va, "intensity.value", v, "an acceleration with its unit, e.g. \"0.4 g\" or \"3.9 m/s2\" (a bare number could be either)");
+    try {
+      a = units::parse_si(v, units::kAcceleration);
+    } catch (const std::invalid_argument& e) {
+      fail(name, va, "intensity.value", v, std::string("an acceleration with its unit, e.g. \"0.4 g\": ") + e.what());
+    }
+    if (!(a > 0.0) || !std::isfinite(a) || a > 1e4)
+      fail(name, va, "intensity.value", v, "an acceleration > 0 and at most 1e4 m/s2");
+    it.values_m_s2.push_back(a);
+  }
+  const toml::node* pe = t->get("period");
+  const toml::node* da = t->get("damping");
+  if (it.measure == IntensityMeasure::kPga && (pe || da))
+    fail(name, pe ? pe : da, pe ? "intensity.period" : "intensity.damping", value_text(pe ? *pe : *da),
+         "period and damping go with measure = \"sa\" (a PGA has neither)");
+  if (pe) {
+    const std::string text = pe->as_string() ? pe->as_string()->get() : value_text(*pe);
+    if (text != "T1") {
+      double v = -1.0;
+      if (auto f = pe->as_floating_point()) v = f->get();
+      else if (auto i = pe->as_integer()) v = static_cast<double>(i->get());
+      else {
+        try {
+          v = units::parse_si(text, units::kTime);
+        } catch (const std::invalid_argument&) {
+        }
+      }
+      if (!(v > 0.0) || !(v <= 100.0))
+        fail(name, pe, "intensity.period", text, "\"T1\" (the deck on its pier) or a period > 0 and <= 100 s");
+      it.period_s = v;
+    }
+  }
+  if (da) {
+    double v = -1.0;
+    if (auto f = da->as_floating_point()) v = f->get();
+    else if (auto i = da->as_integer()) v = static_cast<double>(i->get());
+    if (!(v >= 0.0 && v < 1.0)) fail(name, da, "intensity.damping", value_text(*da), "a damping ratio in [0, 1)");
+    it.damping = v;
+  }
+  for (std::size_t i = 0; i < s.motion_scales.size(); ++i)
+    if (s.motion_scales[i] != 1.0)
+      fail(name, in, "intensity", "",
+           fmt::format("a suite's own scale factors (here {} for {}) or [intensity], not both: [intensity] "
+                       "scales every record to its target",
+                       s.motion_scales[i], s.motions[i]));
 }
 
 /// [vary], [[together]] and [set]: the varied parameters by dimension, in the order they
@@ -327,14 +421,22 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
   StudySpec s;
   s.file = name;
   read_basics(root, name, base_dir, s);
+  read_intensity(root, name, s);
   read_parameters(root, name, s);
+  if (s.intensity.measure != IntensityMeasure::kNone) {
+    for (const auto& p : s.vary)
+      if (p.key == "motion.scale") fail(name, root.get("vary"), "vary.motion.scale", "", "motion.scale or [intensity], not both: [intensity] scales each record");
+    for (const auto& [k, v] : s.set)
+      if (k == "motion.scale") fail(name, root.get("set"), "set.motion.scale", v, "motion.scale or [intensity], not both: [intensity] scales each record");
+  }
   // sweep builds every case before it runs one: the product must be of a size it can hold.
-  double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size()));
+  double product = static_cast<double>(s.models.size()) * static_cast<double>(std::max<std::size_t>(1, s.motions.size())) *
+                   static_cast<double>(std::max<std::size_t>(1, s.intensity.values_m_s2.size()));
   for (std::size_t i = 0; i < s.vary.size(); ++i)
     if (i == 0 || s.vary[i].dimension != s.vary[i - 1].dimension) product *= static_cast<double>(s.vary[i].values.size());
   if (product > kMaxCases)
     fail(name, root.get("vary"), "vary", "",
-         fmt::format("at most {} cases (motions x the values of each varied key x models); this study has {:.0f}",
+         fmt::format("at most {} cases (motions x intensities x the values of each varied key x models); this study has {:.0f}",
                      kMaxCases, product));
   return s;
 }
@@ -353,11 +455,13 @@ std::vector<Case> cases(const StudySpec& s) {
   for (std::size_t i = 0; i < s.vary.size(); ++i)
     if (i == 0 || s.vary[i].dimension != s.vary[i - 1].dimension) first.push_back(i), size.push_back(s.vary[i].values.size());
   std::vector<std::size_t> idx(first.size(), 0), values(s.vary.size(), 0);
-  for (std::size_t m = 0; m < nm; ++m) {
+  const std::size_t ni = std::max<std::size_t>(1, s.intensity.values_m_s2.size());
+  for (std::size_t m = 0; m < nm; ++m)
+  for (std::size_t in = 0; in < ni; ++in) {
     std::fill(idx.begin(), idx.end(), 0);
     while (true) {
       for (std::size_t i = 0; i < s.vary.size(); ++i) values[i] = idx[s.vary[i].dimension];
-      for (auto kind : s.models) out.push_back({out.size(), m, values, kind});
+      for (auto kind : s.models) out.push_back({out.size(), m, in, values, kind});
       // Odometer: the last dimension varies fastest.
       int d = static_cast<int>(idx.size()) - 1;
       while (d >= 0 && ++idx[d] == size[d]) idx[d--] = 0;

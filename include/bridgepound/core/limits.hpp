@@ -25,6 +25,10 @@ inline constexpr double kHistoryRows = 2e7;
 /// Calibration: points of the bracketing scan, restitutions of one `calibrate --restitution`.
 inline constexpr int kScanPoints = 10000;
 inline constexpr int kRestitutions = 1000;
+/// Records of one suite (a study's motions, `motion --spectrum`'s sources), and the bytes
+/// of a suite file.
+inline constexpr std::size_t kSuiteRecords = 1000;
+inline constexpr std::uintmax_t kSuiteFileBytes = std::uintmax_t{1} << 20;
 /// Threads of one process (--jobs).
 inline constexpr int kJobs = 1024;
 /// Cases of one study (each case's bridge is built before any runs).

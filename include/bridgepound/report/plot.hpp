@@ -17,6 +17,9 @@ struct Series {
   std::string style = "lines";      ///< gnuplot style: "lines", "linespoints", "points"
   std::string dash;                 ///< optional gnuplot dashtype, e.g. "2" or "(10,5)"
   std::string color;                ///< optional, e.g. "#1f77b4"; empty: gnuplot's next colour
+  /// Optional: a band between y and y2 (as long as x), drawn filled and pale in `color`
+  /// (a 16-84 % band); `style` is then unused.
+  std::vector<double> y2;
 };
 
 struct Figure {

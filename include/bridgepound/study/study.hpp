@@ -5,7 +5,8 @@
 ///
 ///   bridge = "two-span-overcrossing.toml"        # relative to the study file
 ///   models = [1, 2]                              # or names; 3 needs calibrate or a damper
-///   motions = ["builtin:synthetic", "records/elcentro.at2"]
+///   motions = ["builtin:synthetic", "records/elcentro.at2"]   # or a suite: "records/",
+///                                                # "records/*.at2", "far-field.suite" (motion/suite.hpp)
 ///   duration = 10.0                              # optional, s (motion.duration)
 ///   calibrate = false                            # a calibration of model 3 per case
 ///   [vary]                                       # any bridge key: a list, or a range
@@ -17,6 +18,10 @@
 ///   "abutments.right.gap" = [0.03, 0.02, 0.01]
 ///   [set]                                        # fixed overrides of any bridge key
 ///   "analysis.dt" = 0.005
+///   [intensity]                                  # every record scaled to a common intensity
+///   measure = "sa"                               # "pga", or "sa": 5 %-damped pseudo-acceleration
+///   value = "0.4 g"                              # or a list or a range: the stripes of an IDA
+///   period = "T1"                                # sa: the bridge's deck-on-pier period, or "0.6 s"
 
 #include <atomic>
 #include <functional>
@@ -38,11 +43,25 @@ struct Parameter {
   std::size_t dimension = 0;
 };
 
+/// A study's records scaled to a common intensity: each case's record (cut and padded as
+/// the case asks) by target / its own measure, so the motion the case runs has the target
+/// intensity exactly. The targets are a dimension of the product, just inside the motions.
+enum class IntensityMeasure { kNone, kPga, kSa };
+struct Intensity {
+  IntensityMeasure measure = IntensityMeasure::kNone;
+  std::vector<double> values_m_s2;  ///< the targets
+  double period_s = 0.0;            ///< kSa: 0 for each case's deck-on-pier period T1
+  double damping = 0.05;            ///< kSa: the oscillator's damping ratio
+  long line = 0;                    ///< where [intensity] is, for messages
+};
+
 struct StudySpec {
   std::string file;
   std::string bridge_file;                 ///< resolved against the study file's folder
   std::vector<model::ModelKind> models;
   std::vector<std::string> motions;        ///< sources, paths resolved against the study file
+  std::vector<double> motion_scales;       ///< each motion's factor from its suite file (else 1)
+  Intensity intensity;                     ///< kNone: the records as the bridge scales them
   double duration_s = 0.0;                 ///< 0: the bridge file's
   bool calibrate = false;
   std::vector<Parameter> vary;             ///< in file order
@@ -57,12 +76,14 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
 struct Case {
   std::size_t index = 0;
   std::size_t motion = 0;
+  std::size_t intensity = 0;        ///< index into Intensity::values_m_s2 (0 without)
   std::vector<std::size_t> values;  ///< one index per varied parameter
   model::ModelKind model = model::ModelKind::kGapSpring;
 };
 
-/// Every case, in the order of results.csv: motions outermost, then the dimensions ([vary]
-/// keys and [[together]] groups) in file order (the first varies slowest), then the models.
+/// Every case, in the order of results.csv: motions outermost, then the intensities, then
+/// the dimensions ([vary] keys and [[together]] groups) in file order (the first varies
+/// slowest), then the models.
 std::vector<Case> cases(const StudySpec& s);
 
 struct Options {
