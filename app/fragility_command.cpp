@@ -30,8 +30,14 @@ int cmd_fragility(const std::string& file, const std::string& out, bool force) {
 
   nlohmann::json j;
   j["method"] = "lognormal, binomial maximum likelihood over the stripes (Baker 2015), as probit regression";
-  j["theta"] = fit.theta;
+  j["median"] = fit.theta;  // theta: the intensity of a 50 % probability
   j["beta"] = fit.beta;
+  // 95 % intervals from the standard errors (the likelihood's curvature): ln theta and beta
+  // each normal about its estimate.
+  constexpr double kZ95 = 1.959963984540054;
+  j["median_ci95"] = {fit.theta * std::exp(-kZ95 * fit.se_ln_theta), fit.theta * std::exp(kZ95 * fit.se_ln_theta)};
+  j["beta_ci95"] = {fit.beta - kZ95 * fit.se_beta, fit.beta + kZ95 * fit.se_beta};
+  j["theta"] = fit.theta;
   j["se_ln_theta"] = fit.se_ln_theta;
   j["se_beta"] = fit.se_beta;
   j["log_likelihood"] = fit.log_likelihood;

@@ -172,9 +172,7 @@ int cmd_hysteresis(const Args& a) {
   io::write_text(dir.staging() / "hysteresis.json", j.dump(2) + "\n");
   report::Figure f;
   f.name = "hysteresis";
-  std::string shown;  // (gnuplot's enhanced text would take an underscore for a subscript)
-  for (const char c : a.element) shown += c == '_' ? std::string("\\_") : std::string(1, c);
-  f.title = fmt::format("{}: {} events, {:.4g} J dissipated", shown, res.events, res.plastic_J);
+  f.title = fmt::format("{}: {} events, {:.4g} J dissipated", report::literal(a.element), res.events, res.plastic_J);
   f.key = "top left";
   f.xlabel = fmt::format("deformation u ({})", a.unit);
   f.ylabel = "force (kN)";

@@ -34,6 +34,7 @@
 #include "subcommand.hpp"
 #include "sweep_command.hpp"
 #include "run_summary.hpp"
+#include "sensitivity_command.hpp"
 #include "warnings.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/io/outputs.hpp"
@@ -521,6 +522,7 @@ int main(int argc, char** argv) {
   commands.emplace_back([contacts_cmd] { return static_cast<bool>(contacts_cmd); }, [contacts_cmd] { return contacts_cmd(); });
   commands.push_back(bp::cli::add_fragility_command(app));
   commands.push_back(bp::cli::add_hysteresis_command(app));
+  commands.push_back(bp::cli::add_sensitivity_command(app, kVersion));
 
   try {
     app.parse(argc, argv);

@@ -15,6 +15,7 @@
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/model/model.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
+#include "bridgepound/study/sensitivity.hpp"
 #include "bridgepound/study/study.hpp"
 
 namespace {
@@ -144,6 +145,36 @@ void BM_Sweep(benchmark::State& state) {
   state.SetLabel(std::to_string(state.range(0)) + " thread(s)");
 }
 BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// A sensitivity study of 100,000 model-2 analyses (issue 24's target: under 30 s on two
+/// cores): three factors (gap, backfill stiffness, restitution), N = 20,000, so N (k + 2) =
+/// 100,000 analyses of 10 s of El Centro at dt = 0.005, built, run on 2 threads and reduced
+/// to indices with 1,000 bootstrap resamples. One iteration (it takes seconds).
+void BM_Sensitivity100k(benchmark::State& state) {
+  const std::string bridge = std::string(BRIDGEPOUND_SOURCE_DIR) + "/examples/two-span-overcrossing.toml";
+  const std::string path = std::string(BRIDGEPOUND_SHARED_MOTIONS) + "/elcentro-1940-ns-peer-i-elc180.at2";
+  const std::string motion = std::filesystem::exists(path) ? path : "builtin:synthetic";
+  const auto study = bp::study::parse_study(
+      "bridge = \"" + bridge + "\"\nmodels = [2]\nmotions = [\"" + motion + "\"]\nduration = 10.0\n[vary]\n"
+      "\"abutments.gap\" = { linear = [\"0.5 in\", \"3 in\"], points = 2 }\n"
+      "\"abutments.stiffness\" = { log = [3e7, 6.5e8], points = 2 }\n"
+      "\"abutments.restitution\" = { linear = [0.2, 1.0], points = 2 }\n[set]\n\"analysis.dt\" = 0.005\n",
+      "bench-sensitivity.toml", ".");
+  bp::study::SensitivityOptions o;
+  o.samples = 20000;
+  bp::study::Options run;
+  run.jobs = 2;
+  for (auto _ : state) {
+    const auto d = bp::study::sensitivity_design(study, o);
+    bp::study::PreparedStudy p(d.spec, run.jobs);
+    const auto f = bp::study::design_outputs(d, o, bp::study::run_study(p, run));
+    benchmark::DoNotOptimize(bp::study::sobol_indices(f, d.factors.size(), d.n, o.bootstrap).variance);
+  }
+  state.counters["analyses_per_s"] = benchmark::Counter(100000.0 * static_cast<double>(state.iterations()),
+                                                        benchmark::Counter::kIsRate);
+  state.SetLabel(motion == path ? "El Centro, 2 threads" : "builtin:synthetic (no ../shared), 2 threads");
+}
+BENCHMARK(BM_Sensitivity100k)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// history.csv's writer alone: the rows of a model-2 analysis with history (10 s at dt
 /// 0.0005, 20 001 rows of 16 columns, El Centro's values), written again and again to a

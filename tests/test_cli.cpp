@@ -740,7 +740,13 @@ TEST_F(Cli, FragilityFitsAStripesFileAndRefusesOneWithoutAFit) {
   EXPECT_NE(r.out.find("theta = 0.427662"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(bptest::slurp(work_ / "fit" / "fragility.json"));
   EXPECT_NEAR(j["theta"].get<double>(), 0.4276618, 1e-6);
+  EXPECT_EQ(j["median"].get<double>(), j["theta"].get<double>());
   EXPECT_NEAR(j["beta"].get<double>(), 0.4171590, 1e-6);
+  // The intervals: ln theta +- 1.96 se about ln theta, beta +- 1.96 se.
+  const double m = j["median"].get<double>(), se = j["se_ln_theta"].get<double>();
+  EXPECT_NEAR(std::log(j["median_ci95"][1].get<double>() / m), 1.959964 * se, 1e-6 * se);
+  EXPECT_NEAR(std::log(m / j["median_ci95"][0].get<double>()), 1.959964 * se, 1e-6 * se);
+  EXPECT_NEAR(j["beta_ci95"][1].get<double>() - j["beta"].get<double>(), 1.959964 * j["se_beta"].get<double>(), 1e-9);
   EXPECT_EQ(j["stripes"].size(), 8u);
   EXPECT_TRUE(fs::exists(work_ / "fit" / "fragility.csv"));
   input("separated.csv", "0.1,10,0\n0.2,10,0\n0.5,10,10\n");
@@ -788,6 +794,38 @@ value = ["0.2 g", "0.4 g"]
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not both"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
+TEST_F(Cli, SensitivityWritesItsIndicesAndRefusesWhatItCannotGive) {
+  write(work_ / "bridge.toml", bptest::replace_once(kBridge, "builtin:quiet?duration=1&dt=0.01", "builtin:synthetic"));
+  write(work_ / "s.toml", R"(bridge = "bridge.toml"
+models = [1, 2]
+duration = 3.0
+[vary]
+"abutments.gap" = { linear = ["0.5 in", "2 in"], points = 2 }
+"abutments.restitution" = [0.4, 0.8]
+)");
+  auto r = run({"sensitivity", "s.toml", "--samples", "64", "--output", "impact_effect", "--out", "sens"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("512 analyses (N = 64, 2 factors)"), std::string::npos) << r.out;
+  const std::string csv = bptest::slurp(work_ / "sens" / "sensitivity.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "parameter,first_order,total,first_order_low,first_order_high,total_low,total_high");
+  EXPECT_EQ(bptest::lines(work_ / "sens" / "sensitivity.csv"), 3);
+  EXPECT_NE(csv.find("\nabutments.restitution,"), std::string::npos);
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "sens" / "sensitivity.json"));
+  EXPECT_EQ(j["analyses"].get<int>(), 512);
+  EXPECT_TRUE(fs::exists(work_ / "sens" / "samples.csv"));
+  // Several models and no --model; an output results.csv has not; a model the study lacks.
+  r = run({"sensitivity", "s.toml", "--samples", "8", "--out", "x"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+  r = run({"sensitivity", "s.toml", "--samples", "8", "--model", "2", "--output", "peak_speed", "--out", "y"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--output"), std::string::npos) << r.err;
+  r = run({"sensitivity", "s.toml", "--samples", "8", "--model", "3", "--out", "z"});
+  EXPECT_EQ(r.status, 2);
+  for (const char* d : {"x", "y", "z"}) EXPECT_FALSE(fs::exists(work_ / d)) << d;
 }
 
 TEST_F(Cli, MotionSpectraOfASuiteGiveTheirMedian) {

@@ -124,6 +124,42 @@ TEST(MpiSweep, OneAndTwoRanksWriteTheResultsOfOneProcessByteForByte) {
   }
 }
 
+TEST(MpiSweep, SuiteAndSensitivityStudiesOverTwoRanksAreThoseOfOneProcess) {
+  // An IDA over a suite (three records, four stripes) and a sensitivity study (its design's
+  // 4,096 analyses), each over two ranks: every file of results the same bytes as from one
+  // process.
+  Folder d("suite");
+  {
+    std::ofstream s(d.path / "ida.toml");
+    s << "bridge = \"" << BRIDGEPOUND_SOURCE_DIR << "/examples/two-span-overcrossing.toml\"\nmodels = [1, 2]\n"
+      << "motions = [\"builtin:synthetic\", \"builtin:synthetic?seed=5\", \"builtin:synthetic?seed=9\"]\n"
+      << "duration = 20.0\n[intensity]\nmeasure = \"sa\"\nvalue = { linear = [\"0.1 g\", \"1 g\"], points = 4 }\n"
+      << "[vary]\n\"abutments.restitution\" = { linear = [0.3, 0.9], points = 10 }\n"
+      << "[set]\n\"analysis.dt\" = 0.002\n";
+  }
+  write_study(d.path / "sens.toml", 2, 2, "", 10.0);
+  ASSERT_EQ(run({kCli, "sweep", "ida.toml", "--out", "ida1", "--jobs", "2"}, d.path).status, 0);
+  const Exit ida = run(mpirun(2, {"sweep", "ida.toml", "--out", "ida2"}), d.path);
+  ASSERT_EQ(ida.status, 0) << ida.err;
+  EXPECT_EQ(ida.out.find(" 0 rows from the other ranks"), std::string::npos) << ida.out;
+  for (const char* f : {"results.csv", "statistics.csv"})
+    EXPECT_EQ(bptest::slurp(d.path / "ida2" / f), bptest::slurp(d.path / "ida1" / f)) << f;
+  const std::vector<std::string> sens = {"sensitivity", "sens.toml", "--samples", "512", "--model", "2"};
+  auto with = [&](std::vector<std::string> a, const std::string& out) {
+    a.push_back("--out"), a.push_back(out);
+    return a;
+  };
+  auto one = with(sens, "sens1");
+  one.insert(one.begin(), kCli);
+  ASSERT_EQ(run(one, d.path).status, 0);
+  const Exit two = run(mpirun(2, with(sens, "sens2")), d.path);
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_NE(two.out.find("2 MPI rank(s)"), std::string::npos) << two.out;
+  for (const char* f : {"sensitivity.csv", "samples.csv"})
+    EXPECT_EQ(bptest::slurp(d.path / "sens2" / f), bptest::slurp(d.path / "sens1" / f)) << f;
+  EXPECT_EQ(count(bptest::slurp(d.path / "sens1" / "samples.csv"), "\n"), 1 + 512 * 4);
+}
+
 TEST(MpiSweep, ARankKilledPartWayLosesNoFinishedCaseAndResumeCompletes) {
   Folder d("killed");
   // 400 cases of about 2 ms each, so that rank 0 is still at work when mpirun ends it.

@@ -151,7 +151,19 @@ std::string gp_text(const Figure& figure) {
   line(fmt::format("set xlabel {}", gp_string(figure.xlabel)));
   line(fmt::format("set ylabel {}", gp_string(figure.ylabel)));
   line("set grid");
-  line("set mxtics");
+  if (!figure.xtic_labels.empty()) {
+    std::string tics;
+    for (std::size_t i = 0; i < figure.xtic_labels.size(); ++i)
+      tics += fmt::format("{}{} {}", i ? ", " : "", gp_string(figure.xtic_labels[i]), i + 1);
+    line(fmt::format("set xtics ({}) rotate by -20", tics));
+    line(fmt::format("set xrange [0.4:{}]", static_cast<double>(figure.xtic_labels.size()) + 0.6));
+  } else {
+    line("set mxtics");
+  }
+  if (figure.box_width > 0.0) {
+    line(fmt::format("set boxwidth {} absolute", figure.box_width));
+    line("set style fill solid 0.6 border -1");
+  }
   line("set mytics");
   if (figure.key.empty() || figure.key == "off" || figure.key == "none") {
     line("unset key");
@@ -350,6 +362,12 @@ fs::path plot(const Figure& figure, const fs::path& dir) {
     throw fail("plot: gnuplot ran " + script.string() + " but made no " + png.string());
   }
   return png;
+}
+
+std::string literal(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '_' || c == '^' ? std::string("\\") + c : std::string(1, c);
+  return out;
 }
 
 }  // namespace bridgepound::report

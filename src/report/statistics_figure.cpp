@@ -27,9 +27,7 @@ std::string label(const std::string& column, const std::string& unit) {
   if (column == "pga_g") return "PGA (g)";
   if (column == "sa_g") return "Sa, pseudo-spectral acceleration (g)";
   if (column == "peak_abs_displacement_m") return "peak deck displacement (m)";
-  std::string shown;
-  for (const char c : column) shown += c == '_' ? std::string("\\_") : std::string(1, c);
-  return unit.empty() ? shown : fmt::format("{} ({})", shown, unit);
+  return unit.empty() ? literal(column) : fmt::format("{} ({})", literal(column), unit);
 }
 
 }  // namespace

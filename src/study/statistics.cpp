@@ -8,37 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "csv_text.hpp"
+
 namespace bridgepound::study {
 
 namespace {
-
-/// One CSV line's fields (fields in double quotes may hold commas and doubled quotes).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 bool is_output(const std::string& c) {
   static const char* outputs[] = {"peak_abs_displacement_m", "max_displacement_m", "min_displacement_m",

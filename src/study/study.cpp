@@ -30,6 +30,7 @@
 #include "bridgepound/units/units.hpp"
 #include "../core/parallel.hpp"
 #include "../io/toml_input.hpp"
+#include "csv_text.hpp"
 #include "toml_text.hpp"
 
 namespace bridgepound::study {
@@ -37,13 +38,6 @@ namespace bridgepound::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 struct Prepared {
   model::BridgeSpec bridge;
@@ -318,6 +312,19 @@ const std::vector<std::string>& PreparedStudy::warnings() const { return impl_->
 const std::string& PreparedStudy::bridge_text() const { return impl_->bridge_text; }
 std::string PreparedStudy::records_digest() const { return fmt::format("{:016x}", impl_->digest); }
 
+std::vector<std::string> output_columns(bool calibrate) {
+  std::vector<std::string> out = {"peak_abs_displacement_m", "max_displacement_m", "min_displacement_m",
+                                  "peak_time_s", "closures_left", "closures_right", "impacts_left",
+                                  "impacts_right", "input_J", "impact_dissipated_J", "deck_impact_loss_J",
+                                  "equivalent_damper_J", "damping_J", "balance_error_rel"};
+  if (calibrate)
+    for (const char* c : {"c_eq_N_s_m", "zeta_deck_on_abutment", "zeta_deck_on_pier", "zeta_deck_on_pier_and_abutment",
+                          "calibration_reached", "target_deck_loss_J", "agreement_peak_ratio",
+                          "agreement_rms_error_rel", "agreement_correlation"})
+      out.push_back(c);
+  return out;
+}
+
 std::string run_study(const StudySpec& s, const Options& options) {
   PreparedStudy p(s, options.jobs);
   return run_study(p, options);
@@ -409,13 +416,7 @@ std::string run_study(PreparedStudy& p, const Options& options) {
   if (intensity) csv += s.intensity.measure == IntensityMeasure::kPga ? ",pga_g,scale" : ",sa_g,scale";
   else if (suite_scales) csv += ",scale";
   for (const auto& p : s.vary) csv += "," + csv_field(p.key);
-  csv += ",peak_abs_displacement_m,max_displacement_m,min_displacement_m,peak_time_s,closures_left,"
-         "closures_right,impacts_left,impacts_right,input_J,impact_dissipated_J,deck_impact_loss_J,"
-         "equivalent_damper_J,damping_J,balance_error_rel";
-  if (s.calibrate)
-    csv += ",c_eq_N_s_m,zeta_deck_on_abutment,zeta_deck_on_pier,zeta_deck_on_pier_and_abutment,"
-           "calibration_reached,target_deck_loss_J,agreement_peak_ratio,agreement_rms_error_rel,"
-           "agreement_correlation";
+  for (const auto& c : output_columns(s.calibrate)) csv += "," + c;
   csv += "\n";
   for (const auto& r : rows) csv += r;
   return csv;

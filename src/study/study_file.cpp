@@ -149,6 +149,7 @@ void read_range(const std::string& file, const std::string& key, const toml::tab
   if (lg && !std::isnormal(b / a))
     fail(file, ends, "vary." + key, value_text(*ends),
          "ends whose ratio b / a is a finite, non-zero number (at most about 1e308)");
+  p.range = Parameter::Range{lg != nullptr, a, b, unit};
   for (long i = 0; i < n; ++i) {
     const double f = static_cast<double>(i) / static_cast<double>(n - 1);
     const double v = i == n - 1 ? b : lg ? a * std::pow(b / a, f) : a + (b - a) * f;
@@ -448,6 +449,7 @@ StudySpec load_study(const std::string& path) {
 }
 
 std::vector<Case> cases(const StudySpec& s) {
+  if (!s.explicit_cases.empty()) return s.explicit_cases;
   std::vector<Case> out;
   const std::size_t nm = std::max<std::size_t>(1, s.motions.size());
   // The dimensions: each one's first parameter and its number of values.

@@ -33,7 +33,15 @@ struct Figure {
   int width_px = 960;
   int height_px = 560;
   std::vector<Series> series;
+  /// Optional: a bar chart's categories, labelling x = 1, 2, ... (the x axis then shows
+  /// these instead of numbers), and the width of its bars (a Series style "boxes").
+  std::vector<std::string> xtic_labels;
+  double box_width = 0.0;
 };
+
+/// `text` shown as written in a title, label or key: gnuplot's enhanced text would take an
+/// underscore for a subscript (and ^ for a superscript).
+std::string literal(const std::string& text);
 
 /// True where a `gnuplot` with the pngcairo terminal can be run.
 bool gnuplot_available();

@@ -27,6 +27,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,23 @@ struct Parameter {
   /// Its dimension of the product: a [vary] key has one of its own, the keys of a
   /// [[together]] group share one (and have as many values). Ascending in StudySpec::vary.
   std::size_t dimension = 0;
+  /// Where the values came from a range (log = [a, b] or linear = [a, b]): its ends in
+  /// `unit` (empty: SI), so a sensitivity study can sample between them.
+  struct Range {
+    bool log = false;
+    double a = 0.0, b = 0.0;
+    std::string unit;
+  };
+  std::optional<Range> range;
+};
+
+/// One analysis of the product: indices into motions, vary values, models.
+struct Case {
+  std::size_t index = 0;
+  std::size_t motion = 0;
+  std::size_t intensity = 0;        ///< index into Intensity::values_m_s2 (0 without)
+  std::vector<std::size_t> values;  ///< one index per varied parameter
+  model::ModelKind model = model::ModelKind::kGapSpring;
 };
 
 /// A study's records scaled to a common intensity: each case's record (cut and padded as
@@ -66,22 +84,17 @@ struct StudySpec {
   bool calibrate = false;
   std::vector<Parameter> vary;             ///< in file order
   std::vector<std::pair<std::string, std::string>> set;  ///< fixed overrides KEY, VALUE
+  /// Not from a file: the cases to run, instead of the product (a sensitivity study's
+  /// samples, study/sensitivity.hpp); each Case::values indexes its parameter's values.
+  std::vector<Case> explicit_cases;
 };
 
 /// Reads and checks a study file; InputError with file, line and key otherwise.
 StudySpec load_study(const std::string& path);
 StudySpec parse_study(const std::string& text, const std::string& name, const std::string& base_dir);
 
-/// One analysis of the product: indices into motions, vary values, models.
-struct Case {
-  std::size_t index = 0;
-  std::size_t motion = 0;
-  std::size_t intensity = 0;        ///< index into Intensity::values_m_s2 (0 without)
-  std::vector<std::size_t> values;  ///< one index per varied parameter
-  model::ModelKind model = model::ModelKind::kGapSpring;
-};
 
-/// Every case, in the order of results.csv: motions outermost, then the intensities, then
+/// Every case, in the order of results.csv (StudySpec::explicit_cases where given): motions outermost, then the intensities, then
 /// the dimensions ([vary] keys and [[together]] groups) in file order (the first varies
 /// slowest), then the models.
 std::vector<Case> cases(const StudySpec& s);
@@ -127,6 +140,11 @@ class PreparedStudy {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The output columns of results.csv, in order (after the case's own: case, motion, model,
+/// intensity and scale where the study has them, the varied keys); with the calibration's
+/// where `calibrate`.
+std::vector<std::string> output_columns(bool calibrate);
 
 /// Runs a prepared study (once: its cases' bridges are freed as they finish) and returns
 /// results.csv's text. Throws NumericalError as an analysis does, and Interrupted where a
