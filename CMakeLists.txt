@@ -100,6 +100,7 @@ add_library(bridgepound
   src/study/study_file.cpp
   src/study/statistics.cpp
   src/study/sensitivity.cpp
+  src/study/ida.cpp
   src/study/journal.cpp
   src/report/paper.cpp
   src/report/paper_study.cpp
@@ -140,7 +141,7 @@ target_link_libraries(bridgepound
 # multiply-add contraction in the code that draws it.
 set_source_files_properties(src/motion/builtin.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
-add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp app/sensitivity_command.cpp
+add_executable(bridgepound_cli app/main.cpp app/export_command.cpp app/contacts_command.cpp app/sweep_command.cpp app/sensitivity_command.cpp app/ida_fragility_command.cpp
                app/spectrum_command.cpp app/fragility_command.cpp app/hysteresis_command.cpp
                app/signals.cpp app/run_summary.cpp)
 set_target_properties(bridgepound_cli PROPERTIES OUTPUT_NAME bridgepound)

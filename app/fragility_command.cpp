@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bridgepound/core/error.hpp"
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/fragility/fragility.hpp"
 #include "bridgepound/io/outputs.hpp"
 #include "bridgepound/report/plot.hpp"
+#include "ida_fragility_command.hpp"
 
 namespace bridgepound::cli {
 
@@ -95,17 +97,33 @@ int cmd_fragility(const std::string& file, const std::string& out, bool force) {
 
 Subcommand add_fragility_command(CLI::App& app) {
   struct Args {
-    std::string file, out;
+    std::string file, out, seat_width;
+    int jobs = 0;
     bool force = false;
   };
   auto a = std::make_shared<Args>();
-  auto* c = app.add_subcommand("fragility", "A lognormal fragility curve fitted by maximum likelihood to stripes: "
-                                            "a CSV of intensity,count,failures");
-  c->add_option("DATA", a->file, "CSV file: intensity,count,failures per line (a header line and # comments allowed)")
+  auto* c = app.add_subcommand("fragility", "Lognormal fragility curves fitted by maximum likelihood to stripes: a CSV "
+                                            "of intensity,count,failures; or an IDA (a study with [intensity] stripes, "
+                                            "or a sweep's results.csv of one): a curve per model and limit state "
+                                            "(contact, unseating)");
+  c->add_option("DATA", a->file,
+                "CSV file: intensity,count,failures per line (a header line and # comments allowed); or a study "
+                "(.toml) with [intensity] stripes; or a sweep's results.csv of such a study")
       ->required();
+  c->add_option("--seat-width", a->seat_width,
+                "IDA: the seat width both abutments' unseating is checked against (default: the bridge's "
+                "abutments.seat_width), e.g. \"12 in\"");
+  c->add_option("--jobs,-j", a->jobs, "IDA study: parallel jobs (default: every core)");
   c->add_option("--out", a->out, "Results folder (default: a new folder named after the file)");
   c->add_flag("--force", a->force, "Replace an existing results folder given with --out");
-  return {c, [a] { return cmd_fragility(a->file, a->out, a->force); }};
+  return {c, [a] {
+            if (is_ida_input(a->file)) return cmd_ida_fragility(a->file, a->seat_width, a->jobs, a->out, a->force);
+            if (!a->seat_width.empty() || a->jobs != 0)
+              throw InputError({"command line", 0, a->seat_width.empty() ? "--jobs" : "--seat-width",
+                                a->seat_width.empty() ? std::to_string(a->jobs) : a->seat_width,
+                                "an IDA's option (a study or a sweep's results.csv), not a stripes file's"});
+            return cmd_fragility(a->file, a->out, a->force);
+          }};
 }
 
 }  // namespace bridgepound::cli

@@ -828,6 +828,41 @@ duration = 3.0
   for (const char* d : {"x", "y", "z"}) EXPECT_FALSE(fs::exists(work_ / d)) << d;
 }
 
+TEST_F(Cli, FragilityOfAnIdaStudyFitsEachModelAndLimitState) {
+  write(work_ / "bridge.toml", bptest::replace_once(kBridge, "builtin:quiet?duration=1&dt=0.01", "builtin:synthetic"));
+  write(work_ / "ida.toml", R"(bridge = "bridge.toml"
+models = [1, 2]
+motions = ["builtin:synthetic", "builtin:synthetic?seed=2", "builtin:synthetic?seed=3", "builtin:synthetic?seed=4"]
+duration = 4.0
+[intensity]
+measure = "pga"
+value = { linear = ["0.05 g", "1 g"], points = 6 }
+)");
+  auto r = run({"fragility", "ida.toml", "--seat-width", "2 in", "--out", "f"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("over 6 stripes of PGA (g)"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(bptest::slurp(work_ / "f" / "fragility.json"));
+  ASSERT_EQ(j["curves"].size(), 4u) << "contact and unseating for models 1 and 2";
+  EXPECT_EQ(j["curves"][1]["limit_state"], "unseating");
+  EXPECT_EQ(j["curves"][1]["stripes"].size(), 6u);
+  EXPECT_EQ(j["seat_width_left_m"].get<double>(), 0.0508);
+  EXPECT_EQ(bptest::lines(work_ / "f" / "results.csv"), 1 + 4 * 6 * 2);
+  // The same from the sweep's results.csv.
+  ASSERT_EQ(run({"sweep", "ida.toml", "--out", "s"}).status, 0);
+  r = run({"fragility", "s/results.csv", "--seat-width", "2 in", "--out", "g"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(bptest::slurp(work_ / "g" / "stripes.csv"), bptest::slurp(work_ / "f" / "stripes.csv"));
+  // A study that varies a key, or has one stripe; an IDA option given a stripes file.
+  write(work_ / "vary.toml", bptest::slurp(work_ / "ida.toml") + "[vary]\n\"abutments.gap\" = [0.01, 0.02]\n");
+  r = run({"fragility", "vary.toml", "--out", "v"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("intensity only"), std::string::npos) << r.err;
+  input("stripes.csv", "0.1,10,1\n0.2,10,5\n0.4,10,9\n");
+  r = run({"fragility", "stripes.csv", "--seat-width", "2 in", "--out", "w"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--seat-width"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, MotionSpectraOfASuiteGiveTheirMedian) {
   auto r = run({"motion", "builtin:synthetic", "builtin:synthetic?seed=7", "builtin:synthetic?seed=11", "--spectrum",
                 "--out", "suite"});
