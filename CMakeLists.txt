@@ -106,6 +106,7 @@ add_library(bridgepound
   src/report/paper_study.cpp
   src/report/paper_beyond.cpp
   src/report/paper_inverse.cpp
+  src/report/paper_suite.cpp
   src/export/opensees.cpp
   src/export/plan.cpp
   src/export/frames_plan.cpp

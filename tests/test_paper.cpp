@@ -1,6 +1,8 @@
 // bridgepound paper: every figure of the study is produced with its data, script and a
 // sentence, and the report says plainly which records stood in.
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -50,8 +52,10 @@ TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
   bp::report::PaperOptions o;
   o.figures = false;  // data and scripts only: the PNG path is tested in Plot.*
   o.inverse_study = false;
+  o.suite_samples = 128;  // (the suite's part with the stand-ins, its Sobol indices on a small sample)
   const auto r = bp::report::run_paper(o, d);
   EXPECT_EQ(r.el_centro_source.rfind("builtin:synthetic", 0), 0u);
+  EXPECT_NE(bptest::slurp(d / "report.md").find("over 11 records (synthetic stand-ins"), std::string::npos);
   // Two stand-ins are two different records, each named as a stand-in wherever it appears.
   EXPECT_EQ(r.whittier_source.rfind("builtin:synthetic?seed=", 0), 0u) << r.whittier_source;
   const std::string md = bptest::slurp(d / "report.md");
@@ -59,7 +63,7 @@ TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
   ASSERT_GE(r.figures.size(), 12u);
   EXPECT_NE(md.find("## A bridge of two frames"), std::string::npos);
   for (const char* fig : {"fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
-                          "fig14", "fig15", "fig17"}) {
+                          "fig14", "fig15", "fig17", "fig18", "fig19", "fig20", "fig21", "fig22"}) {
     bool found = false;
     for (const auto& f : r.figures) {
       if (f.name.rfind(fig, 0) != 0) continue;
@@ -88,6 +92,7 @@ TEST(Paper, FiguresFourToElevenAreThePapersOneToOne) {
   o.motions_dir = BRIDGEPOUND_SHARED_MOTIONS;  // (stand-ins where absent: the names still say which record)
   o.figures = false;
   o.inverse_study = false;
+  o.suite_study = false;
   const auto r = bp::report::run_paper(o, d);
   std::map<std::string, const bp::report::PaperFigure*> by_number;
   for (const auto& f : r.figures) by_number[f.name.substr(0, 5)] = &f;
@@ -130,11 +135,21 @@ TEST(Paper, WithTheSharedRecordsNamesThem) {
   bp::report::PaperOptions o;
   o.motions_dir = motions;
   o.figures = bp::report::gnuplot_available();
+  o.suite_samples = 512;  // (the suite's Sobol indices on a smaller sample than the report's)
   const auto r = bp::report::run_paper(o, d);
   EXPECT_NE(r.el_centro_source.find("elcentro-1940"), std::string::npos);
   EXPECT_NE(r.whittier_source.find("whittier-1987"), std::string::npos);
   const std::string md = bptest::slurp(d / "report.md");
   EXPECT_EQ(md.find("A real record was not found"), std::string::npos);
+  // The study the paper asked for: every record of the folder, the design chart's table
+  // over them, the damper's limits and the fragility with and without the impacts.
+  std::size_t records = 0;
+  for (const auto& e : fs::directory_iterator(motions)) records += e.path().extension() == ".at2";
+  EXPECT_NE(md.find(fmt::format("over {} records (every *.at2 of the records' folder)", records)), std::string::npos);
+  EXPECT_NE(md.find(fmt::format(" of {} | ", records)), std::string::npos) << "each row: reached n of the records";
+  for (const char* s : {"| e | reached | median zeta (%) |", "| e | recommended zeta (%) |", "| abutment mass / deck mass |",
+                        "| model 2 (impacts) |", "(ii and iii, over a suite)"})
+    EXPECT_NE(md.find(s), std::string::npos) << s;
   if (o.figures) {
     for (const auto& f : r.figures) EXPECT_GT(fs::file_size(d / (f.name + ".png")), 1000u) << f.name;
   }

@@ -200,6 +200,7 @@ PaperResult run_paper(const PaperOptions& options, const fs::path& dir) {
   detail::study_as_published(c);
   detail::beyond_the_study(c);
   detail::several_frames(c);
+  if (options.suite_study) detail::study_it_asked_for(c);
   if (options.inverse_study) detail::which_bridge(c);
   c.write_report(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return c.result();

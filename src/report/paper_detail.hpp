@@ -54,6 +54,9 @@ class PaperContext {
   const PaperRecord& el_centro() const { return el_centro_; }
   const PaperRecord& whittier() const { return whittier_; }
   const std::filesystem::path& dir() const { return dir_; }
+  /// The records' folder (--motions; may be empty or missing).
+  const std::filesystem::path& motions_dir() const { return options_.motions_dir; }
+  const PaperOptions& options() const { return options_; }
   int threads() const { return threads_; }
   int analyses() const { return analyses_; }
 
@@ -80,6 +83,9 @@ class PaperContext {
 void study_as_published(PaperContext& c);
 /// The parametric studies the paper's conclusions ask for, with the exact integrator.
 void beyond_the_study(PaperContext& c);
+/// The study the paper asked for (paper_suite.cpp): the example bridge over a suite of
+/// records at one Sa(T1): the damper's distribution and limits, Sobol indices, fragility.
+void study_it_asked_for(PaperContext& c);
 /// Which parameter sets calibrate near the paper's 3 % and 6 %, and how fragile that is.
 void which_bridge(PaperContext& c);
 /// The source study's question asked of a bridge of two frames (paper_frames.cpp): how

@@ -18,6 +18,10 @@ struct PaperOptions {
   /// The inverse study (which bridge calibrates near the paper's 3 % and 6 %); false leaves
   /// it out (quicker, for tests of the other parts).
   bool inverse_study = true;
+  /// The study the paper asked for (a suite of records): false leaves it out (tests); and the
+  /// base sample of its Sobol indices (N (k + 2) = 7 N points, two models each).
+  bool suite_study = true;
+  std::size_t suite_samples = 4096;
 };
 
 struct PaperFigure {
