@@ -109,6 +109,7 @@ add_library(bridgepound
   src/report/paper_suite.cpp
   src/export/opensees.cpp
   src/export/plan.cpp
+  src/export/contact_laws.cpp
   src/export/frames_plan.cpp
   src/export/python_writer.cpp
   src/export/tcl_writer.cpp

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/export/opensees.hpp"
 #include "bridgepound/io/bridge_file.hpp"
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 struct ExportCommand::State {
   CLI::App* opensees = nullptr;
   std::string version;
-  std::string bridge, model, calibration, out, contact_stiffness;
+  std::string bridge, model, calibration, out, contact_stiffness, contact, penetration;
   bool python = false;
   AnalysisOptions analysis;  // options that map to bridge-file keys, as for `run`
   std::vector<io::Override> overrides() const { return analysis.overrides(); }
@@ -52,6 +53,18 @@ int ExportCommand::operator()() const {
     }
     if (!(options.contact_stiffness_N_per_m > 0.0))
       throw InputError({"command line", 0, "--contact-stiffness", s.contact_stiffness, "expected a stiffness > 0"});
+  }
+  if (!s.contact.empty()) options.contact = contact::parse_contact_law(s.contact);
+  if (!s.penetration.empty()) {
+    if (options.contact != contact::ContactLaw::kHertzdamp)
+      throw InputError({"command line", 0, "--penetration", s.penetration, "--contact hertzdamp's (ImpactMaterial's) option"});
+    try {
+      options.penetration_m = units::parse_si(s.penetration, units::kLength);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"command line", 0, "--penetration", s.penetration, e.what()});
+    }
+    if (!(options.penetration_m > 0.0 && options.penetration_m <= 1.0))
+      throw InputError({"command line", 0, "--penetration", s.penetration, "a penetration > 0 and at most 1 m"});
   }
   const auto record = run::read_record(bridge);
   const std::string text = opensees::script(bridge, kind, record, options);
@@ -83,6 +96,13 @@ ExportCommand add_export_command(CLI::App& app, const std::string& version) {
   os->add_option("--out", st->out, "Write the script to this file, which must not exist (default: stdout)");
   os->add_option("--contact-stiffness", st->contact_stiffness,
                  "Model 2: the contact spring, N/m or with a unit (default: 1000 x the stiffest spring)");
+  os->add_option("--contact", st->contact,
+                 "Model 2's contact law where OpenSees has it: classical (the default: a stiff ViscoelasticGap), "
+                 "kelvin-voigt (ViscoelasticGap with abutments.impact_stiffness: run --contact kelvin-voigt's element) "
+                 "or hertzdamp (ImpactMaterial, its bilinear approximation)");
+  os->add_option("--penetration", st->penetration,
+                 "--contact hertzdamp: the penetration ImpactMaterial is fitted at, e.g. \"0.1 in\" (default: the "
+                 "largest that bridgepound's hertzdamp run of this bridge and record reaches)");
   st->analysis.add_to(os);
   return ExportCommand(st);
 }

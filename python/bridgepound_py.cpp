@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/contact/analysis.hpp"
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/core/interrupt.hpp"
 #include "bridgepound/core/limits.hpp"
@@ -386,13 +388,27 @@ void interruptibly(Work&& work) {
   if (error) std::rethrow_exception(error);
 }
 
-py::dict run(const bp::model::BridgeSpec& bridge, const py::handle& model, bool history) {
+py::dict run(const bp::model::BridgeSpec& bridge, const py::handle& model, bool history, const std::string& contact) {
   const auto kind = model_kind(model);
   bp::model::refuse_frames(bridge, "the Python module");
+  const auto law = bp::contact::parse_contact_law(contact);
+  if (law != bp::contact::ContactLaw::kClassical && kind != bp::model::ModelKind::kClassicalImpact)
+    throw bp::InputError({"bridgepound.run()", 0, "contact", contact,
+                          "contact laws belong to model 2 (classical-impact): run model 2, or leave contact out"});
   warn_about(bridge);
+  if (law != bp::contact::ContactLaw::kClassical) {
+    bp::contact::ContactAnalysis a;
+    interruptibly([&] { a = bp::contact::analyze_contact(bridge, law, bp::run::read_record(bridge), history); });
+    py::dict d = analysis_dict(a.base);
+    d["summary"] = to_python(bp::contact::contact_summary_json(a));
+    d["contact"] = bp::contact::contact_law_name(law);
+    return d;
+  }
   bp::run::Analysis a;
   interruptibly([&] { a = bp::run::analyze(bridge, kind, history); });
-  return analysis_dict(a);
+  py::dict d = analysis_dict(a);
+  d["contact"] = bp::contact::contact_law_name(law);
+  return d;
 }
 
 py::dict calibration_dict(const bp::calibrate::Result& c, const bp::calibrate::Settings& s) {
@@ -586,8 +602,11 @@ PYBIND11_MODULE(bridgepound, m) {
       "(left_gap=0.03); set=[\"KEY=VALUE\", ...] for any bridge-file key. A keyword given None is "
       "left out. Raises InputError.");
 
-  m.def("run", &run, py::arg("bridge"), py::arg("model"), py::arg("history") = true,
-        "Runs model 1|2|3 (or its name) on the bridge. Returns a dict: model, summary (the keys of "
+  m.def("run", &run, py::arg("bridge"), py::arg("model"), py::arg("history") = true, py::kw_only(),
+        py::arg("contact") = std::string("classical"),
+        "Runs model 1|2|3 (or its name) on the bridge; model 2 with contact = classical (Newton's law, the "
+        "default), linear, kelvin-voigt, hertz, hertzdamp, hertzdamp-md2006 or jankowski (as run --contact). "
+        "Returns a dict: model, contact, summary (the keys of "
         "summary.json), history (dict of NumPy arrays named like history.csv's columns: t_s, "
         "deck_x_m, deck_v_m_s, deck_energy_J, abut_left_x_m, ... for model 2, the energies; None "
         "with history=False) and events (list of dicts, events.csv's columns). Raises InputError, "

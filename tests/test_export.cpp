@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "bridgepound/contact/analysis.hpp"
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/export/opensees.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
@@ -591,6 +593,52 @@ TEST(Export, Model2ContactAndSoilSigns) {
     EXPECT_NEAR(f(L), fl, 1e-6 * (std::abs(fl) + 1));
     EXPECT_NEAR(f(R), fr, 1e-6 * (std::abs(fr) + 1));
   }
+}
+
+TEST(Export, ContactLawsAsOpenSeesHasThem) {
+  // Kelvin-Voigt: ViscoelasticGap with the bridge's impact stiffness and the law's dashpot,
+  // the element `run --contact kelvin-voigt` integrates. Hertzdamp: ImpactMaterial fitted at
+  // the largest penetration of bridgepound's own hertzdamp run (literature.md 1.7).
+  auto b = pounding_bridge();
+  b.left.impact_stiffness_N_per_m = b.right.impact_stiffness_N_per_m = 2.5e9;
+  b.left.hertz_stiffness_N_per_m1_5 = b.right.hertz_stiffness_N_per_m1_5 = 2.75e10;
+  const auto rec = pounding_record();
+  os::Options o;
+  o.contact = bp::contact::ContactLaw::kKelvinVoigt;
+  const std::string kv = os::script(b, ModelKind::kClassicalImpact, rec, o);
+  const auto gaps = find(kv, "uniaxialMaterial", "ViscoelasticGap");
+  ASSERT_EQ(gaps.size(), 2u);
+  const auto cm = bp::contact::build_contact_model(b, bp::contact::ContactLaw::kKelvinVoigt);
+  EXPECT_EQ(number(gaps[0][3]), 2.5e9);
+  EXPECT_EQ(number(gaps[0][4]), cm.elements[0].side == bp::model::Side::kLeft ? cm.elements[0].damping_N_s_per_m
+                                                                              : cm.elements[1].damping_N_s_per_m);
+  EXPECT_NE(kv.find("--contact kelvin-voigt"), std::string::npos);
+  o.contact = bp::contact::ContactLaw::kHertzdamp;
+  const std::string hd = os::script(b, ModelKind::kClassicalImpact, rec, o);
+  const auto imp = find(hd, "uniaxialMaterial", "ImpactMaterial");
+  ASSERT_EQ(imp.size(), 2u);
+  b.motion_scale = 1.0;
+  const auto a = bp::contact::analyze_contact(b, bp::contact::ContactLaw::kHertzdamp, rec, false);
+  double dm = 0.0;
+  for (const auto& ep : a.episodes)
+    if (ep.side == bp::model::Side::kLeft) dm = std::max(dm, ep.max_penetration_m);
+  ASSERT_GT(dm, 0.0) << "the sine drives the deck into the left abutment";
+  const double kh = 2.75e10, e = *b.left.restitution, de = kh * std::pow(dm, 2.5) * (1 - e * e) / 2.5;
+  EXPECT_NEAR(number(imp[0][3]), kh * std::sqrt(dm) + de / (0.1 * dm * dm), 1e-9 * number(imp[0][3]));
+  EXPECT_NEAR(number(imp[0][4]), kh * std::sqrt(dm) - de / (0.9 * dm * dm), 1e-9 * number(imp[0][3]));
+  EXPECT_NEAR(number(imp[0][5]), -0.1 * dm, 1e-15);
+  EXPECT_EQ(number(imp[0][6]), -b.left.gap_m);
+  o.penetration_m = 0.002;
+  const auto given = find(os::script(b, ModelKind::kClassicalImpact, rec, o), "uniaxialMaterial", "ImpactMaterial");
+  EXPECT_EQ(number(given[1][5]), -0.0002);
+  // A law OpenSees has no material for, a contact law on model 1, and a stiffness given twice.
+  o = {};
+  o.contact = bp::contact::ContactLaw::kJankowski;
+  EXPECT_THROW(os::script(b, ModelKind::kClassicalImpact, rec, o), bp::InputError);
+  o.contact = bp::contact::ContactLaw::kKelvinVoigt;
+  EXPECT_THROW(os::script(b, ModelKind::kGapSpring, rec, o), bp::InputError);
+  o.contact_stiffness_N_per_m = 1e9;
+  EXPECT_THROW(os::script(b, ModelKind::kClassicalImpact, rec, o), bp::InputError);
 }
 
 TEST(Export, KelvinDampingRatioOfLiterature) {

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "bridgepound/contact/analysis.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/io/bridge_file.hpp"
 #include "bridgepound/run/run.hpp"
@@ -334,3 +335,49 @@ models = [1]
                "together.abutments.mass", 5);
   expect_error("bridge = \"x.toml\"\nmodels = [1]\n[[together]]\n\"abutments.gap\" = [1, 2]\n", "together", 3);
 }
+
+namespace {
+
+TEST(Study, AContactLawIsAStudyParameterOfModel2) {
+  // [vary] contact: the classical row is model 2's own, the hertzdamp row the analysis that
+  // `run --contact hertzdamp` makes of the same bridge; the column holds the law.
+  const auto s = study(R"(
+bridge = "two-span-overcrossing.toml"
+models = [2]
+duration = 4.0
+[vary]
+contact = ["classical", "hertzdamp"]
+)");
+  const std::string csv = bp::study::run_study(s, {});
+  EXPECT_NE(csv.find("case,motion,model,contact,"), std::string::npos) << csv.substr(0, 80);
+  auto b = bptest::example_bridge();
+  b.analysis.dt_s = 0.005;
+  b.motion.source = "builtin:synthetic";
+  b.motion_duration_s = 4.0;
+  const auto classical = bp::run::analyze(b, bp::model::ModelKind::kClassicalImpact, false);
+  b.left.hertz_stiffness_N_per_m1_5 = b.right.hertz_stiffness_N_per_m1_5 = 25000.0 * 4448.2216152605 / std::pow(0.0254, 1.5);
+  const auto hd = bp::contact::analyze_contact(b, bp::contact::ContactLaw::kHertzdamp, bp::run::read_record(b), false);
+  std::istringstream in(csv);
+  std::string header, row0, row1;
+  std::getline(in, header), std::getline(in, row0), std::getline(in, row1);
+  EXPECT_NE(row0.find(",classical," + fmt::format("{},", classical.result.deck_peak_abs_x_m)), std::string::npos) << row0;
+  EXPECT_NE(row1.find(",hertzdamp," + fmt::format("{},", hd.base.result.deck_peak_abs_x_m)), std::string::npos) << row1;
+  EXPECT_NE(hd.base.result.deck_peak_abs_x_m, classical.result.deck_peak_abs_x_m);
+  // What cannot be: a law that is none, a study without model 2, a calibration against a
+  // contact law, a law whose stiffness the bridge lacks.
+  auto error = [](const std::string& body) {
+    try {
+      (void)bp::study::run_study(study("bridge = \"two-span-overcrossing.toml\"\n" + body), {});
+    } catch (const bp::InputError& e) {
+      return e.info().key + ": " + e.info().expected;
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("models = [2]\n[set]\ncontact = \"rubber\"\n").find("set.contact"), std::string::npos);
+  EXPECT_NE(error("models = [1]\n[vary]\ncontact = [\"hertz\"]\n").find("model 2"), std::string::npos);
+  EXPECT_NE(error("models = [2, 3]\ncalibrate = true\n[set]\ncontact = \"hertz\"\n").find("calibrate"), std::string::npos);
+  EXPECT_NE(error("models = [2]\nduration = 1.0\n[set]\ncontact = \"linear\"\n\"abutments.impact_stiffness\" = -1\n"),
+            "no error");
+}
+
+}  // namespace

@@ -132,6 +132,23 @@ class SameAsCommandLine(Base):
                 _, cli_summary, r = self.run_both(model, sets, name=f"model{model}-sets")
                 self.assert_same(cli_summary, r["summary"], "summary")
 
+    def test_a_contact_law_equals_the_command_lines(self):
+        out = os.path.join(self.tmp.name, "hertzdamp")
+        self.cli("run", EXAMPLE, "--model", "2", "--contact", "hertzdamp", "--set", "motion.duration=4",
+                 "--out", out, "--no-history")
+        with open(os.path.join(out, "summary.json")) as f:
+            cli_summary = json.load(f)
+        r = bp.run(bp.load_bridge(EXAMPLE, set=["motion.duration=4"]), 2, history=False, contact="hertzdamp")
+        self.assertEqual(r["contact"], "hertzdamp")
+        for summary in (cli_summary, r["summary"]):
+            del summary["contact"]["wall_time_s"]  # (the run's own time)
+        self.assert_same(cli_summary, r["summary"], "summary")
+        self.assertEqual(bp.run(bp.load_bridge(EXAMPLE), 1, history=False)["contact"], "classical")
+        with self.assertRaises(bp.InputError):
+            bp.run(bp.load_bridge(EXAMPLE), 1, contact="hertz")  # model 1 has no contact law
+        with self.assertRaises(bp.InputError):
+            bp.run(bp.load_bridge(EXAMPLE), 2, contact="rubber")
+
     def test_calibration_equals_the_command_lines(self):
         out = os.path.join(self.tmp.name, "calibration")
         self.cli("calibrate", EXAMPLE, "--out", out)

@@ -226,13 +226,18 @@ void parameters_header(const Context& c, Plan& p, double kc, double xi_l, double
     add(h, "  soil dashpots                  c_L  = {} N s/m, c_R = {} N s/m", num(b.left.damping_N_s_per_m),
         num(b.right.damping_N_s_per_m));
     add(h, "  restitution                    e_L  = {}, e_R = {}", num(*b.left.restitution), num(*b.right.restitution));
+    if (c.options.contact == contact::ContactLaw::kHertzdamp) {
+      add(h, "  contact law                    hertzdamp, as ImpactMaterial on each side (below)");
+    } else {
     add(h, "  contact stiffness (this export) k_c = {} N/m{}", num(kc),
-        c.options.contact_stiffness_N_per_m > 0.0
+        c.options.contact == contact::ContactLaw::kKelvinVoigt ? std::string(" (abutments.impact_stiffness, --contact kelvin-voigt)")
+        : c.options.contact_stiffness_N_per_m > 0.0
             ? std::string(" (given)")
             : fmt::format(" ({:g} x the stiffest spring)", kContactStiffnessFactor));
     add(h, "  contact damping ratio          xi_L = {}, xi_R = {}  (-ln e / sqrt(pi^2 + ln^2 e))", num(xi_l), num(xi_r));
     add(h, "  contact dashpots               cc_L = {} N s/m, cc_R = {} N s/m", num(cl), num(cr));
     add(h, "                                 (2 xi sqrt(k_c m_d m_a / (m_d + m_a)))");
+    }
   } else {
     add(h, "  abutment stiffness             k_L  = {} N/m, k_R = {} N/m", num(b.left.stiffness_N_per_m),
         num(b.right.stiffness_N_per_m));
@@ -377,7 +382,7 @@ Plan plan_gap_models(const Context& c) {
   return p;
 }
 
-Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
+Plan plan_impact_model(const Context& c, double kc, double cl, double cr, const std::vector<Material>& contacts) {
   const auto& m = c.model;
   const auto& b = c.bridge;
   Plan p;
@@ -409,6 +414,7 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
     Material ml{++tag, "ViscoelasticGap", {kc, cl, -b.left.gap_m}, {}};
     add(ml.note, "left contact: K = k_c = {} N/m, C = cc_L = {} N s/m (from e_L = {}), gap = -g_L = {} m", num(kc),
         num(cl), num(*b.left.restitution), num(-b.left.gap_m));
+    if (!contacts.empty()) ml = contacts[0], ml.tag = tag;  // a contact law's own (contact_laws.cpp)
     p.materials.push_back(ml);
     Element e{2, kLeftNode, kDeckNode, {tag}, {}};
     add(e.note, "left abutment (iNode {}) to deck (jNode {}): deformation = x_deck - x_L = -(g_L - d_L),", kLeftNode,
@@ -418,6 +424,7 @@ Plan plan_impact_model(const Context& c, double kc, double cl, double cr) {
     Material mr{++tag, "ViscoelasticGap", {kc, cr, -b.right.gap_m}, {}};
     add(mr.note, "right contact: K = k_c = {} N/m, C = cc_R = {} N s/m (from e_R = {}), gap = -g_R = {} m", num(kc),
         num(cr), num(*b.right.restitution), num(-b.right.gap_m));
+    if (!contacts.empty()) mr = contacts[1], mr.tag = tag;
     p.materials.push_back(mr);
     Element f{3, kDeckNode, kRightNode, {tag}, {}};
     add(f.note, "deck (iNode {}) to right abutment (jNode {}): deformation = x_R - x_deck = -(g_R - d_R),", kDeckNode,
@@ -512,7 +519,12 @@ void impact_approximations(const Context& c, Plan& p, double kc) {
 
 Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const motion::GroundMotion& record,
                const Options& options) {
-  if (!bridge.frames.empty()) return frames_plan(bridge, kind, record, options);
+  if (!bridge.frames.empty()) {
+    if (options.contact != contact::ContactLaw::kClassical)
+      throw InputError({"command line", 0, "--contact", contact::contact_law_name(options.contact),
+                        "a bridge of one frame: the contact laws do not run on frames yet (drop --contact)"});
+    return frames_plan(bridge, kind, record, options);
+  }
   model::BridgeSpec b = bridge;
   if (options.calibration) {
     if (kind != model::ModelKind::kEquivalentDamper)
@@ -544,7 +556,16 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   const Context c{b, m, options, s, mo};
 
   double kc = 0.0, xi_l = 0.0, xi_r = 0.0, cl = 0.0, cr = 0.0;
-  if (kind == model::ModelKind::kClassicalImpact) {
+  ContactExport law;
+  const bool contact_law = options.contact != contact::ContactLaw::kClassical;
+  if (contact_law && kind != model::ModelKind::kClassicalImpact)
+    throw InputError({"command line", 0, "--contact", contact::contact_law_name(options.contact),
+                      "contact laws belong to model 2 (classical-impact): export --model 2, or drop --contact"});
+  if (contact_law) {
+    law = contact_export(b, record, options);
+    kc = law.kc, cl = law.cl, cr = law.cr;
+    xi_l = kelvin_damping_ratio(*b.left.restitution), xi_r = kelvin_damping_ratio(*b.right.restitution);
+  } else if (kind == model::ModelKind::kClassicalImpact) {
     kc = contact_stiffness(b, options);
     auto cc = [&](const model::AbutmentSpec& a, double xi) {
       const double meff = b.deck_mass_kg * *a.mass_kg / (b.deck_mass_kg + *a.mass_kg);
@@ -557,7 +578,7 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   }
   const model::Model ops = opensees_model(m, b, kc, cl, cr);
 
-  Plan p = kind == model::ModelKind::kClassicalImpact ? plan_impact_model(c, kc, cl, cr)
+  Plan p = kind == model::ModelKind::kClassicalImpact ? plan_impact_model(c, kc, cl, cr, law.materials)
                                                       : plan_gap_models(c);
   steps_plan(b, ops, s, mo, p);
 
@@ -566,7 +587,8 @@ Plan make_plan(const model::BridgeSpec& bridge, model::ModelKind kind, const mot
   sign_note(p.header);
   add(p.header, "{}", "");
   add(p.header, "Approximations and differences from bridgepound's analysis:");
-  if (kind == model::ModelKind::kClassicalImpact) impact_approximations(c, p, kc);
+  if (contact_law) p.header.insert(p.header.end(), law.notes.begin(), law.notes.end());
+  else if (kind == model::ModelKind::kClassicalImpact) impact_approximations(c, p, kc);
   if (kind == model::ModelKind::kEquivalentDamper && m.damper == model::DamperVariant::kCompressionOnly) {
     add(p.header, "- bridgepound's COMPRESSION-ONLY damper (total abutment force clamped at >= 0, released when it");
     add(p.header, "  would pull) cannot be expressed: no OpenSees material gives max(0, k (u - g) + c u') behind a");

@@ -118,6 +118,16 @@ Material pier_material(const model::PierSpec& pier, int tag);
 Material hyperbolic_material(const model::GapSpring& g, int tag, const std::string& what);
 void hyperbolic_note(const model::Model& m, std::vector<std::string>& header);
 
+/// Model 2 with a contact law (Options::contact, contact_laws.cpp): the contact's stiffness
+/// for the step plan and Kelvin-Voigt's ViscoelasticGap (kc, cl, cr), or Hertzdamp's two
+/// ImpactMaterials (left, right; tags set by the plan), and the header's notes.
+struct ContactExport {
+  double kc = 0.0, cl = 0.0, cr = 0.0;
+  std::vector<Material> materials;
+  std::vector<std::string> notes;
+};
+ContactExport contact_export(const model::BridgeSpec& bridge, const motion::GroundMotion& record, const Options& options);
+
 /// Bearings' material (frames_plan.cpp): Elastic k, or sliding ElasticPP (E = k, epsyP =
 /// mu N / k), their law exactly.
 Material bearing_material(const model::BearingSpec& b, int tag, const std::string& what);

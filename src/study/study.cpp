@@ -19,6 +19,8 @@
 #include <toml++/toml.h>
 
 #include "bridgepound/calibrate/calibrate.hpp"
+#include "bridgepound/contact/analysis.hpp"
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/interrupt.hpp"
@@ -41,6 +43,7 @@ namespace {
 
 struct Prepared {
   model::BridgeSpec bridge;
+  contact::ContactLaw contact = contact::ContactLaw::kClassical;  ///< model 2's law (classical otherwise)
   const motion::GroundMotion* record = nullptr;  ///< as read
   const motion::GroundMotion* motion = nullptr;  ///< scaled and cut as the case asks
   integrate::SolverSettings settings;            ///< with the motion sampled on its step grid
@@ -132,17 +135,32 @@ void PreparedStudy::Impl::build_bridges(int jobs_asked) {
     const Case& c = all[i];
     std::vector<io::Override> o;
     if (s.motions.size() > 1) o.push_back(motion_override(c.motion));
+    std::string law = s.contact;
     for (std::size_t p = 0; p < s.vary.size(); ++p) {
       const std::string& v = s.vary[p].values[c.values[p]];
-      o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
+      if (s.vary[p].key == "contact") law = v.size() >= 2 ? v.substr(1, v.size() - 2) : v;  // not a bridge key
+      else o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
     }
     Prepared& pc = prepared[c.index];
     pc.bridge = parsed[t]->instantiate(o);
     model::refuse_frames(pc.bridge, "a study (sweep, paper)");
+    if (c.model == model::ModelKind::kClassicalImpact && !law.empty()) {
+      pc.contact = contact::parse_contact_law(law);
+      // The law's elements need their stiffness: checked here, before anything runs.
+      if (pc.contact != contact::ContactLaw::kClassical) (void)contact::build_contact_model(pc.bridge, pc.contact);
+    }
     // Checks what the model needs; a calibrated model 3 gets its damper from the calibration.
     const bool calibrated = s.calibrate && c.model == model::ModelKind::kEquivalentDamper;
     if (!calibrated) (void)model::build_model(pc.bridge, c.model);
   });
+  // A contact law is model 2's: the study's other models run without it.
+  const bool contact = (!s.contact.empty() && s.contact != "classical") ||
+                       std::any_of(s.vary.begin(), s.vary.end(), [](const Parameter& p) { return p.key == "contact"; });
+  if (contact && std::any_of(s.models.begin(), s.models.end(), [](model::ModelKind k) {
+        return k != model::ModelKind::kClassicalImpact;
+      }))
+    m.warnings.push_back(s.file + ": contact is model 2's contact law: the study's other models run without it (their "
+                         "rows show the value all the same)");
   // What the cases' bridges say has no effect, each once (most cases repeat their neighbours').
   {
     std::set<std::string> said;
@@ -374,7 +392,10 @@ std::string run_study(PreparedStudy& p, const Options& options) {
         } else {
           // run::analyze's analysis without its copies of the bridge and the record.
           try {
-            r = integrate::simulate(model::build_model(pc.bridge, c.model), *pc.motion, pc.settings);
+            if (pc.contact != contact::ContactLaw::kClassical)
+              r = contact::analyze_contact(pc.bridge, pc.contact, *pc.record, false).base.result;
+            else
+              r = integrate::simulate(model::build_model(pc.bridge, c.model), *pc.motion, pc.settings);
           } catch (const InputError& e) {
             throw run::with_origin(pc.bridge, e);
           }

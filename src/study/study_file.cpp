@@ -25,6 +25,7 @@
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/core/input_file.hpp"
 #include "bridgepound/core/interrupt.hpp"
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/core/limits.hpp"
 #include "bridgepound/motion/suite.hpp"
 #include "bridgepound/io/bridge_file.hpp"
@@ -338,6 +339,21 @@ void read_intensity(const toml::table& root, const std::string& name, StudySpec&
                        s.motion_scales[i], s.motions[i]));
 }
 
+/// A TOML string's text without its quotes.
+std::string unquoted(const std::string& v) {
+  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) return v.substr(1, v.size() - 2);
+  return v;
+}
+
+/// `contact` in [set] or [vary]: one of the contact laws.
+void check_contact(const std::string& name, const toml::node* node, const std::string& key, const std::string& law) {
+  try {
+    (void)contact::parse_contact_law(law);
+  } catch (const InputError& e) {
+    fail(name, node, key, law, e.info().expected);
+  }
+}
+
 /// [vary], [[together]] and [set]: the varied parameters by dimension, in the order they
 /// are written, and the keys set for every case.
 void read_parameters(const toml::table& root, const std::string& name, StudySpec& s) {
@@ -410,9 +426,19 @@ void read_parameters(const toml::table& root, const std::string& name, StudySpec
     if (!st->as_table()) fail(name, st, "set", value_text(*st), "expected a table [set]");
     for (const auto& [key, node] : flatten(*st->as_table())) {
       once(key, "set", node);
-      s.set.emplace_back(key, as_toml(*node));
+      if (key == "contact") {
+        s.contact = node->as_string() ? node->as_string()->get() : value_text(*node);
+        check_contact(name, node, "set.contact", s.contact);
+      } else {
+        s.set.emplace_back(key, as_toml(*node));
+      }
     }
   }
+  for (const auto& p : s.vary)
+    if (p.key == "contact") {
+      if (p.range) fail(name, root.get("vary"), "vary.contact", "", "a list of contact laws, e.g. [\"classical\", \"hertzdamp\"]");
+      for (const auto& v : p.values) check_contact(name, root.get("vary"), "vary.contact", unquoted(v));
+    }
 }
 
 }  // namespace
@@ -424,6 +450,17 @@ StudySpec parse_study(const std::string& text, const std::string& name, const st
   read_basics(root, name, base_dir, s);
   read_intensity(root, name, s);
   read_parameters(root, name, s);
+  const bool varies_contact =
+      std::any_of(s.vary.begin(), s.vary.end(), [](const Parameter& p) { return p.key == "contact"; });
+  if ((varies_contact || (!s.contact.empty() && s.contact != "classical")) &&
+      std::find(s.models.begin(), s.models.end(), model::ModelKind::kClassicalImpact) == s.models.end())
+    fail(name, root.get("models"), "models", "", "model 2 (classical-impact) among them: contact laws are model 2's");
+  if (varies_contact && s.calibrate)
+    fail(name, root.get("calibrate"), "calibrate", "true",
+         "a calibration against Newton's law only: calibrate = true and a varied contact law cannot go together");
+  if (!s.contact.empty() && s.contact != "classical" && s.calibrate)
+    fail(name, root.get("calibrate"), "calibrate", "true",
+         "a calibration against Newton's law only: calibrate = true and contact = \"" + s.contact + "\" cannot go together");
   if (s.intensity.measure != IntensityMeasure::kNone) {
     for (const auto& p : s.vary)
       if (p.key == "motion.scale") fail(name, root.get("vary"), "vary.motion.scale", "", "motion.scale or [intensity], not both: [intensity] scales each record");

@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include "bridgepound/contact/contact.hpp"
 #include "bridgepound/model/bridge_spec.hpp"
 #include "bridgepound/model/model.hpp"
 #include "bridgepound/motion/ground_motion.hpp"
@@ -57,6 +58,13 @@ struct Options {
   std::optional<Calibration> calibration;
   /// Model 2: contact stiffness, N/m; 0 = kContactStiffnessFactor x the stiffest spring.
   double contact_stiffness_N_per_m = 0.0;
+  /// Model 2's contact law: kClassical (Newton's law as a stiff ViscoelasticGap),
+  /// kKelvinVoigt (ViscoelasticGap with abutments.impact_stiffness: the same element) or
+  /// kHertzdamp (ImpactMaterial, its bilinear approximation); another law is an InputError.
+  contact::ContactLaw contact = contact::ContactLaw::kClassical;
+  /// Hertzdamp: the penetration ImpactMaterial is fitted at, m; 0: the largest that
+  /// bridgepound's Hertzdamp analysis of the bridge and record reaches on each side.
+  double penetration_m = 0.0;
   /// Who wrote the script, for its header, e.g. "bridgepound 0.1.0".
   std::string generator = "bridgepound";
 };

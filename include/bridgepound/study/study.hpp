@@ -18,6 +18,7 @@
 ///   "abutments.right.gap" = [0.03, 0.02, 0.01]
 ///   [set]                                        # fixed overrides of any bridge key
 ///   "analysis.dt" = 0.005
+///   contact = "hertzdamp"                        # model 2's contact law (also in [vary]: a list)
 ///   [intensity]                                  # every record scaled to a common intensity
 ///   measure = "sa"                               # "pga", or "sa": 5 %-damped pseudo-acceleration
 ///   value = "0.4 g"                              # or a list or a range: the stripes of an IDA
@@ -84,6 +85,9 @@ struct StudySpec {
   bool calibrate = false;
   std::vector<Parameter> vary;             ///< in file order
   std::vector<std::pair<std::string, std::string>> set;  ///< fixed overrides KEY, VALUE
+  /// Model 2's contact law for every case ([set] contact; contact/contact.hpp's names), or
+  /// empty: classical, unless [vary] has `contact` (a Parameter, not a bridge key).
+  std::string contact;
   /// Not from a file: the cases to run, instead of the product (a sensitivity study's
   /// samples, study/sensitivity.hpp); each Case::values indexes its parameter's values.
   std::vector<Case> explicit_cases;
