@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 
@@ -77,9 +78,11 @@ report::Figure figure(const study::IdaFragility& ida) {
 bool is_ida_input(const std::string& file) {
   if (ends_with(file, ".toml")) return true;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return false;
-  const std::string text = core::read_input_file(file, limits::kStudyFileBytes * 64, "", "the results file");
-  return text.rfind("case,motion,model", 0) == 0;
+  if (!fs::is_regular_file(file, ec)) return false;  // (read_input_file says what it is)
+  std::ifstream in(file, std::ios::binary);
+  std::string head(17, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  return in && head == "case,motion,model";
 }
 
 int cmd_ida_fragility(const std::string& file, const std::string& seat_width, int jobs, const std::string& out,
@@ -120,7 +123,7 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
     o.jobs = jobs;
     csv = study::run_study(prepared, o);
   } else {
-    csv = core::read_input_file(file, limits::kStudyFileBytes * 64, "", "the results file");
+    csv = core::read_input_file(file, limits::kResultsFileBytes, "", "the results file");
   }
   if (seat) {
     if (seats.left_m || seats.right_m)

@@ -138,7 +138,12 @@ int cmd_sensitivity(const std::string& version, const Args& a) {
   const std::string csv = study::run_study(*prepared, opt);
 #endif
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto f = study::design_outputs(design, o, csv);
+  std::size_t unreached = 0;
+  const auto f = study::design_outputs(design, o, csv, &unreached);
+  if (unreached > 0)
+    print_warnings({fmt::format("{} of the {} calibrations did not reach their target: their damper is the scan's "
+                                "closest (calibration_reached in samples.csv), and the indices include them",
+                                unreached, design.points() * design.models.size())});
   study::SobolIndices ix;
   try {
     ix = study::sobol_indices(f, design.factors.size(), design.n, o.bootstrap);

@@ -13,6 +13,7 @@
 #include "bridgepound/core/error.hpp"
 #include "bridgepound/motion/spectrum.hpp"
 #include "bridgepound/motion/suite.hpp"
+#include "bridgepound/study/sensitivity.hpp"
 #include "bridgepound/study/statistics.hpp"
 #include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
@@ -257,6 +258,28 @@ TEST(SuiteStudy, StatisticsGroupEveryPointAcrossItsRecords) {
   EXPECT_EQ(st.rows.front().point[1], "0.01");
   const std::string text = st.csv();
   EXPECT_EQ(text.substr(0, text.find('\n')), "model,abutments.gap,output,records,median,log_std,p16,p84");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SuiteStudy, TheExampleStudiesReadAsTheirCommentsSay) {
+  // examples/suite-study.toml: the 11 records of synthetic.suite at 10 stripes of Sa;
+  // examples/sensitivity-study.toml: those records and four ranges, five factors.
+  const auto ida = bp::study::load_study(kExampleDir + "/suite-study.toml");
+  EXPECT_EQ(ida.motions.size(), 11u);
+  EXPECT_EQ(ida.intensity.values_m_s2.size(), 10u);
+  EXPECT_EQ(ida.intensity.measure, bp::study::IntensityMeasure::kSa);
+  EXPECT_EQ(bp::study::cases(ida).size(), 11u * 10u * 2u);
+  const auto s = bp::study::load_study(kExampleDir + "/sensitivity-study.toml");
+  bp::study::SensitivityOptions o;
+  o.output = "impact_effect";
+  o.samples = 16;
+  const auto d = bp::study::sensitivity_design(s, o);
+  ASSERT_EQ(d.factors.size(), 5u);
+  EXPECT_EQ(d.factors[0].name, "motion");
+  for (std::size_t f = 1; f < 5; ++f) EXPECT_EQ(d.factors[f].levels, 0u) << d.factors[f].name << " is a range";
 }
 
 }  // namespace

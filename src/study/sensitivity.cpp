@@ -213,7 +213,7 @@ SensitivityDesign sensitivity_design(const StudySpec& s, const SensitivityOption
 }
 
 std::vector<double> design_outputs(const SensitivityDesign& d, const SensitivityOptions& o,
-                                   const std::string& results_csv) {
+                                   const std::string& results_csv, std::size_t* unreached) {
   std::istringstream in(results_csv);
   std::string line;
   std::getline(in, line);
@@ -222,10 +222,14 @@ std::vector<double> design_outputs(const SensitivityDesign& d, const Sensitivity
   const auto at = static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin());
   if (at == header.size() || at < 3)
     throw std::logic_error("design_outputs: results.csv lacks the output " + o.output);
+  const auto reached_at =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), "calibration_reached") - header.begin());
+  if (unreached) *unreached = 0;
   std::vector<double> per_case;
   per_case.reserve(d.points() * d.models.size());
   while (std::getline(in, line)) {
     const auto f = split_csv(line);
+    if (unreached && reached_at < f.size() && f[reached_at] == "false") ++*unreached;
     if (f.size() != header.size() || f[at].empty())
       throw InputError({"command line", 0, "--output", o.output,
                         fmt::format("an output every case has (case {} has none)", per_case.size())});

@@ -13,6 +13,8 @@ inline constexpr std::uintmax_t kBridgeFileBytes = std::uintmax_t{4} << 20;
 inline constexpr std::uintmax_t kStudyFileBytes = std::uintmax_t{4} << 20;
 inline constexpr std::uintmax_t kRecordFileBytes = std::uintmax_t{512} << 20;
 inline constexpr std::uintmax_t kCalibrationFileBytes = std::uintmax_t{16} << 20;
+/// A sweep's results.csv read back (`fragility RESULTS.csv`).
+inline constexpr std::uintmax_t kResultsFileBytes = std::uintmax_t{1} << 30;
 /// A sweep's journal (bridgepound's own file, re-read by --resume).
 inline constexpr std::uintmax_t kJournalBytes = std::uintmax_t{8} << 30;
 

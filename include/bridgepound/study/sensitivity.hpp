@@ -77,9 +77,11 @@ struct SensitivityDesign {
 /// output or model is not one it can give, or the analyses would exceed limits::kCases).
 SensitivityDesign sensitivity_design(const StudySpec& s, const SensitivityOptions& o);
 
-/// The output at each point of the design (in its order) from run_study's results.csv.
+/// The output at each point of the design (in its order) from run_study's results.csv;
+/// `unreached`, where given, the number of its cases whose calibration did not reach its
+/// target (their damper is the scan's closest, not an equivalent one).
 std::vector<double> design_outputs(const SensitivityDesign& d, const SensitivityOptions& o,
-                                   const std::string& results_csv);
+                                   const std::string& results_csv, std::size_t* unreached = nullptr);
 
 /// sensitivity.csv: parameter,first_order,total,first_order_low,first_order_high,total_low,
 /// total_high, a row per factor.
