@@ -30,13 +30,23 @@ bool ends_with(const std::string& s, const std::string& tail) {
 }
 
 /// The seat widths of the study's bridge (with its [set]), each side's if it gives one.
-study::SeatWidths bridge_seats(const study::StudySpec& s, const std::string& bridge_text) {
+study::LimitThresholds bridge_seats(const study::StudySpec& s, const std::string& bridge_text) {
   std::vector<io::Override> set;
   for (const auto& [k, v] : s.set) set.push_back({k + "=" + v, s.file + ": [set] " + k + " = " + v});
   const fs::path dir = fs::path(s.bridge_file).parent_path();
   io::BridgeCases cases(bridge_text, s.bridge_file, dir.empty() ? "." : dir.string(), set);
   const auto b = cases.instantiate({});
-  return {b.left.seat_width_m, b.right.seat_width_m};
+  study::LimitThresholds out{b.left.seat_width_m, b.right.seat_width_m, {}, {}};
+  // Where a backfill yields (not the hyperbolic one, whose capacity is an asymptote): the
+  // deck's displacement toward it at which it first reaches its capacity.
+  auto fill = [](const model::AbutmentSpec& a) -> std::optional<double> {
+    if (a.backfill == model::BackfillLaw::kLinear || a.backfill == model::BackfillLaw::kHyperbolic ||
+        !a.passive_capacity_N || !(a.stiffness_N_per_m > 0.0))
+      return std::nullopt;
+    return a.gap_m + *a.passive_capacity_N / a.stiffness_N_per_m;
+  };
+  out.left_fill_m = fill(b.left), out.right_fill_m = fill(b.right);
+  return out;
 }
 
 report::Figure figure(const study::IdaFragility& ida) {
@@ -50,7 +60,7 @@ report::Figure figure(const study::IdaFragility& ida) {
   for (const auto& c : ida.curves)
     for (const auto& s : c.stripes) hi = std::max(hi, s.intensity);
   for (const auto& c : ida.curves) {
-    const std::string colour = c.limit_state == "contact" ? "#1f77b4" : "#d62728";
+    const std::string colour = c.limit_state == "contact" ? "#1f77b4" : c.limit_state == "unseating" ? "#d62728" : "#2ca02c";
     const bool impact = c.model == "classical-impact";
     report::Series curve, data;
     curve.title = fmt::format("{}, {}{}", c.limit_state, c.model,
@@ -101,7 +111,7 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
       throw InputError({"command line", 0, "--seat-width", seat_width, "a width > 0 and at most 100 m"});
   }
   std::string csv;
-  study::SeatWidths seats;
+  study::LimitThresholds seats;
   std::vector<fs::path> inputs = {file};
   const bool is_study = ends_with(file, ".toml");
   if (is_study) {
@@ -129,7 +139,7 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
     if (seats.left_m || seats.right_m)
       print_warnings({fmt::format("--seat-width {} replaces the bridge's seat widths for the unseating limit state",
                                   seat_width)});
-    seats = {seat, seat};
+    seats.left_m = seats.right_m = seat;
   }
   const auto ida = study::ida_fragility(csv, seats, file);
   const fs::path target = io::OutputDir::check(
@@ -142,6 +152,8 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
   j["intensity"] = ida.measure;
   if (seats.left_m) j["seat_width_left_m"] = *seats.left_m;
   if (seats.right_m) j["seat_width_right_m"] = *seats.right_m;
+  if (seats.left_fill_m) j["backfill_capacity_left_at_m"] = *seats.left_fill_m;
+  if (seats.right_fill_m) j["backfill_capacity_right_at_m"] = *seats.right_fill_m;
   auto& curves = j["curves"] = nlohmann::json::array();
   std::string stripes = "limit_state,model,intensity,count,failures\n", table = "limit_state,model,intensity,probability\n";
   constexpr double kZ95 = 1.959963984540054;
@@ -179,6 +191,8 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
              ida.measure == "sa_g" ? "Sa (g)" : "PGA (g)");
   if (!seats.left_m && !seats.right_m)
     fmt::print("  no seat widths (abutments.seat_width, or --seat-width): no unseating limit state\n");
+  if (!seats.left_fill_m && !seats.right_fill_m)
+    fmt::print("  no backfill with a capacity (abutments.backfill elastoplastic or caltrans-*): no backfill limit state\n");
   for (const auto& c : ida.curves) {
     if (c.fit)
       fmt::print("  {:<10} {:<17} median {:.4g} g [{:.4g}, {:.4g}], beta {:.3f}\n", c.limit_state, c.model,

@@ -852,6 +852,17 @@ value = { linear = ["0.05 g", "1 g"], points = 6 }
   r = run({"fragility", "s/results.csv", "--seat-width", "2 in", "--out", "g"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(bptest::slurp(work_ / "g" / "stripes.csv"), bptest::slurp(work_ / "f" / "stripes.csv"));
+  // A yielding backfill in the bridge: its curve too (model 1's fitted or said why; model 2's said why).
+  write(work_ / "fill.toml", bptest::slurp(work_ / "ida.toml") +
+                                 "[set]\n\"abutments.backfill\" = \"elastoplastic\"\n"
+                                 "\"abutments.passive_capacity\" = \"300 kip\"\n");
+  r = run({"fragility", "fill.toml", "--out", "fill"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto jf = nlohmann::json::parse(bptest::slurp(work_ / "fill" / "fragility.json"));
+  ASSERT_EQ(jf["curves"].size(), 4u) << "contact and backfill for models 1 and 2 (no seat width)";
+  EXPECT_EQ(jf["curves"][1]["limit_state"], "backfill");
+  EXPECT_NEAR(jf["backfill_capacity_right_at_m"].get<double>(), 0.025 + 300 * 4448.2216152605 / 1.5e8, 1e-12);
+  EXPECT_TRUE(jf["curves"][3].contains("no_fit"));
   // A study that varies a key, or has one stripe; an IDA option given a stripes file.
   write(work_ / "vary.toml", bptest::slurp(work_ / "ida.toml") + "[vary]\n\"abutments.gap\" = [0.01, 0.02]\n");
   r = run({"fragility", "vary.toml", "--out", "v"});

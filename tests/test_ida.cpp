@@ -33,7 +33,7 @@ TEST(Ida, EachLimitStateCountsTheRecordsThatReachIt) {
   csv += row(3, "gap-spring", 0.4, 0.09, -0.07, 0, 0);       // neither: 0.09 < 0.10, 0.07 < 0.08
   csv += row(4, "classical-impact", 0.2, 0.2, -0.2, 0, 3);   // contact (impacts), both unseated
   csv += row(5, "classical-impact", 0.4, 0.0, 0.0, 0, 0);
-  const auto ida = bp::study::ida_fragility(csv, {0.10, 0.08}, "r.csv");
+  const auto ida = bp::study::ida_fragility(csv, {0.10, 0.08, {}, {}}, "r.csv");
   EXPECT_EQ(ida.measure, "sa_g");
   ASSERT_EQ(ida.curves.size(), 4u);
   const auto& contact = ida.curves[0];
@@ -62,6 +62,27 @@ TEST(Ida, EachLimitStateCountsTheRecordsThatReachIt) {
                bp::InputError);
 }
 
+TEST(Ida, ABackfillReachesItsCapacityWhereTheDeckPushesItThere) {
+  // Right fill at max x >= 0.05 (g + P / k), left at -min x >= 0.04; model 2's not fitted.
+  std::string csv = kHeader;
+  csv += row(0, "gap-spring", 0.2, 0.049, -0.01, 1, 0);
+  csv += row(1, "gap-spring", 0.2, 0.05, -0.01, 1, 0);       // the right fill, exactly at its capacity
+  csv += row(2, "gap-spring", 0.4, 0.01, -0.041, 1, 0);      // the left fill
+  csv += row(3, "gap-spring", 0.4, 0.01, -0.039, 1, 0);
+  csv += row(4, "classical-impact", 0.2, 0.2, -0.2, 0, 3);
+  csv += row(5, "classical-impact", 0.4, 0.2, -0.2, 0, 3);
+  bp::study::LimitThresholds s;
+  s.right_fill_m = 0.05, s.left_fill_m = 0.04;
+  const auto ida = bp::study::ida_fragility(csv, s, "r.csv");
+  ASSERT_EQ(ida.curves.size(), 4u) << "contact and backfill, two models";
+  EXPECT_EQ(ida.curves[1].limit_state, "backfill");
+  EXPECT_EQ(ida.curves[1].stripes[0].failures, 1);
+  EXPECT_EQ(ida.curves[1].stripes[1].failures, 1);
+  EXPECT_EQ(ida.curves[3].model, "classical-impact");
+  EXPECT_FALSE(ida.curves[3].fit);
+  EXPECT_NE(ida.curves[3].no_fit.find("abutment mass"), std::string::npos);
+}
+
 TEST(Ida, TheFitRecoversTheCapacitiesItWasDrawnFrom) {
   // 400 records, each unseating above its own capacity C ~ lognormal(theta = 0.6 g,
   // beta = 0.4) (a fixed seed), analysed at 12 stripes: the fit over the stripes finds theta
@@ -78,7 +99,7 @@ TEST(Ida, TheFitRecoversTheCapacitiesItWasDrawnFrom) {
       const double sa = 0.1 * s;
       csv += row(i++, "gap-spring", sa, seat * sa / capacity[r], -0.001, 1, 0);
     }
-  const auto ida = bp::study::ida_fragility(csv, {seat, seat}, "drawn");
+  const auto ida = bp::study::ida_fragility(csv, {seat, seat, {}, {}}, "drawn");
   ASSERT_EQ(ida.curves.size(), 2u);
   const auto& fit = ida.curves[1].fit;
   ASSERT_TRUE(fit);

@@ -63,7 +63,7 @@ TEST(Paper, WithoutRecordsSaysSoAndWritesEveryFigure) {
   ASSERT_GE(r.figures.size(), 12u);
   EXPECT_NE(md.find("## A bridge of two frames"), std::string::npos);
   for (const char* fig : {"fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
-                          "fig14", "fig15", "fig17", "fig18", "fig19", "fig20", "fig21", "fig22"}) {
+                          "fig14", "fig15", "fig17", "fig18", "fig19", "fig20", "fig21", "fig22", "fig23", "fig24"}) {
     bool found = false;
     for (const auto& f : r.figures) {
       if (f.name.rfind(fig, 0) != 0) continue;

@@ -180,6 +180,20 @@ void study_it_asked_for(PaperContext& c) {
   for (double k : ks) by_k.push_back(bridge(c, k, 0.6));
   const auto cal_e = calibrate_all(c, by_e, records), cal_k = calibrate_all(c, by_k, records);
   const auto de = spread_per_value(cal_e, es.size(), nr), dk = spread_per_value(cal_k, ks.size(), nr);
+  // ... and against the gap and the abutment-to-deck mass ratio (e = 0.6, the example's k).
+  const auto gaps = linspace(0.0127, 0.0762, 6);
+  const auto ratios = logspace(0.02, 1.0, 6);
+  std::vector<model::BridgeSpec> by_g, by_m;
+  for (double g : gaps) {
+    by_g.push_back(bridge(c, k0, 0.6));
+    by_g.back().left.gap_m = by_g.back().right.gap_m = g;
+  }
+  for (double r : ratios) {
+    by_m.push_back(bridge(c, k0, 0.6));
+    by_m.back().left.mass_kg = by_m.back().right.mass_kg = r * c.example().deck_mass_kg;
+  }
+  const auto cal_g = calibrate_all(c, by_g, records), cal_m = calibrate_all(c, by_m, records);
+  const auto dg = spread_per_value(cal_g, gaps.size(), nr), dm = spread_per_value(cal_m, ratios.size(), nr);
   c.figure(band_figure("fig18_suite_zeta_vs_restitution",
                        fmt::format("Equivalent damping ratio against e over {} records at Sa(T1) = {:g} g", nr, kTargetSa_g),
                        "coefficient of restitution e", es, de, false),
@@ -196,6 +210,20 @@ void study_it_asked_for(PaperContext& c) {
            "The same at e = 0.6 against the backfill stiffness (the one-record chart of figure 13 is the jagged "
            "line this band replaces).",
            design_table("k (N/m)", ks, dk, nr, "{:.3g}"));
+
+  c.figure(band_figure("fig20_suite_zeta_vs_gap",
+                       fmt::format("Equivalent damping ratio against the gap, e = 0.6, {} records", nr), "gap g (mm)",
+                       scaled(gaps, 1000.0), dg, false),
+           "The equivalent damper over a suite of records: against the gap",
+           "The same at e = 0.6 against the gap at both abutments, 0.5 to 3 in.",
+           design_table("gap (mm)", scaled(gaps, 1000.0), dg, nr, "{:.1f}"));
+  c.figure(band_figure("fig21_suite_zeta_vs_mass_ratio",
+                       fmt::format("Equivalent damping ratio against the abutment-to-deck mass ratio, e = 0.6, {} records",
+                                   nr),
+                       "abutment mass / deck mass", ratios, dm, true),
+           "The equivalent damper over a suite of records: against the mass ratio",
+           "The same at e = 0.6 against each abutment's participating mass over the deck's.",
+           design_table("mass ratio", ratios, dm, nr, "{:.3g}"));
 
   // 2. Transferability: each record's damper (e = 0.6, the example's k) on every other record.
   const std::size_t e06 = 4;  // es[4] = 0.6
@@ -237,7 +265,7 @@ void study_it_asked_for(PaperContext& c) {
     rec_x.push_back(es[v]), rec_med.push_back(100 * s.median), rec_lo.push_back(100 * s.p16), rec_hi.push_back(100 * s.p84);
   }
   Figure fr;
-  fr.name = "fig20_recommended_zeta_error";
+  fr.name = "fig22_recommended_zeta_error";
   fr.title = "Model 3 with the recommended (median) ratio against model 2: peak deck displacement error";
   fr.xlabel = "coefficient of restitution e";
   fr.ylabel = "model 3's peak / model 2's - 1 (%)";
@@ -271,7 +299,7 @@ void study_it_asked_for(PaperContext& c) {
   c.count(static_cast<int>(2 * points.size()));
   const auto ix = study::sobol_indices(effect, names.size(), base_n, 1000);
   Figure fs_;
-  fs_.name = "fig21_sensitivity";
+  fs_.name = "fig23_sensitivity";
   fs_.title = fmt::format("Sobol indices of the impact effect (model 2's peak / model 1's), N = {}", base_n);
   fs_.ylabel = "index (share of the variance)";
   fs_.box_width = 0.35;
@@ -313,7 +341,7 @@ void study_it_asked_for(PaperContext& c) {
   });
   c.count(static_cast<int>(away.size()));
   Figure ff;
-  ff.name = "fig22_fragility_unseating";
+  ff.name = "fig24_fragility_unseating";
   ff.title = fmt::format("Unseating (a {:g} in seat) with and without the impacts, {} records", kSeatWidth_m / 0.0254, nr);
   ff.xlabel = "Sa(T1), 5 % damped (g)";
   ff.ylabel = "probability of unseating";
@@ -360,17 +388,18 @@ void study_it_asked_for(PaperContext& c) {
   c.section({"The study the paper asked for",
              fmt::format("The example bridge (5 % pier damping, the exact integrator) over {} records{}, each scaled "
                          "so that its 5 %-damped Sa at the deck-on-pier period T1 = {:.2f} s is {:g} g: the "
-                         "equivalent damper's distribution, how far one record's damper carries, a recommended "
+                         "equivalent damper's distribution (against e, k, the gap and the mass ratio), how far one record's damper carries, a recommended "
                          "ratio with its error, the Sobol indices of the impact effect, and unseating fragility "
                          "with and without the impacts. {} analyses.",
                          nr, stand_in ? " (synthetic stand-ins: the records' folder was not found)" : " (every *.at2 "
                          "of the records' folder)", t1, kTargetSa_g, analyses),
-             {"fig18_suite_zeta_vs_restitution", "fig19_suite_zeta_vs_stiffness", "fig20_recommended_zeta_error",
-              "fig21_sensitivity", "fig22_fragility_unseating"}});
+             {"fig18_suite_zeta_vs_restitution", "fig19_suite_zeta_vs_stiffness", "fig20_suite_zeta_vs_gap",
+              "fig21_suite_zeta_vs_mass_ratio", "fig22_recommended_zeta_error", "fig23_sensitivity",
+              "fig24_fragility_unseating"}});
   int unreached = 0;
   for (const auto& x : cal_e) unreached += !x.reached;
   c.finding(5, fmt::format(
-      "(ii and iii, over a suite) The impact effect's largest total Sobol index is the {}'s ({:.2f}; figure 21). "
+      "(ii and iii, over a suite) The impact effect's largest total Sobol index is the {}'s ({:.2f}; figure 23). "
       "Over {} records, {} of {} calibrations against e reach their target (the rest ask more loss than the "
       "damper can give at any c: the largest L3 falls short of L2). The median ratio is the recommended one; "
       "with it model 3's peak falls short of model 2's by up to {:.1f} % on some record, and one record's "

@@ -12,7 +12,7 @@
 
 namespace bridgepound::study {
 
-IdaFragility ida_fragility(const std::string& results_csv, const SeatWidths& seats, const std::string& source) {
+IdaFragility ida_fragility(const std::string& results_csv, const LimitThresholds& seats, const std::string& source) {
   std::istringstream in(results_csv);
   std::string line;
   std::getline(in, line);
@@ -39,7 +39,7 @@ IdaFragility ida_fragility(const std::string& results_csv, const SeatWidths& sea
                     il = at("impacts_left"), ir = at("impacts_right");
   // Per model, per stripe (in the order they come): cases, contacts, unseatings.
   struct Count {
-    long cases = 0, contact = 0, unseated = 0;
+    long cases = 0, contact = 0, unseated = 0, fill = 0;
   };
   std::vector<std::string> models;
   std::map<std::string, std::vector<std::pair<double, Count>>> counts;
@@ -58,18 +58,28 @@ IdaFragility ida_fragility(const std::string& results_csv, const SeatWidths& sea
     const bool left = seats.left_m && std::stod(f[max_x]) > *seats.left_m;
     const bool right = seats.right_m && -std::stod(f[min_x]) > *seats.right_m;
     if (left || right) ++c.unseated;
+    const bool fill_right = seats.right_fill_m && std::stod(f[max_x]) >= *seats.right_fill_m;
+    const bool fill_left = seats.left_fill_m && -std::stod(f[min_x]) >= *seats.left_fill_m;
+    if (fill_left || fill_right) ++c.fill;
   }
   for (const auto& m : models) {
     auto stripes = counts[m];
     std::sort(stripes.begin(), stripes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     if (stripes.size() < 2)
       throw InputError({source, 0, "intensity", "", "at least two stripes (targets of [intensity]) to fit a curve to"});
-    for (const char* state : {"contact", "unseating"}) {
-      const bool contact = std::string(state) == "contact";
-      if (!contact && !seats.left_m && !seats.right_m) continue;
+    for (const std::string state : {"contact", "unseating", "backfill"}) {
+      if (state == "unseating" && !seats.left_m && !seats.right_m) continue;
+      if (state == "backfill" && !seats.left_fill_m && !seats.right_fill_m) continue;
       FragilityCurve c;
       c.limit_state = state, c.model = m;
-      for (const auto& [x, n] : stripes) c.stripes.push_back({x, n.cases, contact ? n.contact : n.unseated});
+      for (const auto& [x, n] : stripes)
+        c.stripes.push_back({x, n.cases, state == "contact" ? n.contact : state == "unseating" ? n.unseated : n.fill});
+      if (state == "backfill" && m == "classical-impact") {
+        for (auto& s : c.stripes) s.failures = 0;
+        c.no_fit = "model 2's backfill moves with its abutment mass, whose displacement results.csv does not hold";
+        out.curves.push_back(std::move(c));
+        continue;
+      }
       try {
         c.fit = fragility::fit_lognormal(c.stripes, source);
       } catch (const InputError& e) {
