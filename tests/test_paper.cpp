@@ -147,7 +147,7 @@ TEST(Paper, WithTheSharedRecordsNamesThem) {
   for (const auto& e : fs::directory_iterator(motions)) records += e.path().extension() == ".at2";
   EXPECT_NE(md.find(fmt::format("over {} records (every *.at2 of the records' folder)", records)), std::string::npos);
   EXPECT_NE(md.find(fmt::format(" of {} | ", records)), std::string::npos) << "each row: reached n of the records";
-  for (const char* s : {"| e | reached | median zeta (%) |", "| e | recommended zeta (%) |", "| abutment mass / deck mass |",
+  for (const char* s : {"| e | reached | L2 <= 0 | median zeta (%) |", "| e | recommended zeta (%) |", "| abutment mass / deck mass |",
                         "| model 2 (impacts) |", "(ii and iii, over a suite)"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
   if (o.figures) {

@@ -71,6 +71,7 @@ struct Cal {
   bool reached = false;
   double max_ratio = 0.0;  ///< the largest L3 of the scan over the target L2
   double peak2 = 0.0;      ///< model 2's peak deck displacement
+  bool impact = false;     ///< model 2's deck lost energy in its impacts (L2 > 0): something to stand in for
 };
 
 std::vector<Cal> calibrate_all(PaperContext& c, const std::vector<model::BridgeSpec>& bridges,
@@ -85,7 +86,8 @@ std::vector<Cal> calibrate_all(PaperContext& c, const std::vector<model::BridgeS
     double max_l3 = 0.0;
     for (const auto& p : r.scan) max_l3 = std::max(max_l3, p.deck_loss_J);
     out[i] = {r.zeta_deck_on_pier, r.c_eq_N_s_per_m, r.reached,
-              r.target_deck_loss_J > 0.0 ? max_l3 / r.target_deck_loss_J : 0.0, r.model2.result.deck_peak_abs_x_m};
+              r.target_deck_loss_J > 0.0 ? max_l3 / r.target_deck_loss_J : 0.0, r.model2.result.deck_peak_abs_x_m,
+              r.target_deck_loss_J > 0.0};
     runs[i] = 2 + r.model3_runs;
   });
   for (int k : runs) c.count(k);
@@ -109,6 +111,7 @@ double peak(PaperContext& c, const model::BridgeSpec& b, ModelKind kind, const P
 struct Design {
   std::vector<core::Spread> zeta;  ///< over the reached calibrations, per value
   std::vector<int> reached;
+  std::vector<int> no_impact;       ///< per value: records where the deck loses no energy in impacts (L2 <= 0)
   std::vector<double> worst_ratio;  ///< per value: the largest max L3 / L2 among the unreached (0: none)
 };
 
@@ -117,13 +120,16 @@ Design spread_per_value(const std::vector<Cal>& cal, std::size_t values, std::si
   for (std::size_t v = 0; v < values; ++v) {
     std::vector<double> z;
     double worst = 0.0;
+    int none = 0;
     for (std::size_t r = 0; r < records; ++r) {
       const Cal& x = cal[v * records + r];
-      if (x.reached) z.push_back(100.0 * x.zeta);
+      if (!x.impact) ++none;  // (no loss to stand in for: not a calibration of an impact)
+      else if (x.reached) z.push_back(100.0 * x.zeta);
       else worst = std::max(worst, x.max_ratio);
     }
     d.zeta.push_back(z.empty() ? core::Spread{} : core::spread(z));
     d.reached.push_back(static_cast<int>(z.size()));
+    d.no_impact.push_back(none);
     d.worst_ratio.push_back(worst);
   }
   return d;
@@ -149,14 +155,14 @@ Figure band_figure(const std::string& name, const std::string& title, const std:
 
 std::string design_table(const std::string& what, const std::vector<double>& x, const Design& d, std::size_t records,
                          const char* xfmt) {
-  std::string t = fmt::format("| {} | reached | median zeta (%) | 16 % | 84 % | log-std | unreached: largest L3 / L2 |\n"
-                              "|---|---|---|---|---|---|---|\n", what);
+  std::string t = fmt::format("| {} | reached | L2 <= 0 | median zeta (%) | 16 % | 84 % | log-std | unreached: largest "
+                              "L3 / L2 |\n|---|---|---|---|---|---|---|---|\n", what);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const auto& z = d.zeta[i];
-    t += fmt::format(fmt::runtime(std::string("| ") + xfmt + " | {} of {} | {} | {} | {} | {} | {} |\n"), x[i],
-                     d.reached[i], records, d.reached[i] ? fmt::format("{:.2f}", z.median) : "-",
+    t += fmt::format(fmt::runtime(std::string("| ") + xfmt + " | {} of {} | {} | {} | {} | {} | {} | {} |\n"), x[i],
+                     d.reached[i], records, d.no_impact[i], d.reached[i] ? fmt::format("{:.2f}", z.median) : "-",
                      d.reached[i] ? fmt::format("{:.2f}", z.p16) : "-", d.reached[i] ? fmt::format("{:.2f}", z.p84) : "-",
-                     d.reached[i] > 1 ? fmt::format("{:.2f}", z.log_std) : "-",
+                     d.reached[i] > 1 && std::isfinite(z.log_std) ? fmt::format("{:.2f}", z.log_std) : "-",
                      d.worst_ratio[i] > 0.0 ? fmt::format("{:.2f}", d.worst_ratio[i]) : "-");
   }
   return t;
@@ -200,7 +206,8 @@ void study_it_asked_for(PaperContext& c) {
            "The equivalent damper over a suite of records: against e",
            fmt::format("Over {} records, each scaled to Sa(T1 = {:.2f} s) = {:g} g, on the example bridge (5 % pier "
                        "damping, exact integrator): the median and the 16-84 % band of the calibrated ratio, from "
-                       "the calibrations that reach their target.",
+                       "the calibrations that reach their target (a record under which model 2's deck loses no energy "
+                       "in impacts, L2 <= 0, has nothing for a damper to stand in for: counted apart).",
                        nr, t1, kTargetSa_g),
            design_table("e", es, de, nr, "{:.1f}"));
   c.figure(band_figure("fig19_suite_zeta_vs_stiffness",
@@ -396,15 +403,16 @@ void study_it_asked_for(PaperContext& c) {
              {"fig18_suite_zeta_vs_restitution", "fig19_suite_zeta_vs_stiffness", "fig20_suite_zeta_vs_gap",
               "fig21_suite_zeta_vs_mass_ratio", "fig22_recommended_zeta_error", "fig23_sensitivity",
               "fig24_fragility_unseating"}});
-  int unreached = 0;
-  for (const auto& x : cal_e) unreached += !x.reached;
+  int unreached = 0, calibrations = 0;  // (of the cases with impacts)
+  for (const auto& x : cal_e)
+    if (x.impact) ++calibrations, unreached += !x.reached;
   c.finding(5, fmt::format(
       "(ii and iii, over a suite) The impact effect's largest total Sobol index is the {}'s ({:.2f}; figure 23). "
       "Over {} records, {} of {} calibrations against e reach their target (the rest ask more loss than the "
       "damper can give at any c: the largest L3 falls short of L2). The median ratio is the recommended one; "
       "with it model 3's peak falls short of model 2's by up to {:.1f} % on some record, and one record's "
       "damper applied to the others errs by {:+.1f} % to {:+.1f} % (16-84 %): a design value, with that error.",
-      names[top], ix.factors[top].total, nr, cal_e.size() - unreached, cal_e.size(), -100 * worst_under, 100 * ts.p16,
+      names[top], ix.factors[top].total, nr, calibrations - unreached, calibrations, -100 * worst_under, 100 * ts.p16,
       100 * ts.p84));
 }
 
