@@ -17,6 +17,7 @@
 #include "bridgepound/study/ida.hpp"
 #include "bridgepound/study/study.hpp"
 #include "bridgepound/units/units.hpp"
+#include "mpi_sweep.hpp"
 #include "warnings.hpp"
 
 namespace bridgepound::cli {
@@ -115,6 +116,13 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
   std::vector<fs::path> inputs = {file};
   const bool is_study = ends_with(file, ".toml");
   if (is_study) {
+    // Under mpirun every rank would run the whole study: the ranks share an IDA as a sweep.
+    if (mpi::launched_with_others()) {
+      if (mpi::launcher_rank() > 0) return 2;  // rank 0 says why
+      throw InputError({"command line", 0, "mpirun", "",
+                        "an IDA over MPI ranks as a sweep: `mpirun -np N bridgepound sweep STUDY.toml --out DIR`, then "
+                        "`bridgepound fragility DIR/results.csv` (the same curves)"});
+    }
     const auto s = study::load_study(file);
     if (s.intensity.values_m_s2.size() < 2)
       throw InputError({file, s.intensity.line, "intensity.value", "",

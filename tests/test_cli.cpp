@@ -868,6 +868,14 @@ value = { linear = ["0.05 g", "1 g"], points = 6 }
   r = run({"fragility", "vary.toml", "--out", "v"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("intensity only"), std::string::npos) << r.err;
+  // Under mpirun each rank would run the whole study: refused, saying how to share it.
+  setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  setenv("OMPI_COMM_WORLD_RANK", "0", 1);
+  r = run({"fragility", "ida.toml", "--out", "ranks"});
+  unsetenv("OMPI_COMM_WORLD_SIZE");
+  unsetenv("OMPI_COMM_WORLD_RANK");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("sweep STUDY.toml"), std::string::npos) << r.err;
   input("stripes.csv", "0.1,10,1\n0.2,10,5\n0.4,10,9\n");
   r = run({"fragility", "stripes.csv", "--seat-width", "2 in", "--out", "w"});
   EXPECT_EQ(r.status, 2);
