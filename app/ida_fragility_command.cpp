@@ -115,6 +115,15 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
   study::LimitThresholds seats;
   std::vector<fs::path> inputs = {file};
   const bool is_study = ends_with(file, ".toml");
+  if (!is_study && jobs != 0)
+    throw InputError({"command line", 0, "--jobs", std::to_string(jobs),
+                      "a study's option (a results.csv is read, not run): drop --jobs"});
+  // The results folder, checked before anything runs (it must not hold an input).
+  fs::path target;
+  auto check_out = [&] {
+    target = io::OutputDir::check(out.empty() ? io::default_output_dir(file, "fragility") : fs::path(out), force,
+                                  inputs);
+  };
   if (is_study) {
     // Under mpirun every rank would run the whole study: the ranks share an IDA as a sweep.
     if (mpi::launched_with_others()) {
@@ -137,11 +146,13 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
     inputs.push_back(s.bridge_file);
     for (const auto& m : s.motions)
       if (m.rfind("builtin:", 0) != 0) inputs.push_back(m);
+    check_out();
     study::Options o;
     o.jobs = jobs;
     csv = study::run_study(prepared, o);
   } else {
     csv = core::read_input_file(file, limits::kResultsFileBytes, "", "the results file");
+    check_out();
   }
   if (seat) {
     if (seats.left_m || seats.right_m)
@@ -150,8 +161,6 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
     seats.left_m = seats.right_m = seat;
   }
   const auto ida = study::ida_fragility(csv, seats, file);
-  const fs::path target = io::OutputDir::check(
-      out.empty() ? io::default_output_dir(file, "fragility") : fs::path(out), force, inputs);
   io::OutputDir dir(target, force, inputs);
   if (is_study) io::write_text(dir.staging() / "results.csv", csv);
   nlohmann::json j;

@@ -852,6 +852,13 @@ value = { linear = ["0.05 g", "1 g"], points = 6 }
   r = run({"fragility", "s/results.csv", "--seat-width", "2 in", "--out", "g"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(bptest::slurp(work_ / "g" / "stripes.csv"), bptest::slurp(work_ / "f" / "stripes.csv"));
+  r = run({"fragility", "s/results.csv", "--jobs", "2", "--out", "h"});
+  EXPECT_EQ(r.status, 2) << "--jobs runs nothing on a results.csv";
+  EXPECT_NE(r.err.find("--jobs"), std::string::npos) << r.err;
+  // An existing results folder is refused before the study runs.
+  r = run({"fragility", "ida.toml", "--out", "f"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
   // A yielding backfill in the bridge: its curve too (model 1's fitted or said why; model 2's said why).
   write(work_ / "fill.toml", bptest::slurp(work_ / "ida.toml") +
                                  "[set]\n\"abutments.backfill\" = \"elastoplastic\"\n"
