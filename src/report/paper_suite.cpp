@@ -168,17 +168,27 @@ std::string design_table(const std::string& what, const std::vector<double>& x, 
   return t;
 }
 
-}  // namespace
-
-void study_it_asked_for(PaperContext& c) {
-  const int analyses_before = c.analyses();
-  const double t1 = run::periods(c.example(), ModelKind::kGapSpring).deck_on_pier_s;
+/// The suite the part runs over: its records (scaled to Sa(T1)), T1 and the example's k.
+struct Suite {
+  std::vector<PaperRecord> records;
+  double t1 = 0.0, k0 = 0.0;
   bool stand_in = false;
-  const auto records = suite(c, t1, stand_in);
-  const std::size_t nr = records.size();
-  const double k0 = c.example().right.stiffness_N_per_m;
+};
 
-  // 1. The damper's distribution against e and against the abutment stiffness.
+/// The calibrations against e, and what the parts after them take from them.
+struct ByRestitution {
+  std::vector<double> es;
+  std::vector<model::BridgeSpec> by_e;
+  std::vector<Cal> cal_e;
+  Design de;
+};
+
+/// Figures 18 to 21: the damper's distribution against e, k, the gap and the mass ratio.
+ByRestitution damper_distributions(PaperContext& c, const Suite& su) {
+  const double t1 = su.t1;
+  const auto& records = su.records;
+  const std::size_t nr = records.size();
+  const double k0 = su.k0;
   const auto es = linspace(0.2, 0.9, 8);
   const auto ks = logspace(3e7, 6.5e8, 8);
   std::vector<model::BridgeSpec> by_e, by_k;
@@ -232,6 +242,23 @@ void study_it_asked_for(PaperContext& c) {
            "The same at e = 0.6 against each abutment's participating mass over the deck's.",
            design_table("mass ratio", ratios, dm, nr, "{:.3g}"));
 
+  return {es, by_e, cal_e, de};
+}
+
+/// What model 3 gets wrong: one record's damper on the others, and the recommended ratio.
+struct DamperErrors {
+  core::Spread transfer;
+  double worst_under = 0.0;
+};
+
+/// Figure 22: a damper carried from one record to the others, and the median ratio per e.
+DamperErrors damper_errors(PaperContext& c, const Suite& su, const ByRestitution& r) {
+  const auto& records = su.records;
+  const std::size_t nr = records.size();
+  const auto& es = r.es;
+  const auto& by_e = r.by_e;
+  const auto& cal_e = r.cal_e;
+  const auto& de = r.de;
   // 2. Transferability: each record's damper (e = 0.6, the example's k) on every other record.
   const std::size_t e06 = 4;  // es[4] = 0.6
   std::vector<double> transfer(nr * nr, std::nan(""));
@@ -289,6 +316,14 @@ void study_it_asked_for(PaperContext& c) {
                        errors.size()),
            rec_table);
 
+  return {ts, worst_under};
+}
+
+/// Figure 23: the Sobol indices of the impact effect; returns the factor of the largest total
+/// index and that index.
+std::pair<std::string, double> impact_sensitivity(PaperContext& c, const Suite& su) {
+  const auto& records = su.records;
+  const std::size_t nr = records.size();
   // 4. Sobol indices of the impact effect (model 2's peak over model 1's).
   const std::vector<std::string> names = {"record", "gap", "abutment stiffness", "restitution e",
                                           "abutment mass / deck mass"};
@@ -335,6 +370,14 @@ void study_it_asked_for(PaperContext& c) {
                        2 * points.size(), ix.mean, std::sqrt(ix.variance), names[top], ix.factors[top].total),
            sens_table);
 
+  return {names[top], ix.factors[top].total};
+}
+
+/// Figure 24: unseating fragility with and without the impacts.
+void unseating_fragility(PaperContext& c, const Suite& su) {
+  const auto& records = su.records;
+  const std::size_t nr = records.size();
+  const double k0 = su.k0;
   // 5. Fragility: each record scaled to Sa(T1) from 0.2 to 2 g; unseating beyond a 4 in seat.
   const auto stripes = linspace(0.2, 2.0, 10);
   std::vector<double> away(2 * stripes.size() * nr);
@@ -391,6 +434,26 @@ void study_it_asked_for(PaperContext& c) {
                : std::string("An IDA over the records: a curve could not be fitted to one of the models (table)."),
            frag);
 
+}
+
+}  // namespace
+
+void study_it_asked_for(PaperContext& c) {
+  const int analyses_before = c.analyses();
+  Suite s;
+  s.t1 = run::periods(c.example(), ModelKind::kGapSpring).deck_on_pier_s;
+  s.records = suite(c, s.t1, s.stand_in);
+  s.k0 = c.example().right.stiffness_N_per_m;
+  const std::size_t nr = s.records.size();
+  const double t1 = s.t1;
+  const bool stand_in = s.stand_in;
+  const auto by_e = damper_distributions(c, s);
+  const auto errors = damper_errors(c, s, by_e);
+  const auto [top_name, top_total] = impact_sensitivity(c, s);
+  unseating_fragility(c, s);
+  const auto& cal_e = by_e.cal_e;
+  const auto& ts = errors.transfer;
+  const double worst_under = errors.worst_under;
   const int analyses = c.analyses() - analyses_before;
   c.section({"The study the paper asked for",
              fmt::format("The example bridge (5 % pier damping, the exact integrator) over {} records{}, each scaled "
@@ -412,7 +475,7 @@ void study_it_asked_for(PaperContext& c) {
       "damper can give at any c: the largest L3 falls short of L2). The median ratio is the recommended one; "
       "with it model 3's peak falls short of model 2's by up to {:.1f} % on some record, and one record's "
       "damper applied to the others errs by {:+.1f} % to {:+.1f} % (16-84 %): a design value, with that error.",
-      names[top], ix.factors[top].total, nr, calibrations - unreached, calibrations, -100 * worst_under, 100 * ts.p16,
+      top_name, top_total, nr, calibrations - unreached, calibrations, -100 * worst_under, 100 * ts.p16,
       100 * ts.p84));
 }
 
