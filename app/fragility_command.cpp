@@ -34,11 +34,9 @@ int cmd_fragility(const std::string& file, const std::string& out, bool force) {
   j["method"] = "lognormal, binomial maximum likelihood over the stripes (Baker 2015), as probit regression";
   j["median"] = fit.theta;  // theta: the intensity of a 50 % probability
   j["beta"] = fit.beta;
-  // 95 % intervals from the standard errors (the likelihood's curvature): ln theta and beta
-  // each normal about its estimate.
-  constexpr double kZ95 = 1.959963984540054;
-  j["median_ci95"] = {fit.theta * std::exp(-kZ95 * fit.se_ln_theta), fit.theta * std::exp(kZ95 * fit.se_ln_theta)};
-  j["beta_ci95"] = {fit.beta - kZ95 * fit.se_beta, fit.beta + kZ95 * fit.se_beta};
+  const auto ci = fragility::intervals95(fit);
+  j["median_ci95"] = {ci.median_low, ci.median_high};
+  j["beta_ci95"] = {ci.beta_low, ci.beta_high};
   j["theta"] = fit.theta;
   j["se_ln_theta"] = fit.se_ln_theta;
   j["se_beta"] = fit.se_beta;

@@ -173,14 +173,13 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
   if (seats.right_fill_m) j["backfill_capacity_right_at_m"] = *seats.right_fill_m;
   auto& curves = j["curves"] = nlohmann::json::array();
   std::string stripes = "limit_state,model,intensity,count,failures\n", table = "limit_state,model,intensity,probability\n";
-  constexpr double kZ95 = 1.959963984540054;
   for (const auto& c : ida.curves) {
     nlohmann::json cj = {{"limit_state", c.limit_state}, {"model", c.model}};
     if (c.fit) {
       cj["median"] = c.fit->theta, cj["beta"] = c.fit->beta;
-      cj["median_ci95"] = {c.fit->theta * std::exp(-kZ95 * c.fit->se_ln_theta),
-                           c.fit->theta * std::exp(kZ95 * c.fit->se_ln_theta)};
-      cj["beta_ci95"] = {c.fit->beta - kZ95 * c.fit->se_beta, c.fit->beta + kZ95 * c.fit->se_beta};
+      const auto ci = fragility::intervals95(*c.fit);
+      cj["median_ci95"] = {ci.median_low, ci.median_high};
+      cj["beta_ci95"] = {ci.beta_low, ci.beta_high};
       cj["log_likelihood"] = c.fit->log_likelihood;
       for (const auto& s : c.stripes)
         fmt::format_to(std::back_inserter(table), "{},{},{},{}\n", c.limit_state, c.model, s.intensity,
@@ -211,10 +210,10 @@ int cmd_ida_fragility(const std::string& file, const std::string& seat_width, in
   if (!seats.left_fill_m && !seats.right_fill_m)
     fmt::print("  no backfill with a capacity (abutments.backfill elastoplastic or caltrans-*): no backfill limit state\n");
   for (const auto& c : ida.curves) {
+    const auto ci = c.fit ? fragility::intervals95(*c.fit) : fragility::Intervals95{};
     if (c.fit)
       fmt::print("  {:<10} {:<17} median {:.4g} g [{:.4g}, {:.4g}], beta {:.3f}\n", c.limit_state, c.model,
-                 c.fit->theta, c.fit->theta * std::exp(-kZ95 * c.fit->se_ln_theta),
-                 c.fit->theta * std::exp(kZ95 * c.fit->se_ln_theta), c.fit->beta);
+                 c.fit->theta, ci.median_low, ci.median_high, c.fit->beta);
     else
       fmt::print("  {:<10} {:<17} no fit: {}\n", c.limit_state, c.model, c.no_fit);
   }

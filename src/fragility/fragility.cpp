@@ -185,4 +185,10 @@ std::vector<Stripe> parse_stripes(const std::string& text, const std::string& na
   return out;
 }
 
+Intervals95 intervals95(const Fit& f) {
+  constexpr double kZ95 = 1.959963984540054;  // the normal's 97.5th percentile
+  return {f.theta * std::exp(-kZ95 * f.se_ln_theta), f.theta * std::exp(kZ95 * f.se_ln_theta),
+          f.beta - kZ95 * f.se_beta, f.beta + kZ95 * f.se_beta};
+}
+
 }  // namespace bridgepound::fragility

@@ -138,7 +138,7 @@ void PreparedStudy::Impl::build_bridges(int jobs_asked) {
     std::string law = s.contact;
     for (std::size_t p = 0; p < s.vary.size(); ++p) {
       const std::string& v = s.vary[p].values[c.values[p]];
-      if (s.vary[p].key == "contact") law = v.size() >= 2 ? v.substr(1, v.size() - 2) : v;  // not a bridge key
+      if (s.vary[p].key == "contact") law = unquoted(v);  // not a bridge key
       else o.push_back({s.vary[p].key + "=" + v, s.file + ": [vary] " + s.vary[p].key + " = " + v});
     }
     Prepared& pc = prepared[c.index];
@@ -408,12 +408,8 @@ std::string run_study(PreparedStudy& p, const Options& options) {
                              pc.bridge.motion_scale);
         else if (suite_scales)
           row += fmt::format(",{}", pc.bridge.motion_scale);
-        for (std::size_t p = 0; p < s.vary.size(); ++p) {
-          std::string v = s.vary[p].values[c.values[p]];
-          if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
-            v = v.substr(1, v.size() - 2);  // a string value: its text
-          row += "," + csv_field(v);
-        }
+        for (std::size_t p = 0; p < s.vary.size(); ++p)
+          row += "," + csv_field(unquoted(s.vary[p].values[c.values[p]]));  // a string value: its text
         row += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.deck_peak_abs_x_m, r.deck_max_x_m,
                            r.deck_min_x_m, r.deck_peak_time_s, r.closures_left, r.closures_right, r.impacts_left,
                            r.impacts_right, e.input_J, e.impact_dissipated_J, e.deck_impact_loss_J,

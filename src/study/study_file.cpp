@@ -282,8 +282,7 @@ void read_intensity(const toml::table& root, const std::string& name, StudySpec&
     for (const auto& x : *arr) p.values.push_back(x.as_string() ? x.as_string()->get() : value_text(x));
   } else if (const auto* range = va->as_table()) {
     read_range(name, "intensity.value", *range, p);
-    for (auto& v : p.values)
-      if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) v = v.substr(1, v.size() - 2);
+    for (auto& v : p.values) v = unquoted(v);
   } else {
     p.values.push_back(va->as_string() ? va->as_string()->get() : value_text(*va));
   }
@@ -337,12 +336,6 @@ void read_intensity(const toml::table& root, const std::string& name, StudySpec&
            fmt::format("a suite's own scale factors (here {} for {}) or [intensity], not both: [intensity] "
                        "scales every record to its target",
                        s.motion_scales[i], s.motions[i]));
-}
-
-/// A TOML string's text without its quotes.
-std::string unquoted(const std::string& v) {
-  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) return v.substr(1, v.size() - 2);
-  return v;
 }
 
 /// `contact` in [set] or [vary]: one of the contact laws.

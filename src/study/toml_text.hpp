@@ -19,4 +19,10 @@ inline std::string as_toml(const toml::node& n) {
 
 inline std::string number_text(double v) { return fmt::format("{}", v); }
 
+/// A TOML string's text without its quotes ("..." or '...'); other values as they are.
+inline std::string unquoted(const std::string& v) {
+  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) return v.substr(1, v.size() - 2);
+  return v;
+}
+
 }  // namespace bridgepound::study

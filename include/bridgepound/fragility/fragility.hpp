@@ -33,6 +33,14 @@ struct Fit {
 /// one above fails: beta -> 0).
 Fit fit_lognormal(const std::vector<Stripe>& stripes, const std::string& source = "");
 
+/// The fit's 95 % intervals from its standard errors: ln theta and beta each normal about
+/// its estimate, theta exp(-+1.96 se_ln_theta) and beta -+ 1.96 se_beta.
+struct Intervals95 {
+  double median_low = 0.0, median_high = 0.0;
+  double beta_low = 0.0, beta_high = 0.0;
+};
+Intervals95 intervals95(const Fit& f);
+
 /// Phi(ln(x / theta) / beta).
 double probability(const Fit& f, double intensity);
 
