@@ -176,6 +176,38 @@ void BM_Sensitivity100k(benchmark::State& state) {
 }
 BENCHMARK(BM_Sensitivity100k)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// The event-dense run of issue 25: the example bridge under a 1.5 Hz sine at dt 0.005,
+/// exact integrator, every extreme tracked (as `run` does), no history, 2000 s (400 000
+/// steps); range(0) = model 1 or 2, range(1) = the sine's amplitude in m/s2 (3: a closing
+/// every 67 steps for model 1, an impact every 6 for model 2; 0.1: no contact at all, the
+/// same steps by the kernels alone). Reports steps/s and events/s; the time per event is
+/// the difference of the two amplitudes' times over the events (docs/validation.md).
+void BM_EventDense(benchmark::State& state) {
+  const auto kind = static_cast<bp::model::ModelKind>(state.range(0));
+  const auto m = bp::model::build_model(example_bridge(), kind);
+  bp::motion::MotionRequest req;
+  req.source = fmt::format("builtin:sine?amplitude={}&frequency=1.5&duration=2000&dt=0.005",
+                           state.range(1) == 0 ? 0.1 : static_cast<double>(state.range(1)));
+  const auto motion = bp::motion::prepare(bp::motion::read_motion(req), 1.0, 0.0);
+  bp::integrate::SolverSettings s;
+  s.dt_s = 0.005;
+  s.record_history = false;
+  s.track_extremes = true;
+  long steps = 0, events = 0;
+  for (auto _ : state) {
+    const auto r = bp::integrate::simulate(m, motion, s);
+    benchmark::DoNotOptimize(r.deck_peak_abs_x_m);
+    steps += r.steps;
+    events += static_cast<long>(r.events.size());
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+  state.counters["events"] = static_cast<double>(events) / static_cast<double>(state.iterations());
+  state.SetLabel(fmt::format("{}, sine {} m/s2", bp::model::model_name(kind),
+                             state.range(1) == 0 ? 0.1 : static_cast<double>(state.range(1))));
+}
+BENCHMARK(BM_EventDense)->ArgsProduct({{1, 2}, {0, 3}})->Unit(benchmark::kMillisecond);
+
 /// history.csv's writer alone: the rows of a model-2 analysis with history (10 s at dt
 /// 0.0005, 20 001 rows of 16 columns, El Centro's values), written again and again to a
 /// file in the temporary folder; reports rows/s.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "detail/engine.hpp"
 #include "detail/ledger.hpp"
@@ -82,7 +83,8 @@ long Engine::kernel_stretch(std::uint32_t mask, Kinematics& k, double& t, long n
 }
 
 double Engine::locate_switch(std::uint32_t mask, int i, const Kinematics& k, const Kinematics& trial, double t,
-                             double h, Kinematics& probe) {
+                             double h, Kinematics& probe, double& probed) {
+  probed = -1.0;
   double end = h;  // the bracket's far end: the step end, or an interior dip
   const double at_end = switch_value(mask, i, trial, t + h);
   if (at_end >= -tolerance(mask, i)) {
@@ -93,6 +95,7 @@ double Engine::locate_switch(std::uint32_t mask, int i, const Kinematics& k, con
   const double offset = std::min(switch_value(mask, i, k, t), 0.0);
   auto f = [&](double tau) {
     step(mask, k, t, tau, probe, false);
+    probed = tau;
     return switch_value(mask, i, probe, t + tau) - offset;
   };
   // At the step's end the trial step is that probe already (end < h: an interior dip).
@@ -156,7 +159,7 @@ void Engine::located_step(std::uint32_t& mask, Kinematics& k, double& t, long n,
   const double dt = s_.dt_s;
   const double t_next = n + 1 == nsteps ? duration_ : static_cast<double>(n + 1) * dt;
   const int nsw = static_cast<int>(low_.switches.size());
-  Kinematics trial, located, probe;
+  Kinematics trial, located, probe, at_first;
   impacts_this_step_ = 0;
   int events = 0;
   bool nominal = n + 1 < nsteps;  // a whole step of length dt: cached factorization
@@ -165,10 +168,16 @@ void Engine::located_step(std::uint32_t& mask, Kinematics& k, double& t, long n,
     step(mask, k, t, h, trial, nominal);
     int first = -1;
     double tau_first = h;
+    bool have_first = false;  // at_first holds the step to tau_first (its last probe)
     for (int i = 0; i < nsw; ++i) {
-      const double hi = locate_switch(mask, i, k, trial, t, h, probe);
+      double probed = -1.0;
+      const double hi = locate_switch(mask, i, k, trial, t, h, probe, probed);
       if (hi < 0.0) continue;
-      if (first < 0 || hi < tau_first) first = i, tau_first = hi;
+      if (first < 0 || hi < tau_first) {
+        first = i, tau_first = hi;
+        have_first = probed == hi;
+        if (have_first) std::swap(at_first, probe);
+      }
     }
     if (first < 0) {
       accumulate(mask, k, trial, t, h);
@@ -181,7 +190,10 @@ void Engine::located_step(std::uint32_t& mask, Kinematics& k, double& t, long n,
     }
     if (!s_.locate_events) tau_first = h;
     if (tau_first > 0.0) {
-      step(mask, k, t, tau_first, located, tau_first == dt);
+      // The located point is where the search's last probe stepped to (the same step,
+      // not taken again), unless it is a whole step (the nominal step's own factors).
+      if (have_first && s_.locate_events && tau_first != dt) std::swap(located, at_first);
+      else step(mask, k, t, tau_first, located, tau_first == dt);
       accumulate(mask, k, located, t, tau_first);
       interior_peak(mask, k, located, t, tau_first, out);
       if (track_all_) note_interior(mask, k, located, t, tau_first);

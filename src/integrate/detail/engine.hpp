@@ -199,9 +199,10 @@ class Engine {
   /// and switched, until the step's end.
   void located_step(std::uint32_t& mask, Kinematics& k, double& t, long n, long nsteps, RunResult& out);
   /// Where in a step of h from k (trial: the step's end) switch i first crosses: its
-  /// located point in (0, h], or -1 for none.
+  /// located point in (0, h], or -1 for none. probe holds the last probe step taken, to
+  /// `probed` (-1: none).
   double locate_switch(std::uint32_t mask, int i, const Kinematics& k, const Kinematics& trial, double t, double h,
-                       Kinematics& probe);
+                       Kinematics& probe, double& probed);
   void finish(std::uint32_t mask, const Kinematics& k, RunResult& out);
   /// What every step end and event does: the state finite, the deck's peak, the ranges, the
   /// stored energies, the running maxima.
@@ -282,10 +283,12 @@ class Engine {
   void exact_interior_extreme(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h,
                               int dof, Note&& note);
   /// The same for a quantity of the state, of(y) of its x, v and a (linear in y: a pair's
-  /// relative displacement).
-  template <class Of, class Note>
+  /// relative displacement); probe(s, x, v, a) gives them at s into the step where it can
+  /// (true), else they are of() of the whole state's sub-step.
+  template <class Of, class Note, class Probe = bool (*)(double, double&, double&, double&)>
   void exact_interior_extreme_of(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h,
-                                 Of&& of, Note&& note);
+                                 Of&& of, Note&& note, Probe&& probe = no_probe);
+  static bool no_probe(double, double&, double&, double&) { return false; }
   /// SolverSettings::track_extremes: every dof's displacement and velocity and every
   /// tracked link's rate at a state (note_state), and inside a step from k0 to k1 in `mask`
   /// (note_interior; the deck's displacement is interior_peak's).

@@ -10,12 +10,27 @@ namespace bridgepound::integrate::detail {
 template <class Note>
 void Engine::exact_interior_extreme(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t, double h,
                                     int dd, Note&& note) {
+  const StateSystem& sys = systems_[mask];
+  if (sys.diagonal && s_.integrator == model::IntegratorKind::kExact) {
+    // The dofs do not interact: a sub-step of dof dd alone is what the whole state's
+    // exact series gives for it (Stepper::series_dof), where that series is the step.
+    const int j = sys.group[dd], mj = sys.master[j];
+    const double q = k0.x(mj), qd = k0.v(mj), ag0 = ag_(t);  // (as Engine::reduce has them)
+    auto probe = [&](double s, double& x, double& v, double& a) {
+      if (!(stepper_.series_rate() * s <= 1.0)) return false;
+      Stepper::series_dof(sys, j, sys.fr(j), q, qd, ag0, ag_(t + s), s, x, v, a);
+      x += sys.s0(dd);
+      return true;
+    };
+    exact_interior_extreme_of(mask, k0, k1, t, h, [dd](const Vec& y) { return y(dd); }, note, probe);
+    return;
+  }
   exact_interior_extreme_of(mask, k0, k1, t, h, [dd](const Vec& y) { return y(dd); }, note);
 }
 
-template <class Of, class Note>
+template <class Of, class Note, class Probe>
 void Engine::exact_interior_extreme_of(std::uint32_t mask, const Kinematics& k0, const Kinematics& k1, double t,
-                                       double h, Of&& of, Note&& note) {
+                                       double h, Of&& of, Note&& note, Probe&& probe) {
   {
     // The exact trajectory's extreme: where the dof's velocity changes sign in the step,
     // located on exact sub-steps from the guess of the velocity's quadratic (a linear in
@@ -34,25 +49,33 @@ void Engine::exact_interior_extreme_of(std::uint32_t mask, const Kinematics& k0,
     const int nr = quadratic_roots((a1 - a0) / (2.0 * h), a0, v0, h, roots);
     for (int i = 0; i < nr; ++i)
       if (roots[i] > 0.0 && roots[i] < h) guess = roots[i], slope = sign * (a0 + (a1 - a0) * roots[i] / h);
+    // The quantity's x, v and a at s into the step: by `probe` where it can, else from
+    // the whole state's sub-step.
+    double px = 0.0, pv = 0.0, pa = 0.0;
+    auto at = [&](double s) {
+      if (probe(s, px, pv, pa)) return;
+      step(mask, k0, t, s, p, false);
+      px = of(p.x), pv = of(p.v), pa = of(p.a);
+    };
     double s = guess;  // (a NaN guess: no Newton step)
     for (int it = 0; it < 8 && s > 0.0 && s < h; ++it) {
-      step(mask, k0, t, s, p, false);
-      const double v = of(p.v), d = v / of(p.a);
+      at(s);
+      const double v = pv, d = v / pa;
       if (std::abs(d) <= 1e-6 * h) {
         if (!(s - d > 0.0 && s - d < h)) break;
-        note(of(p.x) - 0.5 * v * d, t + (s - d));
+        note(px - 0.5 * v * d, t + (s - d));
         return;
       }
       s -= d;
     }
     auto f = [&](double tau) {
-      step(mask, k0, t, tau, p, false);
-      return sign * of(p.v);
+      at(tau);
+      return sign * pv;
     };
     double tau = locate_crossing(f, 0.0, h, sign * v0, sign * v1, 1e-10 * h, guess, slope, 100);
     if (!(tau >= 0.0)) tau = guess >= 0.0 ? guess : 0.5 * h;  // not closed: the best estimate
-    step(mask, k0, t, tau, p, false);
-    note(of(p.x), t + tau);
+    at(tau);
+    note(px, t + tau);
   }
 }
 

@@ -135,10 +135,22 @@ class Stepper {
       c1[j] = 0.0, c1[r + j] = -(ag1 - ag0) / h;
     }
     q1.resize(r), qd1.resize(r);
-    for (int i = 0; i < n2; ++i) {
-      double zi = 0.0;
-      for (int j = 0; j < n2; ++j) zi += E(i, j) * z0[j] + E(i, n2 + j) * c0[j] + E(i, 2 * n2 + j) * c1[j];
-      (i < r ? q1(i) : qd1(i - r)) = zi;
+    if (sys.diagonal) {
+      // Row i of a decoupled state's exponential is zero but in its own dof's columns, a
+      // and r + a of each block (augmented_exp): the same sum without its exact zeros
+      // (which, added to a sum that starts at +0, change nothing).
+      for (int i = 0; i < n2; ++i) {
+        const int a = i < r ? i : i - r;
+        double zi = 0.0;
+        for (const int j : {a, r + a}) zi += E(i, j) * z0[j] + E(i, n2 + j) * c0[j] + E(i, 2 * n2 + j) * c1[j];
+        (i < r ? q1(i) : qd1(i - r)) = zi;
+      }
+    } else {
+      for (int i = 0; i < n2; ++i) {
+        double zi = 0.0;
+        for (int j = 0; j < n2; ++j) zi += E(i, j) * z0[j] + E(i, n2 + j) * c0[j] + E(i, 2 * n2 + j) * c1[j];
+        (i < r ? q1(i) : qd1(i - r)) = zi;
+      }
     }
     const double ag = ag0 + (ag1 - ag0) * (s / h);
     const Vec rhs = fr - sys.mr * ag - sys.Cr * qd1 - sys.Kr * q1;
@@ -168,26 +180,8 @@ class Stepper {
     const int r = sys.r;
     q1.resize(r), qd1.resize(r), qdd1.resize(r);
     if (sys.diagonal) {
-      // The dofs do not interact: each one's series on its own, in scalars, with k/m and
-      // c/m formed once (no division in the chain from one term to the next), summed
-      // until two of its own terms in a row change nothing.
-      for (int i = 0; i < r; ++i) {
-        const double m = sys.mr(i), kd = sys.Kr(i, i) / m, cd = sys.Cr(i, i) / m;
-        double dq = q(i), dv = qd(i), sq = dq, sv = dv;
-        double scale = 1.0;  // h^k / k!
-        for (int k = 0, unchanged = 0; k < 60 && unchanged < 2; ++k) {
-          double nv = -(kd * dq + cd * dv);
-          if (k == 0) nv += fr(i) / m - ag0;
-          if (k == 1) nv += -(ag1 - ag0) / h;
-          scale *= h / (k + 1);
-          const double oq = sq, ov = sv;
-          sq += scale * dv, sv += scale * nv;
-          unchanged = k >= 1 && sq == oq && sv == ov ? unchanged + 1 : 0;
-          dq = dv, dv = nv;
-        }
-        q1(i) = sq, qd1(i) = sv;
-        qdd1(i) = (fr(i) - m * ag1 - (sys.Cr(i, i) * sv + sys.Kr(i, i) * sq)) / m;
-      }
+      // The dofs do not interact: each one's series on its own (series_dof).
+      for (int i = 0; i < r; ++i) series_dof(sys, i, fr(i), q(i), qd(i), ag0, ag1, h, q1(i), qd1(i), qdd1(i));
       return;
     }
     double dq[kMaxDof], dv[kMaxDof], nq[kMaxDof], nv[kMaxDof], sq[kMaxDof], sv[kMaxDof];
@@ -224,6 +218,29 @@ class Stepper {
       for (int j = 0; j < r; ++j) f -= sys.Cr(i, j) * sv[j] + sys.Kr(i, j) * sq[j];
       qdd1(i) = f / sys.mr(i);
     }
+  }
+
+  /// Reduced dof i of a diagonal state's exact step by its Taylor series (exact_series),
+  /// in scalars, with k/m and c/m formed once (no division in the chain from one term to
+  /// the next), summed until two of its own terms in a row change nothing. The same for the
+  /// dof whether or not the others are stepped with it.
+  static void series_dof(const StateSystem& sys, int i, double fr, double q, double qd, double ag0, double ag1,
+                         double h, double& q1, double& qd1, double& qdd1) {
+    const double m = sys.mr(i), kd = sys.Kr(i, i) / m, cd = sys.Cr(i, i) / m;
+    double dq = q, dv = qd, sq = dq, sv = dv;
+    double scale = 1.0;  // h^k / k!
+    for (int k = 0, unchanged = 0; k < 60 && unchanged < 2; ++k) {
+      double nv = -(kd * dq + cd * dv);
+      if (k == 0) nv += fr / m - ag0;
+      if (k == 1) nv += -(ag1 - ag0) / h;
+      scale *= h / (k + 1);
+      const double oq = sq, ov = sv;
+      sq += scale * dv, sv += scale * nv;
+      unchanged = k >= 1 && sq == oq && sv == ov ? unchanged + 1 : 0;
+      dq = dv, dv = nv;
+    }
+    q1 = sq, qd1 = sv;
+    qdd1 = (fr - m * ag1 - (sys.Cr(i, i) * sv + sys.Kr(i, i) * sq)) / m;
   }
 
   static Eigen::MatrixXd augmented_exp(const StateSystem& sys, double h) {
