@@ -28,6 +28,33 @@ void Engine::kernel_interior_peak(std::uint32_t mask, int r, const double* z0, c
   ext = DeckExtremes(out);
 }
 
+void Engine::kernel_ranges_start(std::uint32_t mask, const Recurrence& f, int r, Range* v, Range* gaps,
+                                 bool rate_from_v) const {
+  const StateSystem& sys = systems_[mask];
+  double lo[kMaxDof], hi[kMaxDof];
+  for (int j = 0; j < r; ++j) lo[j] = -std::numeric_limits<double>::infinity(), hi[j] = -lo[j];
+  for (int i = 0; i < n_; ++i) {
+    const int j = sys.group[i];
+    lo[j] = std::max(lo[j], v_range_[i].min), hi[j] = std::min(hi[j], v_range_[i].max);
+  }
+  if (rate_from_v) {
+    // |w| (rate / |w| (1 - 1e-15)) <= rate whatever the roundings (three, each 2^-53).
+    for (int g = 0; g < f.ngap; ++g) {
+      const double w = std::abs(f.gap_w[g][0]);
+      if (!(w > 0.0)) continue;
+      const double bound = gap_rate_[static_cast<std::size_t>(f.gap_index[g])] / w * (1.0 - 1e-15);
+      lo[0] = std::max(lo[0], -bound), hi[0] = std::min(hi[0], bound);
+    }
+  } else {
+    for (int g = 0; g < f.ngap; ++g) {
+      const double rate = gap_rate_[static_cast<std::size_t>(f.gap_index[g])];
+      gaps[g].note(rate), gaps[g].note(-rate);
+    }
+  }
+  for (int j = 0; j < r; ++j)
+    if (lo[j] <= hi[j]) v[j].note(lo[j]), v[j].note(hi[j]);
+}
+
 void Engine::merge_kernel_ranges(std::uint32_t mask, const Range* q, const Range* v, const Range* gaps,
                                  const Recurrence& f) {
   const StateSystem& sys = systems_[mask];

@@ -340,6 +340,16 @@ class Engine {
   /// by its Recurrence::gap_w) into the engine's, full dof by full dof: x_i = q + s0_i.
   void merge_kernel_ranges(std::uint32_t mask, const Range* q, const Range* v, const Range* gaps,
                            const Recurrence& f);
+  /// A kernel run's velocity ranges to start from (track_extremes): reduced dof j's the
+  /// narrowest of its full dofs' ranges so far, and each tracked gap's rate +-its largest
+  /// so far; with rate_from_v (the one-dof kernel, whose gaps' rates are |w| times its
+  /// velocity's extremes) the velocity's also within what leaves every gap's rate as it is.
+  /// Merged back (merge_kernel_ranges) they change nothing; started so, the screens of
+  /// Range::note_hermite skip the steps whose interpolant stays inside what is already
+  /// known, where from empty ranges every step that sets a new local extreme reaches the
+  /// root finding.
+  void kernel_ranges_start(std::uint32_t mask, const Recurrence& f, int r, Range* v, Range* gaps,
+                           bool rate_from_v) const;
   /// A kernel step from y to y1 into its ranges (track_extremes).
   template <int R>
   void kernel_track_step(std::uint32_t mask, const Recurrence& f, const double* y, const double* y1, double t,

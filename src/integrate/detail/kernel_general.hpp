@@ -198,6 +198,7 @@ long Engine::kernel_general(const Recurrence& f, int m, std::uint32_t mask, Kine
   // track_extremes: each reduced dof's q and q', each engaged gap's rate, over this run.
   const bool every_extreme = track_all_;
   Range q_range[R], v_range[R], gap_range[kFastMaxSwitches];
+  if (every_extreme) kernel_ranges_start(mask, f, R, v_range, gap_range, false);
   Power p0 = power(y + R, ag0);
   auto write_back = [&](bool for_record) {
     kernel_write_back(mask, R, y, e_in, e_dash, e_damp, max_res, max_in, k, out, for_record);

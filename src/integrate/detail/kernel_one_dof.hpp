@@ -137,6 +137,7 @@ long Engine::kernel_one_dof(const Recurrence& f, int m, std::uint32_t mask, Kine
   d2 max_in_res = {out.max_abs_input_J, max_residual_};
   DeckExtremes ext(out);
   Range q_range, v_range;  // Track: the run's q and q' (the deck's x: ext)
+  if constexpr (Track) kernel_ranges_start(mask, f, 1, &v_range, nullptr, true);
   auto write_back = [&](bool for_record) {
     const double z[3] = {xv[0], xv[1], a};
     kernel_write_back(mask, 1, z, e[0], e[1], e_damp, max_in_res[1], max_in_res[0], k, out, for_record);
