@@ -18,7 +18,8 @@ void Engine::exact_interior_extreme(std::uint32_t mask, const Kinematics& k0, co
     const double q = k0.x(mj), qd = k0.v(mj), ag0 = ag_(t);  // (as Engine::reduce has them)
     auto probe = [&](double s, double& x, double& v, double& a) {
       if (!(stepper_.series_rate() * s <= 1.0)) return false;
-      Stepper::series_dof(sys, j, sys.fr(j), q, qd, ag0, ag_(t + s), s, x, v, a);
+      Stepper::SeriesScales scales;
+      Stepper::series_dof(sys, j, sys.fr(j), q, qd, ag0, ag_(t + s), s, x, v, a, scales);
       x += sys.s0(dd);
       return true;
     };

@@ -180,8 +180,11 @@ class Stepper {
     const int r = sys.r;
     q1.resize(r), qd1.resize(r), qdd1.resize(r);
     if (sys.diagonal) {
-      // The dofs do not interact: each one's series on its own (series_dof).
-      for (int i = 0; i < r; ++i) series_dof(sys, i, fr(i), q(i), qd(i), ag0, ag1, h, q1(i), qd1(i), qdd1(i));
+      // The dofs do not interact: each one's series on its own (series_dof), h^k / k!
+      // formed once for all of them.
+      SeriesScales scales;
+      for (int i = 0; i < r; ++i)
+        series_dof(sys, i, fr(i), q(i), qd(i), ag0, ag1, h, q1(i), qd1(i), qdd1(i), scales);
       return;
     }
     double dq[kMaxDof], dv[kMaxDof], nq[kMaxDof], nv[kMaxDof], sq[kMaxDof], sv[kMaxDof];
@@ -224,8 +227,14 @@ class Stepper {
   /// in scalars, with k/m and c/m formed once (no division in the chain from one term to
   /// the next), summed until two of its own terms in a row change nothing. The same for the
   /// dof whether or not the others are stepped with it.
+  /// h^(k+1) / (k+1)! for k < n, as series_dof forms them (each the last times h / (k + 1)),
+  /// shared by the dofs of one step (the same values: the same operations).
+  struct SeriesScales {
+    double at[60];
+    int n = 0;
+  };
   static void series_dof(const StateSystem& sys, int i, double fr, double q, double qd, double ag0, double ag1,
-                         double h, double& q1, double& qd1, double& qdd1) {
+                         double h, double& q1, double& qd1, double& qdd1, SeriesScales& scales) {
     const double m = sys.mr(i), kd = sys.Kr(i, i) / m, cd = sys.Cr(i, i) / m;
     double dq = q, dv = qd, sq = dq, sv = dv;
     double scale = 1.0;  // h^k / k!
@@ -233,7 +242,12 @@ class Stepper {
       double nv = -(kd * dq + cd * dv);
       if (k == 0) nv += fr / m - ag0;
       if (k == 1) nv += -(ag1 - ag0) / h;
-      scale *= h / (k + 1);
+      if (k < scales.n) {
+        scale = scales.at[k];
+      } else {
+        scale *= h / (k + 1);
+        scales.at[scales.n++] = scale;
+      }
       const double oq = sq, ov = sv;
       sq += scale * dv, sv += scale * nv;
       unchanged = k >= 1 && sq == oq && sv == ov ? unchanged + 1 : 0;
