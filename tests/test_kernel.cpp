@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support.hpp"
@@ -214,6 +215,42 @@ TEST(SharedStart, SameResultsToTheLastBit) {
     // sub-stepped for 6e7; exact (whose key holds the dampers' rate): the repeated dampers.
     EXPECT_EQ(start.reused(), integrator == IntegratorKind::kExact ? 2 : 4);
   }
+}
+
+/// A thread keeps its last matrix exponentials by their inputs (Stepper::ExpCache): analyses
+/// one after another in one thread whose states differ in damping only (model 3's dampers,
+/// the pier's ratio) or in the step give each what it gives in a thread of its own, where
+/// nothing is kept, to the last bit; and so does a repeated one.
+TEST(ExpCache, SameResultsAsAFreshThread) {
+  const auto g = record_10s();
+  struct Run {
+    double damper, pier_zeta, dt;
+  };
+  const Run runs[] = {{3.4e6, 0.05, 0.005}, {1e5, 0.05, 0.005}, {3.4e6, 0.02, 0.005},
+                      {3.4e6, 0.05, 0.0025}, {3.4e6, 0.05, 0.005}};
+  auto analysis = [&](const Run& r) {
+    auto b = example_bridge();
+    for (auto* side : {&b.left, &b.right}) side->equivalent_damping_N_s_per_m = r.damper;
+    b.pier_damping_ratio = r.pier_zeta;
+    bp::integrate::SolverSettings s;
+    s.integrator = IntegratorKind::kExact;
+    s.dt_s = r.dt;
+    s.record_history = false;
+    return bp::integrate::simulate(bp::model::build_model(b, ModelKind::kEquivalentDamper), g, s);
+  };
+  std::vector<bp::integrate::RunResult> in_turn;
+  for (const Run& r : runs) in_turn.push_back(analysis(r));  // (this thread's cache filled as they go)
+  for (std::size_t i = 0; i < std::size(runs); ++i) {
+    bp::integrate::RunResult alone;
+    std::thread([&] { alone = analysis(runs[i]); }).join();
+    SCOPED_TRACE(testing::Message() << "run " << i);
+    ASSERT_FALSE(alone.events.empty());
+    expect_same_results(in_turn[i], alone);
+  }
+  // (Each run differs from the first in what it changes: the cache must tell them apart.)
+  EXPECT_NE(in_turn[1].deck_peak_abs_x_m, in_turn[0].deck_peak_abs_x_m);
+  EXPECT_NE(in_turn[2].deck_peak_abs_x_m, in_turn[0].deck_peak_abs_x_m);
+  EXPECT_NE(in_turn[3].deck_peak_abs_x_m, in_turn[0].deck_peak_abs_x_m);
 }
 
 /// The record sampled once on the step grid (SolverSettings::sampled_ag, what a study and

@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "bridgepound/integrate/simulate.hpp"
@@ -257,7 +258,59 @@ class Stepper {
     qdd1 = (fr - m * ag1 - (sys.Cr(i, i) * sv + sys.Kr(i, i) * sq)) / m;
   }
 
+  /// The last few exponentials a thread made, by their inputs bit for bit (r, whether
+  /// decoupled, Kr, Cr, mr, h): a sweep's cases that differ only in what no state's
+  /// matrices hold (a restitution, a seat width) have the same states, and the matrix
+  /// exponential is most of what building a state's recurrence costs. The same inputs give
+  /// the same matrix; a miss computes it as before.
+  class ExpCache {
+   public:
+    const Eigen::MatrixXd* find(const StateSystem& sys, double h) const {
+      for (const Entry& e : entries_)
+        if (e.used && e.r == sys.r && e.diagonal == sys.diagonal && same(e.h, h) && same_inputs(e, sys)) return &e.E;
+      return nullptr;
+    }
+    void keep(const StateSystem& sys, double h, const Eigen::MatrixXd& E) {
+      Entry& e = entries_[next_];
+      next_ = (next_ + 1) % kEntries;
+      e.used = true, e.r = sys.r, e.diagonal = sys.diagonal, e.h = h;
+      e.K = sys.Kr, e.C = sys.Cr, e.m = sys.mr;
+      e.E = E;
+    }
+
+   private:
+    static constexpr int kEntries = 16;
+    struct Entry {
+      bool used = false, diagonal = false;
+      int r = 0;
+      double h = 0.0;
+      Mat K, C;
+      Vec m;
+      Eigen::MatrixXd E;
+    };
+    static bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+    static bool same_values(const double* a, const double* b, Eigen::Index n) {
+      return std::memcmp(a, b, static_cast<std::size_t>(n) * sizeof(double)) == 0;
+    }
+    static bool same_inputs(const Entry& e, const StateSystem& sys) {
+      const Eigen::Index rr = static_cast<Eigen::Index>(sys.r) * sys.r;
+      return e.K.size() == rr && sys.Kr.size() == rr && e.C.size() == rr && sys.Cr.size() == rr &&
+             e.m.size() == sys.r && sys.mr.size() == sys.r && same_values(e.K.data(), sys.Kr.data(), rr) &&
+             same_values(e.C.data(), sys.Cr.data(), rr) && same_values(e.m.data(), sys.mr.data(), sys.r);
+    }
+    Entry entries_[kEntries];
+    int next_ = 0;
+  };
+
   static Eigen::MatrixXd augmented_exp(const StateSystem& sys, double h) {
+    thread_local ExpCache cache;
+    if (const Eigen::MatrixXd* E = cache.find(sys, h)) return *E;
+    Eigen::MatrixXd E = augmented_exp_of(sys, h);
+    cache.keep(sys, h, E);
+    return E;
+  }
+
+  static Eigen::MatrixXd augmented_exp_of(const StateSystem& sys, double h) {
     const int r = sys.r, n2 = 2 * r;
     if (sys.diagonal && r > 1) {
       // The dofs do not interact: the augmented matrix is block diagonal under a
