@@ -185,9 +185,9 @@ BENCHMARK(BM_Sensitivity100k)->Iterations(1)->Unit(benchmark::kMillisecond)->Use
 void BM_EventDense(benchmark::State& state) {
   const auto kind = static_cast<bp::model::ModelKind>(state.range(0));
   const auto m = bp::model::build_model(example_bridge(), kind);
+  const double amplitude = state.range(1) == 0 ? 0.1 : static_cast<double>(state.range(1));
   bp::motion::MotionRequest req;
-  req.source = fmt::format("builtin:sine?amplitude={}&frequency=1.5&duration=2000&dt=0.005",
-                           state.range(1) == 0 ? 0.1 : static_cast<double>(state.range(1)));
+  req.source = fmt::format("builtin:sine?amplitude={}&frequency=1.5&duration=2000&dt=0.005", amplitude);
   const auto motion = bp::motion::prepare(bp::motion::read_motion(req), 1.0, 0.0);
   bp::integrate::SolverSettings s;
   s.dt_s = 0.005;
@@ -203,8 +203,7 @@ void BM_EventDense(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
   state.counters["events"] = static_cast<double>(events) / static_cast<double>(state.iterations());
-  state.SetLabel(fmt::format("{}, sine {} m/s2", bp::model::model_name(kind),
-                             state.range(1) == 0 ? 0.1 : static_cast<double>(state.range(1))));
+  state.SetLabel(fmt::format("{}, sine {} m/s2", bp::model::model_name(kind), amplitude));
 }
 BENCHMARK(BM_EventDense)->ArgsProduct({{1, 2}, {0, 3}})->Unit(benchmark::kMillisecond);
 

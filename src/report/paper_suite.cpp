@@ -415,9 +415,9 @@ void unseating_fragility(PaperContext& c, const Suite& su) {
       const auto fit = fragility::fit_lognormal(st_, "paper");
       for (int i = 1; i <= 100; ++i) curve.x.push_back(2.1 * i / 100), curve.y.push_back(fragility::probability(fit, 2.1 * i / 100));
       curve.title = fmt::format("{}: median {:.2f} g, beta {:.2f}", label, fit.theta, fit.beta);
-      frag += fmt::format("| {} | {:.3f} [{:.3f}, {:.3f}] | {:.3f} |\n", label, fit.theta,
-                          fit.theta * std::exp(-1.96 * fit.se_ln_theta), fit.theta * std::exp(1.96 * fit.se_ln_theta),
-                          fit.beta);
+      const auto ci = fragility::intervals95(fit);
+      frag += fmt::format("| {} | {:.3f} [{:.3f}, {:.3f}] | {:.3f} |\n", label, fit.theta, ci.median_low,
+                          ci.median_high, fit.beta);
       medians.push_back(fit.theta);
     } catch (const InputError& e) {
       curve.title = fmt::format("{}: no fit", label);

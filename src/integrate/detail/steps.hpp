@@ -196,12 +196,8 @@ class Stepper {
       // d_k+1 = A d_k (+ c0 for k = 0, + c1 for k = 1)
       bool same = true;
       for (int i = 0; i < r; ++i) {
-        double f = 0.0;
-        if (sys.diagonal) {
-          f = sys.Kr(i, i) * dq[i] + sys.Cr(i, i) * dv[i];
-        } else {
-          for (int j = 0; j < r; ++j) f += sys.Kr(i, j) * dq[j] + sys.Cr(i, j) * dv[j];
-        }
+        double f = 0.0;  // (a coupled state: the decoupled ones took series_dof above)
+        for (int j = 0; j < r; ++j) f += sys.Kr(i, j) * dq[j] + sys.Cr(i, j) * dv[j];
         nq[i] = dv[i];
         nv[i] = -f / sys.mr(i);
         if (k == 0) nv[i] += fr(i) / sys.mr(i) - ag0;
